@@ -1,0 +1,22 @@
+# cairn_cases: the driver (parameters, summary, output helpers) and the scenes; the executable
+# `cairn` is main.cc on top of it. Scenes are found by glob; each registers in scenes/registry.cc.
+file(GLOB CAIRN_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.cc)
+add_library(cairn_cases
+  driver/dem_parameters.cc
+  driver/driver.cc
+  driver/output.cc
+  driver/summary.cc
+  ${CAIRN_SCENE_SOURCES})
+target_include_directories(cairn_cases PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+# Plain target_link_libraries signature throughout: DEAL_II_SETUP_TARGET uses it.
+target_link_libraries(cairn_cases cairn_dem cairn_coupling cairn_warnings)
+if(TARGET cairn_fem)
+  target_link_libraries(cairn_cases cairn_fem)
+endif()
+add_dependencies(cairn_cases cairn_revision)
+DEAL_II_SETUP_TARGET(cairn_cases)
+
+add_executable(cairn driver/main.cc)
+target_link_libraries(cairn cairn_cases cairn_warnings)
+DEAL_II_SETUP_TARGET(cairn)
+set_target_properties(cairn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

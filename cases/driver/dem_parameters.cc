@@ -1,0 +1,152 @@
+#include "dem_parameters.h"
+
+#include <deal.II/base/utilities.h>
+
+#include "dem/error.h"
+
+namespace cairn
+{
+  using dealii::Patterns::Bool;
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::Selection;
+
+  namespace
+  {
+    void declare_law(dealii::ParameterHandler &prm, const DemDefaults &d, bool with_model)
+    {
+      if (with_model)
+        prm.declare_entry("model", d.model, Selection("linear"),
+                          "Contact law: linear (k_n, k_s, Coulomb friction, no tension).");
+      prm.declare_entry("normal stiffness", std::to_string(d.normal_stiffness), Double(),
+                        "k_n of a contact (N/m, per metre of thickness). PFC's ball modulus "
+                        "E_c gives k_n = t E_c for equal balls (REFERENCE.md 3).");
+      prm.declare_entry("shear stiffness", std::to_string(d.shear_stiffness), Double(),
+                        "k_s of a contact (N/m).");
+      prm.declare_entry("friction", std::to_string(d.friction), Double(),
+                        "Coulomb friction coefficient mu: |F_s| <= mu F_n.");
+    }
+
+    dem::ContactModel parse_law(dealii::ParameterHandler &prm, const std::string &where,
+                                const std::string &model)
+    {
+      const double kn = prm.get_double("normal stiffness");
+      const double ks = prm.get_double("shear stiffness");
+      const double mu = prm.get_double("friction");
+      require_positive(where + "/normal stiffness", kn);
+      require_non_negative(where + "/shear stiffness", ks);
+      require_non_negative(where + "/friction", mu);
+      if (model == "linear")
+        {
+          dem::LinearLaw law;
+          law.kn = kn;
+          law.ks = ks;
+          law.mu = mu;
+          return law;
+        }
+      throw InputError(where + "/model: unknown contact law " + model);
+    }
+  } // namespace
+
+  dem::Vec2 parse_vec2(const std::string &name, const std::string &text)
+  {
+    const auto parts = dealii::Utilities::split_string_list(text, ',');
+    try
+      {
+        if (parts.size() == 2)
+          return dem::Vec2(std::stod(parts[0]), std::stod(parts[1]));
+      }
+    catch (const std::exception &)
+      {}
+    throw InputError(name + ": expected two numbers \"x, y\", got \"" + text + "\"");
+  }
+
+  void declare_dem_parameters(dealii::ParameterHandler &prm, const DemDefaults &d)
+  {
+    prm.enter_subsection("Contact");
+    declare_law(prm, d, true);
+    prm.leave_subsection();
+
+    prm.enter_subsection("Wall contact");
+    declare_law(prm, d, false);
+    prm.leave_subsection();
+
+    prm.enter_subsection("Damping");
+    prm.declare_entry("local damping", std::to_string(d.local_damping), Double(),
+                      "PFC local (non-viscous) damping alpha in [0, 1): F_d = -alpha |F| sign(v) "
+                      "per degree of freedom. 0.7 for quasi-static loading; 0 for dynamics.");
+    prm.declare_entry("viscous normal ratio", "0", Double(),
+                      "Critical damping ratio beta_n of a normal dashpot in parallel with each "
+                      "contact: c_n = 2 beta_n sqrt(m* k_n), m* the reduced mass.");
+    prm.declare_entry("viscous shear ratio", "0", Double(),
+                      "Critical damping ratio beta_s of the shear dashpot.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Body force");
+    prm.declare_entry("gravity", d.gravity, dealii::Patterns::Anything(),
+                      "Gravitational acceleration \"g_x, g_y\" (m/s^2).");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Time stepping");
+    prm.declare_entry("time step", std::to_string(d.time_step), Double(),
+                      "Time step (s); 0 = automatic: safety factor x the critical step "
+                      "min(sqrt(m/k), sqrt(I/k_rot)). A step above the critical one is refused.");
+    prm.declare_entry("safety factor", std::to_string(d.safety_factor), Double(),
+                      "Fraction of the critical step used by the automatic step, in (0, 1].");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Contact detection");
+    prm.declare_entry("skin", "0", Double(),
+                      "Verlet skin (m): pairs closer than R_a + R_b + skin are listed; the list "
+                      "is rebuilt when a ball has moved skin/2. 0 = 0.2 x the mean radius.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    prm.declare_entry("progress interval", "2", Double(),
+                      "Wall-clock seconds between progress lines on rank 0 (0 = none).");
+    prm.declare_entry("vtk interval", "0", Integer(0),
+                      "Steps between ParaView snapshots of the balls (0 = first and last only).");
+    prm.declare_entry("history interval", "100", Integer(1),
+                      "Steps between rows of the CSV history.");
+    prm.leave_subsection();
+  }
+
+  DemConfig parse_dem_parameters(dealii::ParameterHandler &prm)
+  {
+    DemConfig c;
+    prm.enter_subsection("Contact");
+    const std::string model = prm.get("model");
+    c.ball_law              = parse_law(prm, "Contact", model);
+    prm.leave_subsection();
+    prm.enter_subsection("Wall contact");
+    c.wall_law = parse_law(prm, "Wall contact", model);
+    prm.leave_subsection();
+
+    prm.enter_subsection("Damping");
+    c.sim.local_damping  = prm.get_double("local damping");
+    c.sim.viscous_normal = prm.get_double("viscous normal ratio");
+    c.sim.viscous_shear  = prm.get_double("viscous shear ratio");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Body force");
+    c.sim.gravity = parse_vec2("Body force/gravity", prm.get("gravity"));
+    prm.leave_subsection();
+
+    prm.enter_subsection("Time stepping");
+    c.sim.time_step     = prm.get_double("time step");
+    c.sim.safety_factor = prm.get_double("safety factor");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Contact detection");
+    c.sim.skin = prm.get_double("skin");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    c.progress_interval_s = prm.get_double("progress interval");
+    c.vtk_interval        = prm.get_integer("vtk interval");
+    c.history_interval    = prm.get_integer("history interval");
+    prm.leave_subsection();
+    require_non_negative("Output/progress interval", c.progress_interval_s);
+    return c;
+  }
+} // namespace cairn

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+
+#include "dem/contact/models.h"
+#include "dem/simulation.h"
+
+namespace cairn
+{
+  /// A scene's defaults for the engine parameters that every DEM scene has.
+  struct DemDefaults
+  {
+    std::string model          = "linear";
+    double      normal_stiffness = 1e8;
+    double      shear_stiffness  = 1e8;
+    double      friction         = 0.5;
+    double      local_damping    = 0.7;
+    std::string gravity          = "0, 0";
+    double      time_step        = 0.0;
+    double      safety_factor    = 0.8;
+  };
+
+  /// The engine settings read from the parameter file.
+  struct DemConfig
+  {
+    dem::SimulationParameters sim;
+    dem::ContactModel         ball_law;
+    dem::ContactModel         wall_law;
+    double                    progress_interval_s = 2.0; ///< wall seconds between progress lines
+    unsigned int              vtk_interval        = 0;   ///< steps between ParaView snapshots
+    unsigned int              history_interval    = 100; ///< steps between CSV history rows
+  };
+
+  /**
+   * @brief Declares the subsections "Contact", "Wall contact", "Damping", "Body force",
+   * "Time stepping", "Contact detection" and "Output" with the scene's defaults.
+   */
+  void declare_dem_parameters(dealii::ParameterHandler &prm, const DemDefaults &defaults = {});
+
+  /// Reads them back and checks every value (InputError naming the parameter).
+  DemConfig parse_dem_parameters(dealii::ParameterHandler &prm);
+
+  /// Reads "a, b" into a 2-vector; InputError naming `name` otherwise.
+  dem::Vec2 parse_vec2(const std::string &name, const std::string &text);
+} // namespace cairn

@@ -1,0 +1,268 @@
+#include "output.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "dem/error.h"
+
+namespace cairn
+{
+  namespace
+  {
+    int rank_of(MPI_Comm comm)
+    {
+      int r;
+      MPI_Comm_rank(comm, &r);
+      return r;
+    }
+
+    std::string num(double v, int precision = 4)
+    {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+      return buf;
+    }
+  } // namespace
+
+  CsvWriter::CsvWriter(const std::filesystem::path &path, const std::vector<std::string> &columns,
+                       MPI_Comm comm)
+    : active_(rank_of(comm) == 0), n_(columns.size())
+  {
+    if (!active_)
+      return;
+    out_.open(path);
+    if (!out_)
+      throw InputError("output: cannot write " + path.string());
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      out_ << (i ? "," : "") << columns[i];
+    out_ << "\n" << std::flush;
+  }
+
+  void CsvWriter::row(const std::vector<double> &values)
+  {
+    if (!active_)
+      return;
+    char buf[32];
+    for (std::size_t i = 0; i < values.size(); ++i)
+      {
+        std::snprintf(buf, sizeof buf, "%.12g", values[i]);
+        out_ << (i ? "," : "") << buf;
+      }
+    out_ << "\n" << std::flush;
+  }
+
+  void write_svg_plot(const std::filesystem::path &path, const PlotAxes &axes,
+                      const std::vector<PlotSeries> &series)
+  {
+    const double W = 720, H = 480, left = 80, right = 180, top = 40, bottom = 60;
+    auto tx = [&](double v) { return axes.log_x ? std::log10(std::max(v, 1e-300)) : v; };
+    auto ty = [&](double v) { return axes.log_y ? std::log10(std::max(v, 1e-300)) : v; };
+    double x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = x0, y1 = -x0;
+    for (const auto &s : series)
+      for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+        {
+          if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]))
+            continue;
+          if ((axes.log_x && s.x[i] <= 0) || (axes.log_y && s.y[i] <= 0))
+            continue;
+          x0 = std::min(x0, tx(s.x[i]));
+          x1 = std::max(x1, tx(s.x[i]));
+          y0 = std::min(y0, ty(s.y[i]));
+          y1 = std::max(y1, ty(s.y[i]));
+        }
+    if (!(x1 >= x0))
+      x0 = 0, x1 = 1;
+    if (!(y1 >= y0))
+      y0 = 0, y1 = 1;
+    if (x1 == x0)
+      x1 = x0 + 1;
+    if (y1 == y0)
+      {
+        const double d = std::abs(y0) > 0 ? 0.05 * std::abs(y0) : 1;
+        y0 -= d;
+        y1 += d;
+      }
+    const double pad = 0.04 * (y1 - y0);
+    y0 -= pad;
+    y1 += pad;
+    const double pw = W - left - right, ph = H - top - bottom;
+    auto px = [&](double v) { return left + (tx(v) - x0) / (x1 - x0) * pw; };
+    auto py = [&](double v) { return top + ph - (ty(v) - y0) / (y1 - y0) * ph; };
+    static const char *colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                   "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+    std::ostringstream svg;
+    svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+        << "' font-family='sans-serif' font-size='12'>\n"
+        << "<rect width='100%' height='100%' fill='white'/>\n"
+        << "<text x='" << left + pw / 2 << "' y='22' text-anchor='middle' font-size='15'>"
+        << axes.title << "</text>\n"
+        << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph
+        << "' fill='none' stroke='black'/>\n";
+    // Ticks: 5 intervals (decades on log axes).
+    for (int k = 0; k <= 5; ++k)
+      {
+        const double fx = x0 + k * (x1 - x0) / 5, fy = y0 + k * (y1 - y0) / 5;
+        const double X = left + k * pw / 5, Y = top + ph - k * ph / 5;
+        svg << "<line x1='" << X << "' y1='" << top + ph << "' x2='" << X << "' y2='"
+            << top + ph + 5 << "' stroke='black'/>"
+            << "<text x='" << X << "' y='" << top + ph + 18 << "' text-anchor='middle'>"
+            << num(axes.log_x ? std::pow(10, fx) : fx) << "</text>\n"
+            << "<line x1='" << left - 5 << "' y1='" << Y << "' x2='" << left << "' y2='" << Y
+            << "' stroke='black'/>"
+            << "<line x1='" << left << "' y1='" << Y << "' x2='" << left + pw << "' y2='" << Y
+            << "' stroke='#ddd'/>"
+            << "<text x='" << left - 8 << "' y='" << Y + 4 << "' text-anchor='end'>"
+            << num(axes.log_y ? std::pow(10, fy) : fy) << "</text>\n";
+      }
+    svg << "<text x='" << left + pw / 2 << "' y='" << H - 15 << "' text-anchor='middle'>"
+        << axes.xlabel << "</text>\n"
+        << "<text transform='translate(18," << top + ph / 2
+        << ") rotate(-90)' text-anchor='middle'>" << axes.ylabel << "</text>\n";
+    for (std::size_t s = 0; s < series.size(); ++s)
+      {
+        const auto  &ser   = series[s];
+        const char *color = colors[s % 8];
+        std::ostringstream pts;
+        for (std::size_t i = 0; i < ser.x.size() && i < ser.y.size(); ++i)
+          {
+            if (!std::isfinite(ser.x[i]) || !std::isfinite(ser.y[i]))
+              continue;
+            if ((axes.log_x && ser.x[i] <= 0) || (axes.log_y && ser.y[i] <= 0))
+              continue;
+            if (ser.markers)
+              svg << "<circle cx='" << px(ser.x[i]) << "' cy='" << py(ser.y[i])
+                  << "' r='3' fill='none' stroke='" << color << "'/>\n";
+            else
+              pts << px(ser.x[i]) << "," << py(ser.y[i]) << " ";
+          }
+        if (!ser.markers)
+          svg << "<polyline fill='none' stroke='" << color << "' stroke-width='1.6'"
+              << (ser.dashed ? " stroke-dasharray='6,4'" : "") << " points='" << pts.str()
+              << "'/>\n";
+        const double ly = top + 14 + 18 * s;
+        svg << "<line x1='" << left + pw + 10 << "' y1='" << ly << "' x2='" << left + pw + 34
+            << "' y2='" << ly << "' stroke='" << color << "' stroke-width='2'"
+            << (ser.dashed ? " stroke-dasharray='6,4'" : "") << "/>"
+            << "<text x='" << left + pw + 40 << "' y='" << ly + 4 << "'>" << ser.label
+            << "</text>\n";
+      }
+    svg << "</svg>\n";
+    std::ofstream f(path);
+    f << svg.str();
+  }
+
+  BallVtkSeries::BallVtkSeries(const std::filesystem::path &dir, MPI_Comm comm)
+    : dir_(dir), comm_(comm)
+  {}
+
+  void BallVtkSeries::write(const dem::Simulation &sim)
+  {
+    const auto balls = sim.gather_balls();
+    if (rank_of(comm_) != 0)
+      return;
+    char name[64];
+    std::snprintf(name, sizeof name, "balls_%05zu.vtu", entries_.size());
+    std::ofstream f(dir_ / name);
+    const std::size_t n = balls.size();
+    f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n"
+      << "<UnstructuredGrid><Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\"" << n
+      << "\">\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    char buf[96];
+    for (const auto &b : balls)
+      {
+        std::snprintf(buf, sizeof buf, "%.9g %.9g 0\n", b.x.x(), b.x.y());
+        f << buf;
+      }
+    f << "</DataArray></Points>\n<Cells>\n"
+      << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < n; ++i)
+      f << i << "\n";
+    f << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < n; ++i)
+      f << i + 1 << "\n";
+    f << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < n; ++i)
+      f << "1\n";
+    f << "</DataArray>\n</Cells>\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n"
+      << "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
+    for (const auto &b : balls)
+      {
+        std::snprintf(buf, sizeof buf, "%.9g\n", b.radius);
+        f << buf;
+      }
+    f << "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" "
+         "format=\"ascii\">\n";
+    for (const auto &b : balls)
+      {
+        std::snprintf(buf, sizeof buf, "%.9g %.9g 0\n", b.v.x(), b.v.y());
+        f << buf;
+      }
+    f << "</DataArray>\n<DataArray type=\"Float64\" Name=\"rotation\" format=\"ascii\">\n";
+    for (const auto &b : balls)
+      {
+        std::snprintf(buf, sizeof buf, "%.9g\n", b.theta);
+        f << buf;
+      }
+    f << "</DataArray>\n<DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
+    for (const auto &b : balls)
+      f << b.id << "\n";
+    f << "</DataArray>\n</PointData>\n</Piece></UnstructuredGrid>\n</VTKFile>\n";
+    entries_.emplace_back(sim.time(), name);
+    std::ofstream pvd(dir_ / "balls.pvd");
+    pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+    for (const auto &e : entries_)
+      pvd << "<DataSet timestep=\"" << e.first << "\" file=\"" << e.second << "\"/>\n";
+    pvd << "</Collection>\n</VTKFile>\n";
+  }
+
+  Progress::Progress(MPI_Comm comm, double interval_s)
+    : active_(rank_of(comm) == 0 && interval_s > 0), interval_(interval_s),
+      start_(std::chrono::steady_clock::now()), last_(start_)
+  {}
+
+  void Progress::update(const dem::Simulation &sim, double fraction)
+  {
+    if (!active_)
+      return;
+    const auto   now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (since < interval_)
+      return;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate    = (sim.step() - last_step_) / since;
+    last_                = now;
+    last_step_           = sim.step();
+    char eta[48]         = "?";
+    if (fraction > 0 && fraction <= 1)
+      std::snprintf(eta, sizeof eta, "%.0f s", elapsed * (1 - fraction) / fraction);
+    std::printf("  step %10llu  t = %-11.5g s  ratio %-9.3g  %8.0f steps/s  left %s\n",
+                static_cast<unsigned long long>(sim.step()), sim.time(),
+                sim.diagnostics().unbalanced_ratio, rate, eta);
+    std::fflush(stdout);
+  }
+
+  double current_memory_bytes(MPI_Comm comm)
+  {
+    double        pages = 0, resident = 0;
+    std::ifstream statm("/proc/self/statm");
+    statm >> pages >> resident;
+    double mine = resident * 4096.0, peak = mine;
+    MPI_Allreduce(&mine, &peak, 1, MPI_DOUBLE, MPI_MAX, comm);
+    return peak;
+  }
+
+  double peak_memory_bytes(MPI_Comm comm)
+  {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    double mine = static_cast<double>(u.ru_maxrss) * 1024.0, peak = mine;
+    MPI_Allreduce(&mine, &peak, 1, MPI_DOUBLE, MPI_MAX, comm);
+    return peak;
+  }
+} // namespace cairn

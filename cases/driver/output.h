@@ -1,0 +1,88 @@
+#pragma once
+
+#include <mpi.h>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "dem/simulation.h"
+
+namespace cairn
+{
+  /// A CSV history written by rank 0, one flushed row at a time (readable if the run dies).
+  class CsvWriter
+  {
+  public:
+    CsvWriter(const std::filesystem::path &path, const std::vector<std::string> &columns,
+              MPI_Comm comm);
+    void row(const std::vector<double> &values);
+
+  private:
+    std::ofstream out_;
+    bool          active_;
+    std::size_t   n_;
+  };
+
+  /// One curve of an SVG plot.
+  struct PlotSeries
+  {
+    std::string         label;
+    std::vector<double> x, y;
+    bool                markers = false; ///< points instead of a line
+    bool                dashed  = false;
+  };
+
+  /// Axes of an SVG plot.
+  struct PlotAxes
+  {
+    std::string title, xlabel, ylabel;
+    bool        log_x = false, log_y = false;
+  };
+
+  /// Writes a line plot as a self-contained SVG file (no plotting library needed).
+  void write_svg_plot(const std::filesystem::path &path, const PlotAxes &axes,
+                      const std::vector<PlotSeries> &series);
+
+  /**
+   * @brief ParaView output of the balls: `balls_NNNNN.vtu` files and a `balls.pvd` series
+   * (time stamps), written by rank 0 from the gathered balls.
+   */
+  class BallVtkSeries
+  {
+  public:
+    BallVtkSeries(const std::filesystem::path &dir, MPI_Comm comm);
+    void write(const dem::Simulation &sim);
+
+  private:
+    std::filesystem::path                    dir_;
+    MPI_Comm                                 comm_;
+    std::vector<std::pair<double, std::string>> entries_;
+  };
+
+  /**
+   * @brief The progress line of long runs, printed by rank 0 at most every `interval` seconds:
+   * step, simulated time, unbalanced-force ratio, steps per second, time left.
+   */
+  class Progress
+  {
+  public:
+    Progress(MPI_Comm comm, double interval_s);
+    /// `fraction` in [0, 1] of the run done, or negative if unknown.
+    void update(const dem::Simulation &sim, double fraction);
+
+  private:
+    bool                                  active_;
+    double                                interval_;
+    std::chrono::steady_clock::time_point start_, last_;
+    std::uint64_t                         last_step_ = 0;
+  };
+
+  /// Peak resident memory of this process (bytes); the maximum over ranks.
+  double peak_memory_bytes(MPI_Comm comm);
+  /// Current resident memory of this process (bytes); the maximum over ranks.
+  double current_memory_bytes(MPI_Comm comm);
+} // namespace cairn

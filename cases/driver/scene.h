@@ -1,0 +1,54 @@
+#pragma once
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <mpi.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "summary.h"
+
+namespace cairn
+{
+  /// What the driver hands a scene when it runs.
+  struct RunContext
+  {
+    MPI_Comm                  comm;
+    std::filesystem::path     output_dir; ///< exists and is writable
+    dealii::ConditionalOStream &pcout;    ///< prints on rank 0 only
+  };
+
+  /**
+   * @brief A runnable scene: declares its parameters, reads them, runs.
+   *
+   * The driver calls declare_parameters() on a ParameterHandler that already has the top-level
+   * entry `scene`, parses the case file and the `--set` overrides, then parse_parameters() and
+   * run(). parse_parameters() checks every value a user can get wrong and throws
+   * cairn::InputError (or std::invalid_argument) with a one-line message that starts with the
+   * parameter path, e.g. "Contact/normal stiffness: must be positive, got -1".
+   * run() writes its files into ctx.output_dir and its key results into `summary`; the driver
+   * adds the parameters, timing, ranks and revision and writes summary.json.
+   */
+  class Scene
+  {
+  public:
+    virtual ~Scene()                                                = default;
+    virtual void declare_parameters(dealii::ParameterHandler &prm)  = 0;
+    virtual void parse_parameters(dealii::ParameterHandler &prm)    = 0;
+    virtual void run(const RunContext &ctx, Summary &summary)        = 0;
+  };
+
+  struct SceneInfo
+  {
+    std::string name;
+    std::string description;
+    std::unique_ptr<Scene> (*make)();
+  };
+
+  /// All scenes the driver knows; one line per scene in scenes.cc.
+  const std::vector<SceneInfo> &scene_registry();
+} // namespace cairn

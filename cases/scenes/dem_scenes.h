@@ -1,0 +1,14 @@
+#pragma once
+
+#include <memory>
+
+#include "cases/driver/scene.h"
+
+namespace cairn
+{
+  std::unique_ptr<Scene> make_lattice_scene();
+  std::unique_ptr<Scene> make_collision_scene();
+  std::unique_ptr<Scene> make_incline_scene();
+  std::unique_ptr<Scene> make_deposition_scene();
+  std::unique_ptr<Scene> make_gas_scene();
+} // namespace cairn

@@ -1,0 +1,175 @@
+// A disc on an inclined wall (issue 2, item 6). References (rigid disc, Coulomb friction):
+//  - rotation fixed, tan(theta) < mu: it sticks, a = 0;
+//  - rotation fixed, tan(theta) > mu: it slides, a = g (sin theta - mu cos theta);
+//  - rotation free, mu >= tan(theta)/3: it rolls without slip, a = (2/3) g sin theta
+//    (I = m R^2 / 2);
+//  - rotation free, mu < tan(theta)/3: it slides while spinning, a = g (sin theta - mu cos theta).
+// The disc starts at rest, on the wall with the static overlap m g cos(theta) / k_n, so the
+// normal spring starts in equilibrium. The measured acceleration is the least-squares fit of
+// s(t) = s0 + v0 t + a t^2 / 2 to the downhill displacement.
+#include <deal.II/base/mpi.h>
+
+#include <cmath>
+
+#include "cases/driver/dem_parameters.h"
+#include "cases/driver/output.h"
+#include "dem/error.h"
+#include "dem_scenes.h"
+
+namespace cairn
+{
+  namespace
+  {
+    class InclineScene : public Scene
+    {
+    public:
+      void declare_parameters(dealii::ParameterHandler &prm) override
+      {
+        DemDefaults d;
+        d.normal_stiffness = 1e8;
+        d.shear_stiffness  = 1e8;
+        d.friction         = 0.5;
+        d.local_damping    = 0;
+        d.gravity          = "0, -9.81";
+        declare_dem_parameters(prm, d);
+        prm.enter_subsection("Incline");
+        prm.declare_entry("angle", "20", dealii::Patterns::Double(),
+                          "Inclination of the wall from horizontal (degrees).");
+        prm.declare_entry("radius", "0.1", dealii::Patterns::Double(), "m");
+        prm.declare_entry("density", "2700", dealii::Patterns::Double(), "kg/m^3");
+        prm.declare_entry("fix rotation", "false", dealii::Patterns::Bool(),
+                          "Hold the disc's rotation at zero (it can then only stick or slide).");
+        prm.declare_entry("duration", "0.5", dealii::Patterns::Double(), "Simulated time (s).");
+        prm.leave_subsection();
+      }
+
+      void parse_parameters(dealii::ParameterHandler &prm) override
+      {
+        dem_ = parse_dem_parameters(prm);
+        prm.enter_subsection("Incline");
+        angle_    = prm.get_double("angle");
+        radius_   = prm.get_double("radius");
+        density_  = prm.get_double("density");
+        fix_      = prm.get_bool("fix rotation");
+        duration_ = prm.get_double("duration");
+        prm.leave_subsection();
+        if (!(angle_ >= 0 && angle_ < 90))
+          throw InputError("Incline/angle: must be in [0, 90) degrees, got " +
+                           std::to_string(angle_));
+        require_positive("Incline/radius", radius_);
+        require_positive("Incline/density", density_);
+        require_positive("Incline/duration", duration_);
+      }
+
+      void run(const RunContext &ctx, Summary &summary) override
+      {
+        const double th = angle_ * M_PI / 180, g = dem_.sim.gravity.norm();
+        const double mu = std::get<dem::LinearLaw>(dem_.wall_law).mu;
+        const double kn = std::get<dem::LinearLaw>(dem_.wall_law).kn;
+        const dem::Vec2 down(std::cos(th), -std::sin(th)); // downhill along the wall
+        const double length = 0.5 * g * duration_ * duration_ + 10 * radius_;
+        dem::Wall       wall;
+        wall.p0 = -2 * radius_ * down;
+        wall.p1 = (length + 2 * radius_) * down;
+        const dem::Vec2 normal = wall.inward_normal();
+        auto ball = dem::Simulation::make_ball(0, dem::Vec2::Zero(), radius_, density_);
+        const double overlap0 = ball.mass * g * std::cos(th) / kn;
+        ball.x                = (radius_ - overlap0) * normal;
+        if (fix_)
+          ball.fixity |= dem::dof_rotation;
+        dem::Domain domain;
+        domain.lo = dem::Vec2(-4 * radius_, -length - 4 * radius_);
+        domain.hi = dem::Vec2(length + 4 * radius_, 4 * radius_);
+        dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
+        sim.add_wall(wall);
+        sim.add_ball(ball);
+        sim.setup();
+
+        // The reference.
+        double a_ref;
+        std::string regime;
+        if (fix_)
+          {
+            regime = std::tan(th) < mu ? "stick" : "slide";
+            a_ref  = std::tan(th) < mu ? 0 : g * (std::sin(th) - mu * std::cos(th));
+          }
+        else if (mu >= std::tan(th) / 3)
+          {
+            regime = "roll";
+            a_ref  = 2.0 / 3.0 * g * std::sin(th);
+          }
+        else
+          {
+            regime = "slide and spin";
+            a_ref  = g * (std::sin(th) - mu * std::cos(th));
+          }
+
+        CsvWriter history(ctx.output_dir / "history.csv",
+                          {"t", "downhill_m", "downhill_analytic_m", "omega"}, ctx.comm);
+        const std::uint64_t steps = std::ceil(duration_ / sim.time_step());
+        const std::uint64_t every = std::max<std::uint64_t>(1, steps / 400);
+        std::vector<double> ts, ss, sa;
+        // Least squares of s = c0 + c1 t + c2 t^2 over all steps (normal equations).
+        double M[3][3] = {}, rhs[3] = {};
+        const dem::Vec2 x0 = ball.x;
+        for (std::uint64_t k = 0; k < steps; ++k)
+          {
+            sim.cycle(1);
+            const auto all = sim.gather_balls();
+            double     s = 0, w = 0;
+            if (!all.empty())
+              {
+                s = (all[0].x - x0).dot(down);
+                w = all[0].omega;
+              }
+            MPI_Bcast(&s, 1, MPI_DOUBLE, 0, ctx.comm);
+            const double t = sim.time(), p[3] = {1, t, t * t};
+            for (int i = 0; i < 3; ++i)
+              {
+                rhs[i] += p[i] * s;
+                for (int j = 0; j < 3; ++j)
+                  M[i][j] += p[i] * p[j];
+              }
+            if (k % every == 0)
+              {
+                history.row({t, s, 0.5 * a_ref * t * t, w});
+                ts.push_back(t);
+                ss.push_back(s);
+                sa.push_back(0.5 * a_ref * t * t);
+              }
+          }
+        // Solve the 3x3 system by Cramer's rule.
+        auto det3 = [](double A[3][3]) {
+          return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+                 A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+                 A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+        };
+        double A2[3][3];
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            A2[i][j] = j == 2 ? rhs[i] : M[i][j];
+        const double a = 2 * det3(A2) / det3(M);
+        const double err = std::abs(a - a_ref) / (g * std::sin(th) > 0 ? g * std::sin(th) : g);
+        ctx.pcout << "incline: " << regime << ", a = " << a << " m/s^2 (analytic " << a_ref
+                  << "), error " << err << " of g sin(theta)" << std::endl;
+        summary.set("regime", regime);
+        summary.set("acceleration_m_s2", a);
+        summary.set("acceleration_analytic_m_s2", a_ref);
+        summary.set("acceleration_error_over_g_sin_theta", err);
+        summary.set("time_step_s", sim.time_step());
+        if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
+          write_svg_plot(ctx.output_dir / "downhill.svg",
+                         {"Disc on an incline (" + regime + ")", "t (s)",
+                          "downhill displacement (m)"},
+                         {{"cairn", ts, ss}, {"analytic", ts, sa, false, true}});
+      }
+
+    private:
+      DemConfig dem_;
+      double    angle_ = 0, radius_ = 0, density_ = 0, duration_ = 0;
+      bool      fix_ = false;
+    };
+  } // namespace
+
+  std::unique_ptr<Scene> make_incline_scene() { return std::make_unique<InclineScene>(); }
+} // namespace cairn

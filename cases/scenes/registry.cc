@@ -1,0 +1,22 @@
+// The scenes the driver knows: one line per scene.
+#include "cases/driver/scene.h"
+#include "dem_scenes.h"
+
+namespace cairn
+{
+  const std::vector<SceneInfo> &scene_registry()
+  {
+    static const std::vector<SceneInfo> scenes = {
+      {"lattice", "periodic hexagonal lattice: throughput benchmark and energy conservation",
+       &make_lattice_scene},
+      {"collision", "two balls colliding head-on: contact duration and restitution",
+       &make_collision_scene},
+      {"incline", "a disc on an inclined wall: sticking, sliding, rolling", &make_incline_scene},
+      {"deposition", "gravity deposition into a periodic box: floor reaction = weight",
+       &make_deposition_scene},
+      {"gas", "dense colliding assembly in a periodic box (rank-count independence)",
+       &make_gas_scene},
+    };
+    return scenes;
+  }
+} // namespace cairn

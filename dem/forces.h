@@ -1,0 +1,213 @@
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "balls.h"
+#include "contact/kinematics.h"
+#include "neighbor_search.h"
+#include "walls.h"
+
+namespace cairn::dem
+{
+  /// The pairs of one contact law with their history.
+  template <typename Law>
+  struct ContactStore
+  {
+    using State = typename Law::State;
+    struct Pair
+    {
+      std::uint32_t i, j;
+      State         s;
+    };
+    struct WallPair
+    {
+      std::uint32_t wall, i;
+      State         s;
+    };
+    struct KeyedState
+    {
+      PairKey key; ///< ball pair, or {-1 - wall, ball id} for a wall contact
+      State   s;
+    };
+
+    Law                   ball_law, wall_law;
+    std::vector<Pair>     pairs;
+    std::vector<PairKey>  keys; ///< keys[k] names pairs[k]; sorted
+    std::vector<WallPair> wall_pairs;
+  };
+
+  /// Constants of the force loops for one step.
+  struct ForceContext
+  {
+    double dt;
+    bool   periodic[2];
+    double length[2];
+    double viscous_normal, viscous_shear; ///< critical damping ratios of the contact dashpots
+  };
+
+  /// Sums that the diagnostic steps collect.
+  struct ForceSums
+  {
+    double contact_force = 0; ///< sum of |F| over active contacts
+    long   contacts      = 0; ///< active (touching) contacts
+    double strain_energy = 0; ///< J
+  };
+
+  /**
+   * @brief Contact forces of all ball pairs (the hot loop).
+   *
+   * Geometry (REFERENCE.md 3): d = x_b - x_a with the minimum image on periodic axes,
+   * n = d/|d|, t = perp(n), overlap u_n = R_a + R_b - |d|, arms d_a = R_a - u_n/2,
+   * d_b = R_b - u_n/2 (the contact point is in the middle of the overlap),
+   * du_s = [(v_b - v_a).t - (omega_a d_a + omega_b d_b)] dt. Force on b: fn n + fs t, on a the
+   * opposite; moment -d_a fs on a and -d_b fs on b.
+   *
+   * Why the result does not depend on the number of ranks, to the last bit: every quantity above
+   * is exactly antisymmetric or symmetric under swapping a and b in IEEE arithmetic (negation is
+   * exact and rounding is symmetric), so the rank that sees the pair as (b, a) computes exactly
+   * the negated force; pairs are sorted by their global-id key, so each ball adds its contact
+   * forces in increasing order of the partner's id on any decomposition; ghosts carry raw
+   * positions and the minimum image is applied to the difference, identically everywhere.
+   * Forces on ghosts are computed and discarded (each rank computes the pairs it shares).
+   */
+  template <typename Law, bool Diagnose>
+  void compute_pair_forces(ContactStore<Law> &store, Balls &b, const ForceContext &ctx,
+                           ForceSums &sums)
+  {
+    const Law   &law  = store.ball_law;
+    const double hx   = 0.5 * ctx.length[0], hy = 0.5 * ctx.length[1];
+    const bool   viscous = ctx.viscous_normal > 0 || ctx.viscous_shear > 0;
+    Vec2 *const   x     = b.x.data();
+    Vec2 *const   v     = b.v.data();
+    Vec2 *const   f     = b.f.data();
+    const double *r     = b.radius.data();
+    const double *omega = b.omega.data();
+    double *const mom   = b.moment.data();
+    for (auto &p : store.pairs)
+      {
+        const std::uint32_t i = p.i, j = p.j;
+        Vec2                d = x[j] - x[i];
+        if (ctx.periodic[0])
+          {
+            if (d.x() > hx)
+              d.x() -= ctx.length[0];
+            else if (d.x() < -hx)
+              d.x() += ctx.length[0];
+          }
+        if (ctx.periodic[1])
+          {
+            if (d.y() > hy)
+              d.y() -= ctx.length[1];
+            else if (d.y() < -hy)
+              d.y() += ctx.length[1];
+          }
+        const double rsum  = r[i] + r[j];
+        const double dist2 = d.squaredNorm();
+        if (dist2 >= rsum * rsum)
+          {
+            p.s = typename Law::State();
+            continue;
+          }
+        const double dist    = std::sqrt(dist2);
+        const Vec2   n       = d / dist;
+        const Vec2   t       = perp(n);
+        const double overlap = rsum - dist;
+        const double da = r[i] - 0.5 * overlap, db = r[j] - 0.5 * overlap;
+        const Vec2   dv = v[j] - v[i];
+        // The shear increment of this step is projected on the tangent at the middle of the
+        // step (positions x - v dt/2): with the tangent at the end of the step the incremental
+        // shear spring gains energy when contacts rotate (+4e-4 of the total over 1e5 steps of
+        // the energy test); the mid-step tangent makes the update time-symmetric.
+        const Vec2   dh = d - (0.5 * ctx.dt) * dv;
+        const Vec2   th = perp(dh / std::sqrt(dh.squaredNorm()));
+        const double vt = dv.dot(th) - (omega[i] * da + omega[j] * db);
+        const double vn = -dv.dot(n);
+        const ContactKinematics k{overlap, vn, vt * ctx.dt, ctx.dt};
+        const ContactForce      c = law.compute(k, p.s);
+        double                  fn = c.fn, fs = c.fs;
+        if (viscous)
+          {
+            const double mi = b.mass[i], mj = b.mass[j];
+            const double m  = mi * mj / (mi + mj);
+            fn += 2 * ctx.viscous_normal * std::sqrt(m * law.normal_stiffness()) * vn;
+            fs -= 2 * ctx.viscous_shear * std::sqrt(m * law.shear_stiffness()) * vt;
+          }
+        const Vec2 F = fn * n + fs * t;
+        f[j] += F;
+        f[i] -= F;
+        mom[i] -= da * fs;
+        mom[j] -= db * fs;
+        if constexpr (Diagnose)
+          {
+            // A pair shared with a ghost is also computed by the ghost's owner (or, for a
+            // periodic image, as its mirror): count it once, on the side of the smaller id.
+            if (j < b.n_owned || b.id[i] < b.id[j])
+              {
+                sums.contact_force += std::sqrt(fn * fn + fs * fs);
+                ++sums.contacts;
+                sums.strain_energy += law.stored_energy(k, p.s);
+              }
+          }
+      }
+  }
+
+  /**
+   * @brief Contact forces between balls and walls; same law shape, the wall as body a
+   * (no rotation, velocity of the wall). Adds the reaction to each wall's partial force.
+   */
+  template <typename Law, bool Diagnose>
+  void compute_wall_forces(ContactStore<Law> &store, Balls &b, std::vector<Wall> &walls,
+                           std::vector<Vec2> &wall_force, std::vector<double> &wall_stiffness,
+                           std::vector<long> &wall_contacts, const ForceContext &ctx,
+                           ForceSums &sums)
+  {
+    const Law &law = store.wall_law;
+    for (auto &p : store.wall_pairs)
+      {
+        const Wall  &w = walls[p.wall];
+        const std::uint32_t i = p.i;
+        const Vec2   c    = w.closest_point(b.x[i]);
+        const Vec2   d    = b.x[i] - c;
+        const double dist = d.norm();
+        const double overlap = b.radius[i] - dist;
+        if (overlap <= 0)
+          {
+            p.s = typename Law::State();
+            continue;
+          }
+        const Vec2   n  = dist > 0 ? Vec2(d / dist) : w.inward_normal();
+        const Vec2   t  = perp(n);
+        const double db = b.radius[i] - 0.5 * overlap;
+        const Vec2   dv = b.v[i] - w.velocity;
+        // Mid-step tangent, as for ball pairs.
+        const Vec2   dh = d - (0.5 * ctx.dt) * dv;
+        const double lh = dh.norm();
+        const Vec2   th = lh > 0 ? perp(Vec2(dh / lh)) : t;
+        const double vt = dv.dot(th) - b.omega[i] * db;
+        const double vn = -dv.dot(n);
+        const ContactKinematics k{overlap, vn, vt * ctx.dt, ctx.dt};
+        const ContactForce      cf = law.compute(k, p.s);
+        double                  fn = cf.fn, fs = cf.fs;
+        if (ctx.viscous_normal > 0 || ctx.viscous_shear > 0)
+          {
+            const double m = b.mass[i];
+            fn += 2 * ctx.viscous_normal * std::sqrt(m * law.normal_stiffness()) * vn;
+            fs -= 2 * ctx.viscous_shear * std::sqrt(m * law.shear_stiffness()) * vt;
+          }
+        const Vec2 F = fn * n + fs * t;
+        b.f[i] += F;
+        b.moment[i] -= db * fs;
+        wall_force[p.wall] -= F;
+        wall_stiffness[p.wall] += law.normal_stiffness();
+        ++wall_contacts[p.wall];
+        if constexpr (Diagnose)
+          {
+            sums.contact_force += std::sqrt(fn * fn + fs * fs);
+            ++sums.contacts;
+            sums.strain_energy += law.stored_energy(k, p.s);
+          }
+      }
+  }
+} // namespace cairn::dem

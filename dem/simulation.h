@@ -1,0 +1,142 @@
+#pragma once
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <memory>
+#include <variant>
+#include <vector>
+
+#include "balls.h"
+#include "contact/models.h"
+#include "decomposition.h"
+#include "domain.h"
+#include "forces.h"
+#include "walls.h"
+
+namespace cairn::dem
+{
+  /// Engine settings that do not depend on the scene's geometry.
+  struct SimulationParameters
+  {
+    Vec2   gravity        = Vec2::Zero(); ///< m/s^2
+    double local_damping  = 0.7;          ///< PFC local damping coefficient alpha
+    double viscous_normal = 0.0;          ///< critical damping ratio of the normal dashpots
+    double viscous_shear  = 0.0;          ///< ... of the shear dashpots
+    double time_step      = 0.0;          ///< s; 0 = automatic (safety x critical)
+    double safety_factor  = 0.8;          ///< of the critical step, for the automatic step
+    double skin           = 0.0;          ///< m; 0 = 0.2 x the mean radius
+    bool   track_energy   = false;        ///< accumulate kinetic, strain and damping energy
+  };
+
+  /// Global measures of the state after a step (reduced over all ranks).
+  struct Diagnostics
+  {
+    std::uint64_t step = 0;
+    double time = 0;
+    long   balls = 0;
+    long   contacts = 0;            ///< touching ball-ball and ball-wall contacts
+    double mean_unbalanced = 0;     ///< mean |F| over the free balls (N)
+    double mean_contact_force = 0;  ///< mean |F| over touching contacts (N)
+    double unbalanced_ratio = 0;    ///< mean_unbalanced / mean_contact_force (PFC's ratio)
+    double kinetic_energy = 0;      ///< J, translational + rotational, at the step's mid-point
+    double strain_energy = 0;       ///< J, stored in the contacts
+    double damping_work = 0;        ///< J dissipated by local damping since the start
+    double max_speed = 0;           ///< m/s
+  };
+
+  /**
+   * @brief The 2D DEM engine: balls, walls, one contact law, explicit central differences.
+   *
+   * Usage: add the same balls and walls on every rank, setup(), then cycle(n) as often as
+   * needed. One step (cycle) = detect_contacts (Verlet list rebuilt when a ball has moved more
+   * than half the skin since the last build: migration, ghosts, pair search), compute_forces
+   * (pairs, walls, body forces), integrate (local damping, fixity, positions, walls),
+   * then ghosts are refreshed.
+   */
+  class Simulation
+  {
+  public:
+    Simulation(MPI_Comm comm, const Domain &domain, const SimulationParameters &prm,
+               const ContactModel &ball_law, const ContactModel &wall_law);
+
+    /// Adds a ball (call with the same list on every rank before setup()).
+    void add_ball(const Balls::Record &ball);
+    /// A record for a disc of unit thickness: m = rho pi R^2, I = m R^2 / 2.
+    static Balls::Record make_ball(BallId id, const Vec2 &x, double radius, double density);
+    std::size_t add_wall(const Wall &wall);
+
+    /// Distributes the balls, builds the contact lists, sets the step. Throws InputError for a
+    /// scene that cannot run (no balls, ball outside a non-periodic domain, step too large).
+    void setup();
+
+    /// Runs n steps; the last one computes the diagnostics.
+    void cycle(std::uint64_t n);
+
+    /// The phases of one step.
+    void detect_contacts();
+    void compute_forces(bool diagnose);
+    void integrate(bool diagnose);
+
+    const Diagnostics &diagnostics() const { return diag_; }
+    double             time() const { return time_; }
+    std::uint64_t      step() const { return step_; }
+    double             time_step() const { return dt_; }
+    /// PFC estimate min sqrt(m/k), sqrt(I/k_rot) over the balls, without the safety factor.
+    double             critical_time_step() const { return dt_crit_; }
+    std::uint64_t      rebuilds() const { return rebuilds_; }
+    double             skin() const { return skin_; }
+
+    Balls       &balls() { return balls_; }
+    const Balls &balls() const { return balls_; }
+    std::vector<Wall> &walls() { return walls_; }
+    const Decomposition &decomposition() const { return *decomp_; }
+    const SimulationParameters &parameters() const { return prm_; }
+    MPI_Comm comm() const { return comm_; }
+    long total_balls() const;
+
+    /// All owned balls of all ranks, sorted by id, on rank 0 (empty elsewhere).
+    std::vector<Balls::Record> gather_balls() const;
+
+    /// Sets the velocity of the given dofs of a ball (by global id) and fixes them.
+    void prescribe_velocity(BallId id, std::uint8_t dofs, const Vec2 &v, double omega = 0);
+
+  private:
+    template <typename Law>
+    void rebuild(ContactStore<Law> &store);
+    template <typename Law>
+    void estimate_time_step(const ContactStore<Law> &store);
+    void update_walls();
+
+    MPI_Comm              comm_;
+    Domain                domain_;
+    SimulationParameters  prm_;
+    std::unique_ptr<Decomposition> decomp_;
+    Balls                 balls_;
+    std::vector<Balls::Record> pending_;
+    std::vector<Wall>     walls_;
+
+    template <typename Model>
+    struct StoresOf;
+    template <typename... Laws>
+    struct StoresOf<std::variant<Laws...>>
+    {
+      using type = std::variant<ContactStore<Laws>...>;
+    };
+    /// One ContactStore per alternative of ContactModel, so a new law is one line in models.h.
+    using Stores = typename StoresOf<ContactModel>::type;
+    Stores stores_;
+
+    std::vector<Vec2> x_at_build_;
+    double skin_ = 0, reach_ = 0, max_radius_ = 0;
+    double dt_ = 0, dt_crit_ = 0, time_ = 0;
+    std::uint64_t step_ = 0, rebuilds_ = 0;
+    bool need_rebuild_ = true, setup_done_ = false;
+    Diagnostics diag_;
+    double damping_work_ = 0;
+    ForceSums sums_;
+    std::vector<Vec2> wall_force_;
+    std::vector<double> wall_stiffness_;
+    std::vector<long> wall_contacts_;
+  };
+} // namespace cairn::dem

@@ -1,0 +1,136 @@
+# Unit tests (GoogleTest) and regression cases (the real executable on a .prm, its summary.json
+# checked against analytic references by check_summary.py).
+file(GLOB CAIRN_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cc)
+add_executable(cairn_unit_tests ${CAIRN_UNIT_TESTS})
+target_link_libraries(cairn_unit_tests PRIVATE cairn_dem GTest::gtest cairn_warnings)
+target_include_directories(cairn_unit_tests PRIVATE ${CMAKE_SOURCE_DIR})
+add_test(NAME unit_tests COMMAND cairn_unit_tests)
+# The same tests on 2 ranks (the engine tests run on MPI_COMM_WORLD).
+add_test(NAME unit_tests_2ranks
+  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+          $<TARGET_FILE:cairn_unit_tests> ${MPIEXEC_POSTFLAGS})
+set_tests_properties(unit_tests_2ranks PROPERTIES PROCESSORS 2
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
+  add_subdirectory(fem)
+endif()
+
+# ------------------------------------------------------------------ regression cases
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(CAIRN_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+set(CAIRN_CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_summary.py)
+set(CAIRN_EXPECT_ERROR ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/expect_error.py)
+
+# cairn_case(NAME PRM NP <n> [SET a=b ...] CHECK "cond" ...): runs build/cairn on
+# cases/PRM with n ranks, then checks its summary.json.
+function(cairn_case name prm)
+  cmake_parse_arguments(C "" "NP" "SET;CHECK" ${ARGN})
+  if(NOT C_NP)
+    set(C_NP 1)
+  endif()
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/runs/${name})
+  set(sets)
+  foreach(s IN LISTS C_SET)
+    list(APPEND sets --set "${s}")
+  endforeach()
+  if(C_NP GREATER 1)
+    set(launcher ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${C_NP} ${MPIEXEC_PREFLAGS})
+  else()
+    set(launcher)
+  endif()
+  add_test(NAME ${name}.run
+    COMMAND ${launcher} $<TARGET_FILE:cairn> ${CMAKE_SOURCE_DIR}/cases/${prm} ${sets}
+            --output ${out})
+  set_tests_properties(${name}.run PROPERTIES ENVIRONMENT "${CAIRN_MPI_ENV}"
+    FIXTURES_SETUP ${name} PROCESSORS ${C_NP})
+  if(C_CHECK)
+    add_test(NAME ${name}.check COMMAND ${CAIRN_CHECK} ${out}/summary.json ${C_CHECK})
+    set_tests_properties(${name}.check PROPERTIES FIXTURES_REQUIRED ${name})
+  endif()
+endfunction()
+
+# Head-on collision, undamped. The contact is resolved with 2000 steps and the crossing times
+# are interpolated linearly: the central-difference phase error (omega dt)^2/24 ~ 1e-7 bounds
+# the duration error; 1e-5 leaves two orders of margin. Restitution 1: energy is conserved
+# exactly by the undamped linear contact up to O((omega dt)^2) -> 1e-6.
+cairn_case(collision_undamped verification/collision.prm
+  CHECK "contact_duration_relative_error < 1e-5" "abs(restitution - 1) < 1e-6")
+# Damped (beta = 0.3): the dashpot sees the velocity of the previous half step, a first-order
+# error of about beta omega_0 dt = 0.3 pi / 2000 = 4.7e-4; tolerance 2e-3.
+cairn_case(collision_damped verification/collision.prm
+  SET "Damping/viscous normal ratio=0.3"
+  CHECK "contact_duration_relative_error < 2e-3" "restitution_error < 2e-3"
+        "abs(restitution_analytic - math.exp(-0.3*math.pi/math.sqrt(1-0.09))) < 1e-12")
+# The same collision on 2 ranks (the balls sit on different ranks): the same analytic checks.
+cairn_case(collision_2ranks verification/collision.prm NP 2
+  CHECK "contact_duration_relative_error < 1e-5" "abs(restitution - 1) < 1e-6")
+
+# Disc on a 20 degree incline. Tolerance 1e-3 of g sin(theta): the elastic contact adds
+# oscillations of the normal and shear springs (amplitude ~ m g / k ~ 1e-6 m) to the rigid-body
+# motion s = a t^2/2 ~ 0.1 m; the fit of a over 0.5 s sees them at the 1e-5 level.
+cairn_case(incline_roll verification/incline.prm
+  CHECK "regime == 'roll'" "acceleration_error_over_g_sin_theta < 1e-3"
+        "abs(acceleration_analytic_m_s2 - 2/3*9.81*math.sin(math.radians(20))) < 1e-12")
+cairn_case(incline_stick verification/incline.prm SET "Incline/fix rotation=true"
+  CHECK "regime == 'stick'" "acceleration_error_over_g_sin_theta < 1e-3")
+cairn_case(incline_slide verification/incline.prm
+  SET "Incline/fix rotation=true" "Wall contact/friction=0.2"
+  CHECK "regime == 'slide'" "acceleration_error_over_g_sin_theta < 1e-3"
+        "abs(acceleration_analytic_m_s2 - 9.81*(math.sin(math.radians(20)) - 0.2*math.cos(math.radians(20)))) < 1e-12")
+
+# Energy of the undamped lattice over 10^5 steps at the automatic step: leapfrog is
+# symplectic, so the energy oscillates by O((omega dt)^2) without a trend; the issue asks for
+# a drift below 1e-4.
+cairn_case(energy_conservation verification/energy.prm
+  CHECK "energy_drift_relative is not None and abs(energy_drift_relative) < 1e-4")
+
+# Gravity deposition of 10^4 balls to an unbalanced-force ratio of 1e-5: the floor carries the
+# whole weight (the x axis is periodic, there are no side walls). At ratio 1e-5 the mean
+# unbalanced force is 1e-5 of the mean contact force, so the floor reaction differs from the
+# weight by far less than the 1e-3 the issue asks for.
+cairn_case(deposition verification/deposition.prm NP 2
+  CHECK "converged" "floor_reaction_relative_error < 1e-3" "balls == 10000")
+
+# 1 rank against 2 ranks: a dense, colliding, frictional assembly, 10^4 steps. The issue asks
+# for 1e-12 relative; the engine is built to be bitwise identical (dem/forces.h).
+cairn_case(mpi_gas_1rank verification/mpi_gas.prm)
+cairn_case(mpi_gas_2ranks verification/mpi_gas.prm NP 2)
+add_test(NAME mpi_gas.compare
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare_balls.py
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/mpi_gas_1rank/balls.csv
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/mpi_gas_2ranks/balls.csv 1e-12)
+set_tests_properties(mpi_gas.compare PROPERTIES FIXTURES_REQUIRED "mpi_gas_1rank;mpi_gas_2ranks")
+
+# The lattice benchmark scene at a small size runs and reports its figures (speed itself is
+# measured by the benchmark, never by a test).
+cairn_case(lattice_smoke bench/lattice.prm SET "Lattice/balls=2000" "Lattice/steps=200"
+  CHECK "balls > 1900" "contacts == 3*balls" "particle_steps_per_s > 0")
+
+# ------------------------------------------------------------------ bad input
+# Each must exit with code 2 and one line on stderr that names the parameter.
+function(cairn_bad_input name pattern)
+  add_test(NAME bad_input.${name}
+    COMMAND ${CAIRN_EXPECT_ERROR} 2 "${pattern}" -- $<TARGET_FILE:cairn> ${ARGN}
+            --output ${CMAKE_CURRENT_BINARY_DIR}/runs/bad_input_${name})
+endfunction()
+set(_c ${CMAKE_SOURCE_DIR}/cases/verification/collision.prm)
+set(_i ${CMAKE_SOURCE_DIR}/cases/verification/incline.prm)
+set(_d ${CMAKE_SOURCE_DIR}/cases/verification/deposition.prm)
+cairn_bad_input(unknown_parameter "Contact/stiffnes" ${_c} --set "Contact/stiffnes=1")
+cairn_bad_input(unknown_subsection "Contakt/normal stiffness" ${_c} --set "Contakt/normal stiffness=1")
+cairn_bad_input(malformed_set "--set" ${_c} --set "Contact/normal stiffness")
+cairn_bad_input(not_a_number "Contact/normal stiffness" ${_c} --set "Contact/normal stiffness=abc")
+cairn_bad_input(negative_stiffness "Contact/normal stiffness" ${_c} --set "Contact/normal stiffness=-1e7")
+cairn_bad_input(negative_shear_stiffness "Contact/shear stiffness" ${_c} --set "Contact/shear stiffness=-1")
+cairn_bad_input(negative_friction "Contact/friction" ${_c} --set "Contact/friction=-0.1")
+cairn_bad_input(negative_radius "Collision/radius 1" ${_c} --set "Collision/radius 1=-0.1")
+cairn_bad_input(negative_density "Collision/density" ${_c} --set "Collision/density=-1")
+cairn_bad_input(zero_radius "Deposition/minimum radius" ${_d} --set "Deposition/minimum radius=0")
+cairn_bad_input(step_above_critical "Time stepping/time step" ${_i} --set "Time stepping/time step=1e-2")
+cairn_bad_input(missing_case_file "no_such_case.prm" ${CMAKE_SOURCE_DIR}/cases/no_such_case.prm)
+cairn_bad_input(unknown_option "--frobnicate" ${_c} --frobnicate)
+cairn_bad_input(damping_above_one "Damping/local damping" ${_c} --set "Damping/local damping=1.5")
+cairn_bad_input(unwritable_output "--output" ${_c} --output /proc/cairn-cannot-write-here)
+cairn_bad_input(ball_outside_domain "outside the domain" ${_c} --set "Collision/domain half width=0.15")
+cairn_bad_input(no_balls "no balls" ${_d} --set "Deposition/rows=0")

@@ -1,0 +1,97 @@
+// Engine-level checks with analytic references: free flight under gravity, the critical step,
+// the errors a user can cause.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include "dem/error.h"
+#include "dem/simulation.h"
+
+using namespace cairn;
+using namespace cairn::dem;
+
+namespace
+{
+  Domain box(double h)
+  {
+    Domain d;
+    d.lo = Vec2(-h, -h);
+    d.hi = Vec2(h, h);
+    return d;
+  }
+  LinearLaw law(double kn, double ks, double mu)
+  {
+    LinearLaw l;
+    l.kn = kn;
+    l.ks = ks;
+    l.mu = mu;
+    return l;
+  }
+} // namespace
+
+TEST(Simulation, FreeFlightIsExactUnderGravity)
+{
+  // Central differences integrate constant acceleration exactly at the half steps:
+  // v^{n+1/2} = v0 + g (n+1) dt, x^{n} = x0 + sum v dt. Reference: the closed-form sums.
+  SimulationParameters p;
+  p.gravity       = Vec2(0, -9.81);
+  p.local_damping = 0;
+  p.time_step     = 1e-4;
+  Simulation sim(MPI_COMM_WORLD, box(10), p, law(1e6, 1e6, 0.5), law(1e6, 1e6, 0.5));
+  auto b = Simulation::make_ball(0, Vec2(0, 5), 0.1, 1000);
+  b.v    = Vec2(1, 0);
+  sim.add_ball(b);
+  sim.setup();
+  const int n = 1000;
+  sim.cycle(n);
+  const auto all = sim.gather_balls();
+  int rank;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0)
+    {
+      ASSERT_EQ(all.size(), 1u);
+      const double dt = 1e-4;
+      // x^n = x0 + v0 n dt + g dt^2 n(n+1)/2
+      EXPECT_NEAR(all[0].x.y(), 5 - 9.81 * dt * dt * n * (n + 1) / 2, 1e-12);
+      EXPECT_NEAR(all[0].x.x(), 1.0 * n * dt, 1e-12);
+      EXPECT_NEAR(all[0].v.y(), -9.81 * n * dt, 1e-12);
+    }
+}
+
+TEST(Simulation, CriticalStepIsPfcEstimate)
+{
+  // Two touching equal balls: each has one contact, k = k_n + k_s; sqrt(m/k) against
+  // sqrt(I / (k_s R^2)) = sqrt(m/(2 k_s)): the smaller one.
+  SimulationParameters p;
+  Simulation sim(MPI_COMM_WORLD, box(10), p, law(4e6, 1e6, 0.5), law(4e6, 1e6, 0.5));
+  sim.add_ball(Simulation::make_ball(0, Vec2(0, 0), 0.1, 1000));
+  sim.add_ball(Simulation::make_ball(1, Vec2(0.199, 0), 0.1, 1000));
+  sim.setup();
+  const double m = 1000 * M_PI * 0.01;
+  EXPECT_NEAR(sim.critical_time_step(), std::min(std::sqrt(m / 5e6), std::sqrt(m / 2e6)),
+              1e-15);
+  EXPECT_NEAR(sim.time_step(), 0.8 * sim.critical_time_step(), 1e-15);
+}
+
+TEST(Simulation, RefusesWhatAUserGetsWrong)
+{
+  SimulationParameters p;
+  {
+    Simulation sim(MPI_COMM_WORLD, box(1), p, law(1e6, 1e6, 0.5), law(1e6, 1e6, 0.5));
+    EXPECT_THROW(sim.setup(), InputError); // no balls
+  }
+  {
+    Simulation sim(MPI_COMM_WORLD, box(1), p, law(1e6, 1e6, 0.5), law(1e6, 1e6, 0.5));
+    sim.add_ball(Simulation::make_ball(0, Vec2(5, 0), 0.1, 1000));
+    EXPECT_THROW(sim.setup(), InputError); // outside the domain
+  }
+  {
+    SimulationParameters q;
+    q.time_step = 1.0;
+    Simulation sim(MPI_COMM_WORLD, box(1), q, law(1e6, 1e6, 0.5), law(1e6, 1e6, 0.5));
+    sim.add_ball(Simulation::make_ball(0, Vec2(0, 0), 0.1, 1000));
+    EXPECT_THROW(sim.setup(), InputError); // step above the critical one
+  }
+  SimulationParameters bad;
+  bad.local_damping = 1.2;
+  EXPECT_THROW(Simulation(MPI_COMM_WORLD, box(1), bad, law(1, 1, 0), law(1, 1, 0)), InputError);
+}
