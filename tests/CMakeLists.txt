@@ -131,6 +131,8 @@ cairn_bad_input(step_above_critical "Time stepping/time step" ${_i} --set "Time 
 cairn_bad_input(missing_case_file "no_such_case.prm" ${CMAKE_SOURCE_DIR}/cases/no_such_case.prm)
 cairn_bad_input(unknown_option "--frobnicate" ${_c} --frobnicate)
 cairn_bad_input(damping_above_one "Damping/local damping" ${_c} --set "Damping/local damping=1.5")
-cairn_bad_input(unwritable_output "--output" ${_c} --output /proc/cairn-cannot-write-here)
+add_test(NAME bad_input.unwritable_output
+  COMMAND ${CAIRN_EXPECT_ERROR} 2 "--output /proc/cairn-cannot-write-here" --
+          $<TARGET_FILE:cairn> ${_c} --output /proc/cairn-cannot-write-here)
 cairn_bad_input(ball_outside_domain "outside the domain" ${_c} --set "Collision/domain half width=0.15")
 cairn_bad_input(no_balls "no balls" ${_d} --set "Deposition/rows=0")
