@@ -32,6 +32,7 @@ namespace cairn::dem
     std::vector<Vec2>         x;      ///< centre (m)
     std::vector<Vec2>         v;      ///< velocity (m/s), at the half step
     std::vector<Vec2>         f;      ///< contact force of this step (N)
+    std::vector<Vec2>         f_ext;  ///< applied external force (N), constant until changed
     std::vector<double>       theta;  ///< rotation (rad)
     std::vector<double>       omega;  ///< angular velocity (rad/s)
     std::vector<double>       moment; ///< contact moment of this step (N m)
@@ -52,6 +53,7 @@ namespace cairn::dem
       BallId       id      = 0;
       Vec2         x       = Vec2::Zero();
       Vec2         v       = Vec2::Zero();
+      Vec2         f_ext   = Vec2::Zero();
       double       theta   = 0;
       double       omega   = 0;
       double       radius  = 0;
@@ -62,7 +64,8 @@ namespace cairn::dem
 
     Record record(std::size_t i) const
     {
-      return {id[i], x[i], v[i], theta[i], omega[i], radius[i], mass[i], inertia[i], fixity[i]};
+      return {id[i],    x[i],    v[i],       f_ext[i], theta[i],
+              omega[i], radius[i], mass[i], inertia[i], fixity[i]};
     }
 
     /// Appends a ball (as owned if no ghosts exist yet, else at the end).
@@ -72,6 +75,7 @@ namespace cairn::dem
       x.push_back(r.x);
       v.push_back(r.v);
       f.push_back(Vec2::Zero());
+      f_ext.push_back(r.f_ext);
       theta.push_back(r.theta);
       omega.push_back(r.omega);
       moment.push_back(0.0);
@@ -87,6 +91,7 @@ namespace cairn::dem
       x.resize(n);
       v.resize(n);
       f.resize(n);
+      f_ext.resize(n);
       theta.resize(n);
       omega.resize(n);
       moment.resize(n);

@@ -153,6 +153,7 @@ namespace cairn::dem
               balls.id[keep]      = balls.id[i];
               balls.x[keep]       = balls.x[i];
               balls.v[keep]       = balls.v[i];
+              balls.f_ext[keep]   = balls.f_ext[i];
               balls.theta[keep]   = balls.theta[i];
               balls.omega[keep]   = balls.omega[i];
               balls.radius[keep]  = balls.radius[i];

@@ -166,7 +166,6 @@ namespace cairn::dem
       throw InputError("Time stepping/time step: " + fmt(prm_.time_step) +
                        " s is above the critical step " + fmt(dt_crit_) +
                        " s of this scene (min sqrt(m/k) over the balls)");
-    compute_forces(true);
     diag_.step = 0;
   }
 
@@ -289,7 +288,7 @@ namespace cairn::dem
   }
 
   template <typename Law>
-  void Simulation::estimate_time_step(const ContactStore<Law> &store)
+  void Simulation::estimate_time_step(ContactStore<Law> &store)
   {
     // PFC's estimate (REFERENCE.md 3): per ball sqrt(m / sum k) and sqrt(I / sum k_rot), summed
     // over the ball's potential contacts (pairs within the skin), at least one contact.
@@ -342,6 +341,11 @@ namespace cairn::dem
       }
     else
       dt_ = prm_.safety_factor * dt_crit_;
+    if constexpr (has_time_step<Law>::value)
+      {
+        store.ball_law.set_time_step(dt_);
+        store.wall_law.set_time_step(dt_);
+      }
   }
 
   void Simulation::compute_forces(const bool diagnose)
@@ -359,21 +363,18 @@ namespace cairn::dem
                            prm_.viscous_shear};
     std::visit(
       [&](auto &store) {
-        using Law = typename std::decay_t<decltype(store)>::State;
-        (void)sizeof(Law);
+        using Law = std::decay_t<decltype(store.ball_law)>;
         if (diagnose)
           {
-            compute_pair_forces<std::decay_t<decltype(store.ball_law)>, true>(store, balls_, ctx,
-                                                                              sums_);
-            compute_wall_forces<std::decay_t<decltype(store.ball_law)>, true>(
-              store, balls_, walls_, wall_force_, wall_stiffness_, wall_contacts_, ctx, sums_);
+            compute_pair_forces<Law, true>(store, balls_, ctx, sums_);
+            compute_wall_forces<Law, true>(store, balls_, walls_, wall_force_, wall_stiffness_,
+                                           wall_contacts_, ctx, sums_);
           }
         else
           {
-            compute_pair_forces<std::decay_t<decltype(store.ball_law)>, false>(store, balls_,
-                                                                               ctx, sums_);
-            compute_wall_forces<std::decay_t<decltype(store.ball_law)>, false>(
-              store, balls_, walls_, wall_force_, wall_stiffness_, wall_contacts_, ctx, sums_);
+            compute_pair_forces<Law, false>(store, balls_, ctx, sums_);
+            compute_wall_forces<Law, false>(store, balls_, walls_, wall_force_, wall_stiffness_,
+                                            wall_contacts_, ctx, sums_);
           }
       },
       stores_);
@@ -414,7 +415,7 @@ namespace cairn::dem
     for (std::size_t i = 0; i < balls_.n_owned; ++i)
       {
         const double m   = balls_.mass[i];
-        const Vec2   F   = balls_.f[i] + m * g;
+        const Vec2   F   = balls_.f[i] + balls_.f_ext[i] + m * g;
         const Vec2   v0  = balls_.v[i];
         const double w0  = balls_.omega[i];
         const std::uint8_t fix = balls_.fixity[i];
@@ -555,6 +556,29 @@ namespace cairn::dem
     std::sort(all.begin(), all.end(),
               [](const Balls::Record &a, const Balls::Record &b) { return a.id < b.id; });
     return all;
+  }
+
+  Vec2 Simulation::contact_force(const BallId id) const
+  {
+    double mine[2] = {0, 0}, sum[2];
+    for (std::size_t i = 0; i < balls_.n_owned; ++i)
+      if (balls_.id[i] == id)
+        {
+          mine[0] = balls_.f[i].x();
+          mine[1] = balls_.f[i].y();
+        }
+    MPI_Allreduce(mine, sum, 2, MPI_DOUBLE, MPI_SUM, comm_);
+    return Vec2(sum[0], sum[1]);
+  }
+
+  void Simulation::set_external_force(const BallId id, const Vec2 &f)
+  {
+    for (auto &b : pending_)
+      if (b.id == id)
+        b.f_ext = f;
+    for (std::size_t i = 0; i < balls_.n_owned; ++i)
+      if (balls_.id[i] == id)
+        balls_.f_ext[i] = f;
   }
 
   void Simulation::prescribe_velocity(const BallId id, const std::uint8_t dofs, const Vec2 &v,

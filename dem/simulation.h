@@ -98,6 +98,11 @@ namespace cairn::dem
     /// All owned balls of all ranks, sorted by id, on rank 0 (empty elsewhere).
     std::vector<Balls::Record> gather_balls() const;
 
+    /// Sum over all ranks of the contact force on a ball (by global id) in the last step.
+    Vec2 contact_force(BallId id) const;
+    /// Applies a constant external force to a ball (by global id), e.g. a creep load.
+    void set_external_force(BallId id, const Vec2 &f);
+
     /// Sets the velocity of the given dofs of a ball (by global id) and fixes them.
     void prescribe_velocity(BallId id, std::uint8_t dofs, const Vec2 &v, double omega = 0);
 
@@ -105,7 +110,7 @@ namespace cairn::dem
     template <typename Law>
     void rebuild(ContactStore<Law> &store);
     template <typename Law>
-    void estimate_time_step(const ContactStore<Law> &store);
+    void estimate_time_step(ContactStore<Law> &store);
     void update_walls();
 
     MPI_Comm              comm_;

@@ -92,6 +92,13 @@ cairn_case(energy_conservation verification/energy.prm
 cairn_case(deposition verification/deposition.prm NP 2
   CHECK "converged" "floor_reaction_relative_error < 1e-3" "balls == 10000")
 
+# The same with a servo wall pressing on top with 2 kPa (REFERENCE.md 3.2): the servo holds its
+# target, and the floor carries weight + top force; a smaller deposit (5000 balls) to save time.
+cairn_case(deposition_servo verification/deposition.prm NP 2
+  SET "Deposition/rows=25" "Deposition/top stress=2000"
+  CHECK "converged" "floor_reaction_relative_error < 1e-3"
+        "abs(top_wall_force_N/top_wall_target_N - 1) < 1e-3")
+
 # 1 rank against 2 ranks: a dense, colliding, frictional assembly, 10^4 steps. The issue asks
 # for 1e-12 relative; the engine is built to be bitwise identical (dem/forces.h).
 cairn_case(mpi_gas_1rank verification/mpi_gas.prm)
@@ -106,6 +113,32 @@ set_tests_properties(mpi_gas.compare PROPERTIES FIXTURES_REQUIRED "mpi_gas_1rank
 # measured by the benchmark, never by a test).
 cairn_case(lattice_smoke bench/lattice.prm SET "Lattice/balls=2000" "Lattice/steps=200"
   CHECK "balls > 1900" "contacts == 3*balls" "particle_steps_per_s > 0")
+
+# The seed paper's relaxation test (Kelvin, issue 3). Exponential update: exact for a held
+# overlap at any step, so round-off (1e-12). Trapezoidal at dt/tau = 2e-3: the Crank-Nicolson
+# error of exp(-t/tau) is at most (dt/tau)^2/12 = 3.3e-7 of the transient; tolerance 1e-6.
+cairn_case(kelvin_relaxation_exponential verification/kelvin_relaxation.prm
+  CHECK "max_relative_error < 1e-12" "max_relative_error_shear < 1e-12"
+        "abs(relaxed_force_analytic_N - 0.05*1e7*1e7/2e7) < 1e-6"
+        "abs(final_normal_force_N/(2.5e5*(1 + math.exp(-2*5))) - 1) < 1e-12")
+cairn_case(kelvin_relaxation_trapezoidal verification/kelvin_relaxation.prm
+  SET "Contact/Viscoelastic/integrator=trapezoidal"
+  CHECK "max_relative_error < 1e-6" "max_relative_error_shear < 1e-6")
+# K_k != K_m (the case where the paper's Eq. 21 is 20 % off), other overlap and step: the
+# matching analytic curve. Trapezoidal at dt/tau = 0.1: error <= (0.1)^2/12 of the transient,
+# which is K_m/(K_m+K_k) = 1 % of the force: < 1e-4.
+cairn_case(kelvin_relaxation_stiff_kelvin_unit verification/kelvin_relaxation.prm
+  SET "Contact/Viscoelastic/Normal/K_k=1e9" "Contact/Viscoelastic/Shear/K_k=1e9"
+      "Relaxation/overlap=0.02" "Time stepping/time step=1e-3"
+      "Contact/Viscoelastic/integrator=trapezoidal"
+  CHECK "max_relative_error < 1e-4" "max_relative_error_shear < 1e-4")
+# Creep under a constant force. The ball has mass: the dynamic force m u'' is 1e-7 of F0.
+cairn_case(kelvin_creep verification/kelvin_relaxation.prm SET "Relaxation/mode=creep"
+  CHECK "max_relative_error < 1e-6")
+cairn_case(burgers_creep verification/kelvin_relaxation.prm
+  SET "Relaxation/mode=creep" "Contact/model=burgers"
+      "Contact/Viscoelastic/Normal/C_m=1e8" "Contact/Viscoelastic/Shear/C_m=1e8"
+  CHECK "max_relative_error < 1e-6")
 
 # ------------------------------------------------------------------ bad input
 # Each must exit with code 2 and one line on stderr that names the parameter.
@@ -136,3 +169,7 @@ add_test(NAME bad_input.unwritable_output
           $<TARGET_FILE:cairn> ${_c} --output /proc/cairn-cannot-write-here)
 cairn_bad_input(ball_outside_domain "outside the domain" ${_c} --set "Collision/domain half width=0.15")
 cairn_bad_input(no_balls "no balls" ${_d} --set "Deposition/rows=0")
+set(_k ${CMAKE_SOURCE_DIR}/cases/verification/kelvin_relaxation.prm)
+cairn_bad_input(negative_kelvin_dashpot "Contact/Viscoelastic/Normal/C_k" ${_k}
+  --set "Contact/Viscoelastic/Normal/C_k=-1")
+cairn_bad_input(unknown_model "Contact/model" ${_k} --set "Contact/model=maxwell")

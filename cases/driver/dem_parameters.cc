@@ -16,8 +16,12 @@ namespace cairn
     void declare_law(dealii::ParameterHandler &prm, const DemDefaults &d, bool with_model)
     {
       if (with_model)
-        prm.declare_entry("model", d.model, Selection("linear"),
-                          "Contact law: linear (k_n, k_s, Coulomb friction, no tension).");
+        prm.declare_entry("model", d.model, Selection("linear|kelvin|burgers"),
+                          "Contact law (for ball-ball and ball-wall contacts): linear (k_n, k_s, "
+                          "Coulomb friction, no tension); kelvin (generalized Kelvin: K_m in series "
+                          "with K_k || C_k, normal and shear, REFERENCE.md 2); burgers (kelvin plus "
+                          "a dashpot C_m in series). The viscoelastic constants are in the "
+                          "subsection Viscoelastic.");
       prm.declare_entry("normal stiffness", std::to_string(d.normal_stiffness), Double(),
                         "k_n of a contact (N/m, per metre of thickness). PFC's ball modulus "
                         "E_c gives k_n = t E_c for equal balls (REFERENCE.md 3).");
@@ -25,6 +29,25 @@ namespace cairn
                         "k_s of a contact (N/m).");
       prm.declare_entry("friction", std::to_string(d.friction), Double(),
                         "Coulomb friction coefficient mu: |F_s| <= mu F_n.");
+      prm.enter_subsection("Viscoelastic");
+      prm.declare_entry("integrator", "exponential", Selection("exponential|trapezoidal"),
+                        "Update of the Kelvin unit: exponential (exact for a linear displacement "
+                        "over the step, any dt, REFERENCE.md 2.3) or trapezoidal (Crank-Nicolson, "
+                        "the seed paper's scheme with its errata corrected, REFERENCE.md 2.1).");
+      for (const char *direction : {"Normal", "Shear"})
+        {
+          prm.enter_subsection(direction);
+          prm.declare_entry("K_m", std::to_string(d.kelvin_km), Double(),
+                            "Series (instantaneous) spring K_m (N/m).");
+          prm.declare_entry("K_k", std::to_string(d.kelvin_kk), Double(),
+                            "Kelvin spring K_k (N/m), in parallel with C_k.");
+          prm.declare_entry("C_k", std::to_string(d.kelvin_ck), Double(),
+                            "Kelvin dashpot C_k (N s/m).");
+          prm.declare_entry("C_m", "1e12", Double(),
+                            "Series dashpot C_m of the Burgers model (N s/m).");
+          prm.leave_subsection();
+        }
+      prm.leave_subsection();
     }
 
     dem::ContactModel parse_law(dealii::ParameterHandler &prm, const std::string &where,
@@ -33,17 +56,47 @@ namespace cairn
       const double kn = prm.get_double("normal stiffness");
       const double ks = prm.get_double("shear stiffness");
       const double mu = prm.get_double("friction");
-      require_positive(where + "/normal stiffness", kn);
-      require_non_negative(where + "/shear stiffness", ks);
       require_non_negative(where + "/friction", mu);
       if (model == "linear")
         {
+          require_positive(where + "/normal stiffness", kn);
+          require_non_negative(where + "/shear stiffness", ks);
           dem::LinearLaw law;
           law.kn = kn;
           law.ks = ks;
           law.mu = mu;
           return law;
         }
+      prm.enter_subsection("Viscoelastic");
+      const auto integrator = prm.get("integrator") == "trapezoidal" ?
+                                dem::ViscoelasticIntegrator::trapezoidal :
+                                dem::ViscoelasticIntegrator::exponential;
+      dem::BurgersParameters dir[2];
+      const char            *names[2] = {"Normal", "Shear"};
+      for (int k = 0; k < 2; ++k)
+        {
+          prm.enter_subsection(names[k]);
+          dir[k] = {prm.get_double("K_m"), prm.get_double("K_k"), prm.get_double("C_k"),
+                    prm.get_double("C_m")};
+          prm.leave_subsection();
+        }
+      prm.leave_subsection();
+      // The laws check their constants and name them by this path.
+      const std::string pn = where + "/Viscoelastic/Normal", ps = where + "/Viscoelastic/Shear";
+      for (int k = 0; k < 2; ++k)
+        {
+          const std::string p = k ? ps : pn;
+          require_positive(p + "/K_m", dir[k].km);
+          require_positive(p + "/K_k", dir[k].kk);
+          require_positive(p + "/C_k", dir[k].ck);
+          if (model == "burgers")
+            require_positive(p + "/C_m", dir[k].cm);
+        }
+      if (model == "kelvin")
+        return dem::KelvinLaw({dir[0].km, dir[0].kk, dir[0].ck}, {dir[1].km, dir[1].kk, dir[1].ck},
+                              mu, integrator);
+      if (model == "burgers")
+        return dem::BurgersLaw(dir[0], dir[1], mu, integrator);
       throw InputError(where + "/model: unknown contact law " + model);
     }
   } // namespace

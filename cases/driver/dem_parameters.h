@@ -16,6 +16,9 @@ namespace cairn
     double      normal_stiffness = 1e8;
     double      shear_stiffness  = 1e8;
     double      friction         = 0.5;
+    double      kelvin_km        = 1e8; ///< seed Table 2
+    double      kelvin_kk        = 1e8; ///< seed Table 2
+    double      kelvin_ck        = 1e7; ///< not in the seed; tau = C_k/(K_m+K_k) = 0.05 s
     double      local_damping    = 0.7;
     std::string gravity          = "0, 0";
     double      time_step        = 0.0;

@@ -48,6 +48,9 @@ namespace cairn
       void parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
+        if (!std::holds_alternative<dem::LinearLaw>(dem_.ball_law))
+          throw InputError("Contact/model: the collision reference is for the linear law, got " +
+                           dem::model_name(dem_.ball_law));
         prm.enter_subsection("Collision");
         r1_      = prm.get_double("radius 1");
         r2_      = prm.get_double("radius 2");

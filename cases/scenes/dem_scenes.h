@@ -11,4 +11,5 @@ namespace cairn
   std::unique_ptr<Scene> make_incline_scene();
   std::unique_ptr<Scene> make_deposition_scene();
   std::unique_ptr<Scene> make_gas_scene();
+  std::unique_ptr<Scene> make_kelvin_relaxation_scene();
 } // namespace cairn

@@ -1,7 +1,8 @@
 // Gravity deposition (issue 2, item 6): balls with radii uniform in [R_min, R_max] fall from a
 // loose grid onto a floor wall in a box that is periodic in x, with local damping, until the
 // unbalanced-force ratio is below a tolerance. Reference: at static equilibrium the floor
-// carries the whole weight, sum m_i g (the periodic sides carry none; no side-wall friction).
+// carries the whole weight, sum m_i g (the periodic sides carry none; no side-wall friction),
+// plus the force of the servo-controlled top wall if there is one (Deposition/top stress).
 #include <deal.II/base/mpi.h>
 
 #include <cmath>
@@ -42,6 +43,11 @@ namespace cairn
         prm.declare_entry("maximum steps", "400000", dealii::Patterns::Integer(1),
                           "Give up (exit code 1) after this many steps.");
         prm.declare_entry("seed", "7", dealii::Patterns::Integer(0), "Random seed.");
+        prm.declare_entry("top stress", "0", dealii::Patterns::Double(),
+                          "If positive: a servo wall on top presses the deposit with this "
+                          "stress (Pa, force per unit width); 0 = no top wall.");
+        prm.declare_entry("servo speed", "0.5", dealii::Patterns::Double(),
+                          "Largest speed of the servo wall (m/s).");
         prm.leave_subsection();
       }
 
@@ -58,6 +64,8 @@ namespace cairn
         tol_   = prm.get_double("ratio tolerance");
         max_   = prm.get_integer("maximum steps");
         seed_  = prm.get_integer("seed");
+        top_   = prm.get_double("top stress");
+        servo_speed_ = prm.get_double("servo speed");
         prm.leave_subsection();
         require_positive("Deposition/minimum radius", rmin_);
         require_positive("Deposition/maximum radius", rmax_);
@@ -66,6 +74,8 @@ namespace cairn
         require_positive("Deposition/density", rho_);
         require_non_negative("Deposition/grid gap", gap_);
         require_positive("Deposition/ratio tolerance", tol_);
+        require_non_negative("Deposition/top stress", top_);
+        require_positive("Deposition/servo speed", servo_speed_);
       }
 
       void run(const RunContext &ctx, Summary &summary) override
@@ -83,6 +93,18 @@ namespace cairn
         floor.p0 = dem::Vec2(-domain.hi.x(), 0); // longer than the box: no seam at the ends
         floor.p1 = dem::Vec2(2 * domain.hi.x(), 0);
         sim.add_wall(floor);
+        const double width = domain.hi.x();
+        if (top_ > 0)
+          {
+            // Drawn right to left: its inward normal points down (walls.h). REFERENCE.md 3.2.
+            dem::Wall top;
+            top.p0           = dem::Vec2(2 * width, domain.hi.y());
+            top.p1           = dem::Vec2(-width, domain.hi.y());
+            top.servo        = true;
+            top.target_force = top_ * width;
+            top.max_speed    = servo_speed_;
+            sim.add_wall(top);
+          }
         Random rng(seed_);
         double weight = 0;
         const double g = dem_.sim.gravity.norm();
@@ -121,12 +143,15 @@ namespace cairn
             progress.update(sim, -1);
             if (dem_.vtk_interval > 0 && sim.step() % dem_.vtk_interval < chunk)
               vtk.write(sim);
-            if (ratio < tol_ && d.contacts > 0 && sim.step() > 10 * chunk)
+            const bool servo_ok =
+              top_ == 0 || std::abs(sim.walls()[1].normal_force() / (top_ * width) - 1) < 1e-4;
+            if (ratio < tol_ && servo_ok && d.contacts > 0 && sim.step() > 10 * chunk)
               break;
           }
         vtk.write(sim);
         const double floor_force = sim.walls()[0].normal_force();
-        const double err         = std::abs(floor_force / weight - 1);
+        const double top_force   = top_ > 0 ? sim.walls()[1].normal_force() : 0.0;
+        const double err         = std::abs(floor_force / (weight + top_ * width) - 1);
         ctx.pcout << "deposition: ratio " << ratio << " after " << sim.step()
                   << " steps; floor " << floor_force << " N, weight " << weight
                   << " N, relative difference " << err << std::endl;
@@ -136,6 +161,8 @@ namespace cairn
         summary.set("floor_reaction_N", floor_force);
         summary.set("total_weight_N", weight);
         summary.set("floor_reaction_relative_error", err);
+        summary.set("top_wall_force_N", top_force);
+        summary.set("top_wall_target_N", top_ * width);
         summary.set("converged", ratio < tol_);
         if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
           write_svg_plot(ctx.output_dir / "ratio.svg",
@@ -151,6 +178,7 @@ namespace cairn
       long          cols_ = 0, rows_ = 0;
       double        rmin_ = 0, rmax_ = 0, rho_ = 0, gap_ = 0, tol_ = 0;
       std::uint64_t max_ = 0, seed_ = 0;
+      double        top_ = 0, servo_speed_ = 0;
     };
   } // namespace
 

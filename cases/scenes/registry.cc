@@ -16,6 +16,8 @@ namespace cairn
        &make_deposition_scene},
       {"gas", "dense colliding assembly in a periodic box (rank-count independence)",
        &make_gas_scene},
+      {"kelvin_relaxation", "two balls: Kelvin/Burgers relaxation and creep (seed Fig. 2)",
+       &make_kelvin_relaxation_scene},
     };
     return scenes;
   }

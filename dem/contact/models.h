@@ -1,9 +1,12 @@
 #pragma once
 
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <variant>
 
 #include "linear.h"
+#include "viscoelastic.h"
 
 namespace cairn::dem
 {
@@ -14,7 +17,16 @@ namespace cairn::dem
    * parameter factory (cases/driver/dem_parameters.cc). The force loops are instantiated once per
    * alternative; std::visit happens once per step, outside the loops.
    */
-  using ContactModel = std::variant<LinearLaw>;
+  using ContactModel = std::variant<LinearLaw, KelvinLaw, BurgersLaw>;
+
+  /// Laws whose update depends on the step (viscoelastic) precompute their coefficients.
+  template <typename Law, typename = void>
+  struct has_time_step : std::false_type
+  {};
+  template <typename Law>
+  struct has_time_step<Law, std::void_t<decltype(std::declval<Law &>().set_time_step(1.0))>>
+    : std::true_type
+  {};
 
   inline std::string model_name(const ContactModel &m)
   {
