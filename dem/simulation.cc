@@ -5,10 +5,12 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <unordered_map>
 #include <sstream>
 #include <stdexcept>
 
 #include "error.h"
+#include "random.h"
 
 namespace cairn::dem
 {
@@ -200,7 +202,7 @@ namespace cairn::dem
     for (const auto &w : store.wall_pairs)
       old.push_back({PairKey{-1 - static_cast<BallId>(w.wall), balls_.id[w.i]}, w.s});
 
-    // 2. Balls that leave this rank take the history of their contacts along.
+    // 2. Balls that leave this rank take the history of their contacts and bonds along.
     std::vector<std::int8_t> dir(balls_.n_owned, -1);
     bool any_leaving = false;
     for (std::size_t i = 0; i < balls_.n_owned; ++i)
@@ -208,21 +210,48 @@ namespace cairn::dem
         dir[i]      = static_cast<std::int8_t>(decomp_->migration_direction(balls_.x[i]));
         any_leaving = any_leaving || dir[i] >= 0;
       }
+    using KeyedBond = std::pair<PairKey, ParallelBondLaw::State>;
+    std::vector<KeyedBond> keyed_bonds;
+    keyed_bonds.reserve(bonds_.size() + new_bonds_.size());
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+      keyed_bonds.emplace_back(bond_keys_[k], bonds_[k].s);
+    keyed_bonds.insert(keyed_bonds.end(), new_bonds_.begin(), new_bonds_.end());
+    new_bonds_.clear();
     std::vector<char> payload[2];
     if (any_leaving)
       {
         auto direction_of = [&](std::uint32_t i) { return i < balls_.n_owned ? dir[i] : -1; };
+        std::vector<KeyedState> states[2];
+        std::vector<KeyedBond>  bonds[2];
         for (std::size_t k = 0; k < store.pairs.size(); ++k)
           {
             const int di = direction_of(store.pairs[k].i), dj = direction_of(store.pairs[k].j);
             if (di >= 0)
-              append_bytes(payload[di], old[k]);
+              states[di].push_back(old[k]);
             if (dj >= 0 && dj != di)
-              append_bytes(payload[dj], old[k]);
+              states[dj].push_back(old[k]);
           }
         for (std::size_t k = 0; k < store.wall_pairs.size(); ++k)
           if (const int di = direction_of(store.wall_pairs[k].i); di >= 0)
-            append_bytes(payload[di], old[n_ball_states + k]);
+            states[di].push_back(old[n_ball_states + k]);
+        for (std::size_t k = 0; k < bonds_.size(); ++k)
+          {
+            const int di = direction_of(bonds_[k].i), dj = direction_of(bonds_[k].j);
+            if (di >= 0)
+              bonds[di].push_back(keyed_bonds[k]);
+            if (dj >= 0 && dj != di)
+              bonds[dj].push_back(keyed_bonds[k]);
+          }
+        // Block: [count][states...][count][bonds...]
+        for (int d = 0; d < 2; ++d)
+          {
+            append_bytes(payload[d], static_cast<std::uint64_t>(states[d].size()));
+            for (const auto &ks : states[d])
+              append_bytes(payload[d], ks);
+            append_bytes(payload[d], static_cast<std::uint64_t>(bonds[d].size()));
+            for (const auto &kb : bonds[d])
+              append_bytes(payload[d], kb);
+          }
       }
 
     // 3. Migration and periodic wrap.
@@ -230,12 +259,25 @@ namespace cairn::dem
     decomp_->wrap(balls_);
     std::vector<char> received;
     decomp_->migrate(balls_, dir, payload, received);
-    for (std::size_t pos = 0; pos + sizeof(KeyedState) <= received.size();
-         pos += sizeof(KeyedState))
+    for (std::size_t pos = 0; pos + 2 * sizeof(std::uint64_t) <= received.size();)
       {
-        KeyedState ks;
-        std::memcpy(&ks, received.data() + pos, sizeof ks);
-        old.push_back(ks);
+        std::uint64_t n;
+        std::memcpy(&n, received.data() + pos, sizeof n);
+        pos += sizeof n;
+        for (std::uint64_t k = 0; k < n; ++k, pos += sizeof(KeyedState))
+          {
+            KeyedState ks;
+            std::memcpy(&ks, received.data() + pos, sizeof ks);
+            old.push_back(ks);
+          }
+        std::memcpy(&n, received.data() + pos, sizeof n);
+        pos += sizeof n;
+        for (std::uint64_t k = 0; k < n; ++k, pos += sizeof(KeyedBond))
+          {
+            KeyedBond kb;
+            std::memcpy(static_cast<void *>(&kb), received.data() + pos, sizeof kb);
+            keyed_bonds.push_back(kb);
+          }
       }
     std::sort(old.begin(), old.end(),
               [](const KeyedState &l, const KeyedState &r) { return l.key < r.key; });
@@ -282,6 +324,8 @@ namespace cairn::dem
             }
         }
 
+    relink_bonds(keyed_bonds);
+
     x_at_build_.assign(balls_.x.begin(), balls_.x.begin() + balls_.n_owned);
     ++rebuilds_;
     estimate_time_step(store);
@@ -311,6 +355,18 @@ namespace cairn::dem
       {
         kt[p.i] += kw;
         kr[p.i] += store.wall_law.shear_stiffness() * balls_.radius[p.i] * balls_.radius[p.i];
+      }
+    // Bonds add k_n A + k_s A (translation) and k_n I + k_s A R^2 (rotation).
+    for (const auto &b : bonds_)
+      {
+        const auto   sec = bond_law_.section(balls_.radius[b.i], balls_.radius[b.j]);
+        const double k_t = (sec.kn + sec.ks) * sec.area;
+        for (const std::uint32_t e : {b.i, b.j})
+          if (e < n)
+            {
+              kt[e] += k_t;
+              kr[e] += sec.kn * sec.inertia + sec.ks * sec.area * balls_.radius[e] * balls_.radius[e];
+            }
       }
     double dt = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < n; ++i)
@@ -378,6 +434,7 @@ namespace cairn::dem
           }
       },
       stores_);
+    compute_bond_forces(diagnose);
 
     // Wall reactions are sums over all ranks; needed every step by servo walls.
     const bool any_servo =
@@ -472,12 +529,20 @@ namespace cairn::dem
 
     if (diagnose)
       {
-        double loc[5] = {unbalanced, kinetic, sums_.strain_energy, sums_.contact_force,
-                         static_cast<double>(free_balls)};
+        double loc[5] = {unbalanced, kinetic, sums_.strain_energy + bond_energy_,
+                         sums_.contact_force, static_cast<double>(free_balls)};
         double glob[5];
         MPI_Allreduce(loc, glob, 5, MPI_DOUBLE, MPI_SUM, comm_);
-        long lc[2] = {sums_.contacts, static_cast<long>(balls_.n_owned)}, gc[2];
-        MPI_Allreduce(lc, gc, 2, MPI_LONG, MPI_SUM, comm_);
+        long owned_bonds = 0;
+        for (const auto &b : bonds_)
+          owned_bonds += b.i < balls_.n_owned;
+        long lc[5] = {sums_.contacts, static_cast<long>(balls_.n_owned), owned_bonds,
+                      cracks_local_[1], cracks_local_[2]},
+             gc[5];
+        MPI_Allreduce(lc, gc, 5, MPI_LONG, MPI_SUM, comm_);
+        diag_.bonds          = gc[2];
+        diag_.cracks_tension = gc[3];
+        diag_.cracks_shear   = gc[4];
         double vmax = 0;
         MPI_Allreduce(&vmax2, &vmax, 1, MPI_DOUBLE, MPI_MAX, comm_);
         diag_.step               = step_;
@@ -555,6 +620,224 @@ namespace cairn::dem
                 MPI_BYTE, 0, comm_);
     std::sort(all.begin(), all.end(),
               [](const Balls::Record &a, const Balls::Record &b) { return a.id < b.id; });
+    return all;
+  }
+
+  void Simulation::relink_bonds(std::vector<std::pair<PairKey, ParallelBondLaw::State>> &keyed)
+  {
+    bonds_.clear();
+    bond_keys_.clear();
+    if (keyed.empty())
+      return;
+    std::sort(keyed.begin(), keyed.end(),
+              [](const auto &l, const auto &r) { return l.first < r.first; });
+    std::unordered_map<BallId, std::uint32_t> slot;
+    slot.reserve(balls_.size());
+    for (std::uint32_t i = 0; i < balls_.size(); ++i)
+      slot.emplace(balls_.id[i], i); // owned balls come first and win
+    for (std::size_t k = 0; k < keyed.size(); ++k)
+      {
+        if (k > 0 && keyed[k].first == keyed[k - 1].first)
+          continue; // the same bond received twice
+        const PairKey &key = keyed[k].first;
+        const auto     a = slot.find(key.a), b = slot.find(key.b);
+        const bool     own_a = a != slot.end() && a->second < balls_.n_owned;
+        const bool     own_b = b != slot.end() && b->second < balls_.n_owned;
+        if (!own_a && !own_b)
+          continue; // another rank's bond
+        if (a == slot.end() || b == slot.end())
+          throw std::runtime_error("step " + std::to_string(step_) + ": the bond between balls " +
+                                   std::to_string(key.a) + " and " + std::to_string(key.b) +
+                                   " spans more than the ghost layer (" + fmt(reach_) +
+                                   " m): a ball moved too far in one step");
+        bonds_.push_back({a->second, b->second, keyed[k].second});
+        bond_keys_.push_back(key);
+      }
+  }
+
+  void Simulation::compute_bond_forces(const bool diagnose)
+  {
+    bond_energy_ = 0;
+    if (bonds_.empty())
+      return;
+    const double hx = 0.5 * domain_.length(0), hy = 0.5 * domain_.length(1);
+    const double dt = dt_;
+    bool         any_broken = false;
+    std::vector<std::uint8_t> broken;
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+      {
+        Bond               &bd = bonds_[k];
+        const std::uint32_t i = bd.i, j = bd.j;
+        Vec2                d = balls_.x[j] - balls_.x[i];
+        for (int c = 0; c < 2; ++c)
+          if (domain_.periodic[c])
+            {
+              const double h = c ? hy : hx, L = domain_.length(c);
+              if (d[c] > h)
+                d[c] -= L;
+              else if (d[c] < -h)
+                d[c] += L;
+            }
+        const double ri = balls_.radius[i], rj = balls_.radius[j];
+        const double dist = d.norm();
+        const Vec2   n    = d / dist;
+        const Vec2   t    = perp(n);
+        const double overlap = ri + rj - dist;
+        const double da = ri - 0.5 * overlap, db = rj - 0.5 * overlap;
+        const Vec2   dv = balls_.v[j] - balls_.v[i];
+        // Increments over the step on the mid-step frame (as for contacts, forces.h).
+        const Vec2   dh = d - (0.5 * dt) * dv;
+        const Vec2   nh = dh / dh.norm();
+        const double du_n = -dv.dot(nh) * dt;
+        const double du_s = (dv.dot(perp(nh)) - (balls_.omega[i] * da + balls_.omega[j] * db)) * dt;
+        const double dth  = (balls_.omega[j] - balls_.omega[i]) * dt;
+        const BondFailure f = bond_law_.update(ri, rj, du_n, du_s, dth, bd.s);
+        if (f != BondFailure::none)
+          {
+            if (broken.empty())
+              broken.assign(bonds_.size(), 0);
+            broken[k]  = 1;
+            any_broken = true;
+            // Recorded once, by the owner of the ball with the smaller id (slot i).
+            if (i < balls_.n_owned)
+              {
+                const Vec2 xc = balls_.x[i] + (ri - 0.5 * overlap) * n;
+                cracks_.push_back({step_, time_, xc.x(), xc.y(), std::atan2(t.y(), t.x()),
+                                   0.5 * (ri + rj), f, balls_.id[i], balls_.id[j]});
+                ++cracks_local_[static_cast<int>(f)];
+              }
+            continue;
+          }
+        const Vec2 F = bd.s.fn * n + bd.s.fs * t;
+        balls_.f[j] += F;
+        balls_.f[i] -= F;
+        balls_.moment[i] -= da * bd.s.fs + bd.s.m;
+        balls_.moment[j] += bd.s.m - db * bd.s.fs;
+        if (diagnose && i < balls_.n_owned)
+          bond_energy_ += bond_law_.stored_energy(ri, rj, bd.s);
+      }
+    if (any_broken)
+      {
+        std::size_t keep = 0;
+        for (std::size_t k = 0; k < bonds_.size(); ++k)
+          if (!broken[k])
+            {
+              bonds_[keep]     = bonds_[k];
+              bond_keys_[keep] = bond_keys_[k];
+              ++keep;
+            }
+        bonds_.resize(keep);
+        bond_keys_.resize(keep);
+      }
+  }
+
+  long Simulation::install_bonds(const ParallelBondLaw &law, const BondStrengths &strengths,
+                                 const double gap)
+  {
+    require_positive("Bonds/modulus", law.modulus);
+    require_positive("Bonds/stiffness ratio", law.stiffness_ratio);
+    require_positive("Bonds/radius multiplier", law.radius_multiplier);
+    require_non_negative("Bonds/tensile strength mean", strengths.tensile_mean);
+    require_non_negative("Bonds/tensile strength std", strengths.tensile_std);
+    require_non_negative("Bonds/shear strength mean", strengths.shear_mean);
+    require_non_negative("Bonds/shear strength std", strengths.shear_std);
+    require_non_negative("Bonds/gap", gap);
+    if (gap > skin_)
+      throw InputError("Bonds/gap: must not exceed the Verlet skin " + fmt(skin_) + " m");
+    bond_law_ = law;
+    const double hx = 0.5 * domain_.length(0), hy = 0.5 * domain_.length(1);
+    std::visit(
+      [&](const auto &store) {
+        for (std::size_t k = 0; k < store.pairs.size(); ++k)
+          {
+            const auto &p = store.pairs[k];
+            if (p.j >= balls_.n_owned && !(balls_.id[p.i] < balls_.id[p.j]))
+              continue; // the owner of the smaller id installs a shared bond
+            Vec2 d = balls_.x[p.j] - balls_.x[p.i];
+            if (domain_.periodic[0])
+              d.x() -= d.x() > hx ? domain_.length(0) : (d.x() < -hx ? -domain_.length(0) : 0);
+            if (domain_.periodic[1])
+              d.y() -= d.y() > hy ? domain_.length(1) : (d.y() < -hy ? -domain_.length(1) : 0);
+            const double reach = balls_.radius[p.i] + balls_.radius[p.j] + gap;
+            if (d.squaredNorm() > reach * reach)
+              continue;
+            const PairKey key = store.keys[k];
+            // Strengths from a stream seeded by the pair: the same on any decomposition.
+            Random rng(strengths.seed * 0x9e3779b97f4a7c15ULL ^
+                       (static_cast<std::uint64_t>(key.a) * 0xbf58476d1ce4e5b9ULL) ^
+                       static_cast<std::uint64_t>(key.b));
+            ParallelBondLaw::State st;
+            st.sigma_c = rng.normal_non_negative(strengths.tensile_mean, strengths.tensile_std);
+            st.tau_c   = rng.normal_non_negative(strengths.shear_mean, strengths.shear_std);
+            new_bonds_.emplace_back(key, st);
+          }
+      },
+      stores_);
+    // Installed bonds are exchanged like the history of migrating balls: both ranks that
+    // share a bond must hold it. Simplest: send every new bond to both neighbours.
+    if (decomp_->n_ranks() > 1)
+      {
+        std::vector<char> out;
+        for (const auto &kb : new_bonds_)
+          append_bytes(out, kb);
+        int size;
+        MPI_Comm_size(comm_, &size);
+        std::vector<int> counts(size), displs(size);
+        const int n = static_cast<int>(out.size());
+        MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+        long total = 0;
+        for (int p = 0; p < size; ++p)
+          {
+            displs[p] = static_cast<int>(total);
+            total += counts[p];
+          }
+        std::vector<char> all(total);
+        MPI_Allgatherv(out.data(), n, MPI_BYTE, all.data(), counts.data(), displs.data(),
+                       MPI_BYTE, comm_);
+        new_bonds_.clear();
+        using KeyedBond = std::pair<PairKey, ParallelBondLaw::State>;
+        for (std::size_t pos = 0; pos + sizeof(KeyedBond) <= all.size(); pos += sizeof(KeyedBond))
+          {
+            KeyedBond kb;
+            std::memcpy(static_cast<void *>(&kb), all.data() + pos, sizeof kb);
+            new_bonds_.push_back(kb);
+          }
+      }
+    long local = static_cast<long>(new_bonds_.size()), total = local;
+    if (decomp_->n_ranks() == 1)
+      total = local;
+    else
+      total = local; // every rank holds the full list of new bonds now
+    need_rebuild_ = true;
+    detect_contacts(); // relinks the bonds and updates the critical step
+    return total;
+  }
+
+  std::vector<Crack> Simulation::gather_cracks() const
+  {
+    int rank, size;
+    MPI_Comm_rank(comm_, &rank);
+    MPI_Comm_size(comm_, &size);
+    const int bytes = static_cast<int>(cracks_.size() * sizeof(Crack));
+    std::vector<int> counts(size), displs(size);
+    MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
+    std::vector<Crack> all;
+    if (rank == 0)
+      {
+        long total = 0;
+        for (int p = 0; p < size; ++p)
+          {
+            displs[p] = static_cast<int>(total);
+            total += counts[p];
+          }
+        all.resize(total / sizeof(Crack));
+      }
+    MPI_Gatherv(cracks_.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(),
+                MPI_BYTE, 0, comm_);
+    std::sort(all.begin(), all.end(), [](const Crack &a, const Crack &b) {
+      return a.step < b.step || (a.step == b.step && (a.ball_a < b.ball_a ||
+                                                      (a.ball_a == b.ball_a && a.ball_b < b.ball_b)));
+    });
     return all;
   }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "balls.h"
+#include "bond/parallel_bond.h"
 #include "contact/models.h"
 #include "decomposition.h"
 #include "domain.h"
@@ -29,6 +30,15 @@ namespace cairn::dem
     bool   track_energy   = false;        ///< accumulate kinetic, strain and damping energy
   };
 
+  /// Strengths of the bonds: normal distributions truncated at zero, drawn per bond from a
+  /// stream seeded by (seed, ids of the two balls), so every rank draws the same numbers.
+  struct BondStrengths
+  {
+    double        tensile_mean = 0, tensile_std = 0; ///< Pa
+    double        shear_mean = 0, shear_std = 0;     ///< Pa
+    std::uint64_t seed = 1;
+  };
+
   /// Global measures of the state after a step (reduced over all ranks).
   struct Diagnostics
   {
@@ -43,6 +53,9 @@ namespace cairn::dem
     double strain_energy = 0;       ///< J, stored in the contacts
     double damping_work = 0;        ///< J dissipated by local damping since the start
     double max_speed = 0;           ///< m/s
+    long   bonds = 0;               ///< intact bonds
+    long   cracks_tension = 0;      ///< bonds broken in tension so far
+    long   cracks_shear = 0;        ///< bonds broken in shear so far
   };
 
   /**
@@ -98,6 +111,16 @@ namespace cairn::dem
     /// All owned balls of all ranks, sorted by id, on rank 0 (empty elsewhere).
     std::vector<Balls::Record> gather_balls() const;
 
+    /**
+     * Installs parallel bonds between all balls closer than R_a + R_b + gap (gap <= skin), at
+     * zero force in the current geometry (call after setup(), e.g. once the specimen is at its
+     * initial stress). Returns the number of bonds (all ranks).
+     */
+    long install_bonds(const ParallelBondLaw &law, const BondStrengths &strengths, double gap);
+    /// All cracks so far, on rank 0 (sorted by step, then ball ids); empty elsewhere.
+    std::vector<Crack> gather_cracks() const;
+    const ParallelBondLaw &bond_law() const { return bond_law_; }
+
     /// Sum over all ranks of the contact force on a ball (by global id) in the last step.
     Vec2 contact_force(BallId id) const;
     /// Applies a constant external force to a ball (by global id), e.g. a creep load.
@@ -112,6 +135,9 @@ namespace cairn::dem
     template <typename Law>
     void estimate_time_step(ContactStore<Law> &store);
     void update_walls();
+    void compute_bond_forces(bool diagnose);
+    /// Re-forms the bond list after migration and ghosts (from keyed states).
+    void relink_bonds(std::vector<std::pair<PairKey, ParallelBondLaw::State>> &keyed);
 
     MPI_Comm              comm_;
     Domain                domain_;
@@ -143,5 +169,18 @@ namespace cairn::dem
     std::vector<Vec2> wall_force_;
     std::vector<double> wall_stiffness_;
     std::vector<long> wall_contacts_;
+
+    struct Bond
+    {
+      std::uint32_t          i, j; ///< local slots of the smaller and the larger id
+      ParallelBondLaw::State s;
+    };
+    ParallelBondLaw        bond_law_;
+    std::vector<Bond>      bonds_;
+    std::vector<PairKey>   bond_keys_;
+    std::vector<std::pair<PairKey, ParallelBondLaw::State>> new_bonds_;
+    std::vector<Crack>     cracks_; ///< cracks recorded by this rank
+    long                   cracks_local_[3] = {0, 0, 0};
+    double                 bond_energy_ = 0;
   };
 } // namespace cairn::dem

@@ -1,0 +1,112 @@
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace cairn::dem
+{
+  /// How a bond failed.
+  enum class BondFailure : std::uint8_t
+  {
+    none    = 0,
+    tension = 1,
+    shear   = 2
+  };
+
+  /**
+   * @brief Potyondy-Cundall (2004) parallel bond in 2D, unit thickness (REFERENCE.md 3.1).
+   *
+   * A cement of radius Rbar = lambda min(R_a, R_b) between two balls, in parallel with the
+   * contact law:
+   *   A = 2 Rbar t, I = (2/3) Rbar^3 t, kbar_n = Ebar / (R_a + R_b), kbar_s = kbar_n / ratio,
+   *   dF_n = kbar_n A du_n (compression positive), dF_s = -kbar_s A du_s,
+   *   dM = -kbar_n I dtheta, dtheta = (omega_b - omega_a) dt  (M is the moment on b; a gets -M),
+   *   sigma_max = -F_n / A + |M| Rbar / I (tension positive), tau_max = |F_s| / A,
+   *   tensile failure if sigma_max >= sigma_c, else shear failure if tau_max >= tau_c.
+   * The forces start at zero when the bond is installed and grow incrementally with the
+   * relative motion since then; sigma_c and tau_c are drawn per bond at installation.
+   * The constants that depend on the radii are recomputed per step (a few flops) instead of
+   * being stored per bond.
+   */
+  struct ParallelBondLaw
+  {
+    double modulus           = 0.0; ///< Ebar_c (Pa)
+    double stiffness_ratio   = 1.0; ///< kbar_n / kbar_s
+    double radius_multiplier = 1.0; ///< lambda
+
+    struct State
+    {
+      double fn      = 0.0; ///< normal force (N), compression positive
+      double fs      = 0.0; ///< shear force on b along t (N)
+      double m       = 0.0; ///< moment on b (N m)
+      double sigma_c = 0.0; ///< tensile strength (Pa)
+      double tau_c   = 0.0; ///< shear strength (Pa)
+    };
+
+    /// Section of the bond between balls of radii ra, rb.
+    struct Section
+    {
+      double rbar, area, inertia, kn, ks; ///< kn, ks per unit area (Pa/m)
+    };
+
+    Section section(double ra, double rb) const
+    {
+      Section s;
+      s.rbar    = radius_multiplier * std::min(ra, rb);
+      s.area    = 2 * s.rbar;
+      s.inertia = 2.0 / 3.0 * s.rbar * s.rbar * s.rbar;
+      s.kn      = modulus / (ra + rb);
+      s.ks      = s.kn / stiffness_ratio;
+      return s;
+    }
+
+    /// Normal and shear stiffness of the bond (N/m), for the critical time step.
+    double normal_stiffness(double ra, double rb) const
+    {
+      const Section s = section(ra, rb);
+      return s.kn * s.area;
+    }
+
+    /// Advances the bond by one step; returns how it failed (its forces are then meaningless).
+    BondFailure update(double ra, double rb, double du_n, double du_s, double dtheta,
+                       State &st) const
+    {
+      const Section s = section(ra, rb);
+      st.fn += s.kn * s.area * du_n;
+      st.fs -= s.ks * s.area * du_s;
+      st.m -= s.kn * s.inertia * dtheta;
+      if (tensile_stress(s, st) >= st.sigma_c)
+        return BondFailure::tension;
+      if (std::abs(st.fs) / s.area >= st.tau_c)
+        return BondFailure::shear;
+      return BondFailure::none;
+    }
+
+    static double tensile_stress(const Section &s, const State &st)
+    {
+      return -st.fn / s.area + std::abs(st.m) * s.rbar / s.inertia;
+    }
+
+    /// Elastic energy stored in the bond (J).
+    double stored_energy(double ra, double rb, const State &st) const
+    {
+      const Section s = section(ra, rb);
+      return 0.5 * st.fn * st.fn / (s.kn * s.area) + 0.5 * st.fs * st.fs / (s.ks * s.area) +
+             0.5 * st.m * st.m / (s.kn * s.inertia);
+    }
+  };
+
+  /// One broken bond: where, when and how (the crack of the seed's Fig. 4).
+  struct Crack
+  {
+    std::uint64_t step;
+    double        time;
+    double        x, y;        ///< the contact point (m)
+    double        angle;       ///< orientation of the crack segment: perpendicular to the
+                               ///< line of centres (rad, from the x axis)
+    double        length;      ///< mean of the two radii (m)
+    BondFailure   mode;
+    std::int64_t  ball_a, ball_b;
+  };
+} // namespace cairn::dem

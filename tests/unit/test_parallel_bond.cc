@@ -1,0 +1,126 @@
+// A single parallel bond under pure tension, pure shear and pure bending (REFERENCE.md 3.1):
+// it must break at the analytic load, in the right mode. The balls' motion is prescribed so
+// the load grows by a known increment per step; the break step is then known in closed form
+// and the load at failure is within one increment (1e-6 of the strength) of the strength.
+// On more than one rank (the two balls on different ranks, the bond shared) the same tests run
+// with 100 times larger increments, so that they stay fast; the bracket check is the same.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <cmath>
+
+#include "dem/simulation.h"
+
+using namespace cairn::dem;
+
+namespace
+{
+  constexpr double R = 0.2, gap = 1e-6, E = 20e9, sigma_c = 30e6, tau_c = 25e6, dt = 1e-5;
+
+  struct Result
+  {
+    long        steps = -1;
+    BondFailure mode  = BondFailure::none;
+  };
+
+  /// Two bonded balls; b gets velocity vb and spins omega_b, a spins omega_a.
+  Result run(const Vec2 &vb, double omega_a, double omega_b, long max_steps)
+  {
+    Domain d;
+    d.lo = Vec2(-2, -2);
+    d.hi = Vec2(2, 2);
+    SimulationParameters p;
+    p.local_damping = 0;
+    p.time_step     = dt;
+    LinearLaw law;
+    law.kn = 1e8;
+    law.ks = 1e8;
+    law.mu = 0.5;
+    Simulation sim(MPI_COMM_WORLD, d, p, law, law);
+    auto a = Simulation::make_ball(0, Vec2(-R - gap / 2, 0), R, 2700);
+    auto b = Simulation::make_ball(1, Vec2(R + gap / 2, 0), R, 2700);
+    a.fixity = b.fixity = dof_all;
+    a.omega             = omega_a;
+    b.v                 = vb;
+    b.omega             = omega_b;
+    sim.add_ball(a);
+    sim.add_ball(b);
+    sim.setup();
+    ParallelBondLaw bond;
+    bond.modulus           = E;
+    bond.stiffness_ratio   = 2.0;
+    bond.radius_multiplier = 1.0;
+    BondStrengths s;
+    s.tensile_mean = sigma_c;
+    s.shear_mean   = tau_c;
+    EXPECT_EQ(sim.install_bonds(bond, s, 2 * gap), 1);
+    Result r;
+    for (long k = 0; k < max_steps; ++k)
+      {
+        sim.cycle(1);
+        if (sim.diagnostics().cracks_tension + sim.diagnostics().cracks_shear > 0)
+          break;
+      }
+    const auto cracks = sim.gather_cracks();
+    int rank;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    if (rank == 0 && cracks.size() == 1)
+      {
+        r.steps = static_cast<long>(cracks[0].step) + 1; // increments applied
+        r.mode  = cracks[0].mode;
+      }
+    long buf[2] = {r.steps, static_cast<long>(r.mode)};
+    MPI_Bcast(buf, 2, MPI_LONG, 0, MPI_COMM_WORLD);
+    return {buf[0], static_cast<BondFailure>(buf[1])};
+  }
+
+  const double Rbar = R, A = 2 * Rbar, I = 2.0 / 3.0 * Rbar * Rbar * Rbar;
+  const double kn = E / (2 * R), ks = kn / 2.0;
+
+  /// Load increments are 100 times coarser on several ranks (each step costs messages there).
+  double coarse()
+  {
+    int size;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    return size > 1 ? 100.0 : 1.0;
+  }
+} // namespace
+
+TEST(ParallelBond, PureTensionBreaksAtTheTensileStrength)
+{
+  // dF_n = kn A v dt per step; failure when -F_n / A = sigma_c: n* = ceil(sigma_c / (kn v dt)).
+  const double v   = 6e-5 * coarse();
+  const double inc = kn * A * v * dt;
+  const long   n   = static_cast<long>(std::ceil(sigma_c * A / inc));
+  const Result r   = run(Vec2(v, 0), 0, 0, 2 * n);
+  EXPECT_EQ(r.mode, BondFailure::tension);
+  EXPECT_LE(std::abs(r.steps - n), 1);
+  EXPECT_LT(std::abs(r.steps * inc / (sigma_c * A) - 1), 1e-6 * coarse());
+}
+
+TEST(ParallelBond, PureShearBreaksAtTheShearStrength)
+{
+  // Both balls spin the same way: du_s = -omega (d_a + d_b) dt, no relative rotation, no
+  // change of the geometry; dF_s = ks A |du_s|, failure when |F_s| / A = tau_c.
+  const double w   = 1e-4 * coarse();
+  const double arm = 2 * (R + gap / 2);
+  const double inc = ks * A * w * arm * dt;
+  const long   n   = static_cast<long>(std::ceil(tau_c * A / inc));
+  const Result r   = run(Vec2::Zero(), w, w, 2 * n);
+  EXPECT_EQ(r.mode, BondFailure::shear);
+  EXPECT_LE(std::abs(r.steps - n), 1);
+  EXPECT_LT(std::abs(r.steps * inc / (tau_c * A) - 1), 1e-6 * coarse());
+}
+
+TEST(ParallelBond, PureBendingBreaksInTension)
+{
+  // Counter-rotation: du_s = 0 (equal radii), dtheta = 2 omega dt, dM = kn I dtheta;
+  // failure when |M| Rbar / I = sigma_c.
+  const double w   = 1e-4 * coarse();
+  const double inc = kn * I * 2 * w * dt;
+  const long   n   = static_cast<long>(std::ceil(sigma_c * I / Rbar / inc));
+  const Result r   = run(Vec2::Zero(), -w, w, 2 * n);
+  EXPECT_EQ(r.mode, BondFailure::tension);
+  EXPECT_LE(std::abs(r.steps - n), 1);
+  EXPECT_LT(std::abs(r.steps * inc * Rbar / I / sigma_c - 1), 1e-6 * coarse());
+}
