@@ -154,38 +154,57 @@ namespace cairn::dem
   }
 
   /**
+   * @brief Wall reactions summed in fixed point (1/2^20 N, 1 N/m), so that the sum over the
+   * balls of all ranks is exact and does not depend on the order: a servo wall then moves by
+   * the same bits on any number of ranks.
+   */
+  struct WallSums
+  {
+    static constexpr double force_scale = 1048576.0; // 2^20 per N
+    std::vector<std::int64_t> values;                // fx, fy, k_n sum, contacts per wall
+    void reset(std::size_t walls) { values.assign(4 * walls, 0); }
+    void add(std::size_t w, const Vec2 &f, double k)
+    {
+      values[4 * w] += std::llround(f.x() * force_scale);
+      values[4 * w + 1] += std::llround(f.y() * force_scale);
+      values[4 * w + 2] += std::llround(k);
+      values[4 * w + 3] += 1;
+    }
+    Vec2 force(std::size_t w) const
+    {
+      return Vec2(values[4 * w] / force_scale, values[4 * w + 1] / force_scale);
+    }
+    double stiffness(std::size_t w) const { return static_cast<double>(values[4 * w + 2]); }
+    long   contacts(std::size_t w) const { return static_cast<long>(values[4 * w + 3]); }
+  };
+
+  /**
    * @brief Contact forces between balls and walls; same law shape, the wall as body a
-   * (no rotation, velocity of the wall). Adds the reaction to each wall's partial force.
+   * (no rotation, velocity of the wall). Adds the reaction to each wall's partial sums.
    */
   template <typename Law, bool Diagnose>
   void compute_wall_forces(ContactStore<Law> &store, Balls &b, std::vector<Wall> &walls,
-                           std::vector<Vec2> &wall_force, std::vector<double> &wall_stiffness,
-                           std::vector<long> &wall_contacts, const ForceContext &ctx,
-                           ForceSums &sums)
+                           WallSums &wall_sums, const ForceContext &ctx, ForceSums &sums)
   {
     const Law &law = store.wall_law;
     for (auto &p : store.wall_pairs)
       {
         const Wall  &w = walls[p.wall];
         const std::uint32_t i = p.i;
-        const Vec2   c    = w.closest_point(b.x[i]);
-        const Vec2   d    = b.x[i] - c;
-        const double dist = d.norm();
+        Vec2         n;
+        const double dist    = w.distance(b.x[i], n);
         const double overlap = b.radius[i] - dist;
         if (overlap <= 0)
           {
             p.s = typename Law::State();
             continue;
           }
-        const Vec2   n  = dist > 0 ? Vec2(d / dist) : w.inward_normal();
         const Vec2   t  = perp(n);
         const double db = b.radius[i] - 0.5 * overlap;
         const Vec2   dv = b.v[i] - w.velocity;
-        // Mid-step tangent, as for ball pairs.
-        const Vec2   dh = d - (0.5 * ctx.dt) * dv;
-        const double lh = dh.norm();
-        const Vec2   th = lh > 0 ? perp(Vec2(dh / lh)) : t;
-        const double vt = dv.dot(th) - b.omega[i] * db;
+        // The normal of a wall is fixed over the segment (and rotates slowly at its ends): the
+        // end-of-step tangent is the mid-step one to second order.
+        const double vt = dv.dot(t) - b.omega[i] * db;
         const double vn = -dv.dot(n);
         const ContactKinematics k{overlap, vn, vt * ctx.dt, ctx.dt};
         const ContactForce      cf = law.compute(k, p.s);
@@ -199,9 +218,7 @@ namespace cairn::dem
         const Vec2 F = fn * n + fs * t;
         b.f[i] += F;
         b.moment[i] -= db * fs;
-        wall_force[p.wall] -= F;
-        wall_stiffness[p.wall] += law.normal_stiffness();
-        ++wall_contacts[p.wall];
+        wall_sums.add(p.wall, -F, law.normal_stiffness());
         if constexpr (Diagnose)
           {
             sums.contact_force += std::sqrt(fn * fn + fs * fs);

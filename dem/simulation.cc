@@ -131,6 +131,7 @@ namespace cairn::dem
                          std::to_string(*std::adjacent_find(ids.begin(), ids.end())));
     }
     skin_  = prm_.skin > 0 ? prm_.skin : 0.2 * r_sum / pending_.size();
+    max_radius_ = std::max(max_radius_, prm_.max_radius);
     reach_ = 2 * max_radius_ + skin_;
     decomp_ = std::make_unique<Decomposition>(comm_, domain_, reach_);
     {
@@ -157,9 +158,7 @@ namespace cairn::dem
     pending_.clear();
     pending_.shrink_to_fit();
 
-    wall_force_.assign(walls_.size(), Vec2::Zero());
-    wall_stiffness_.assign(walls_.size(), 0.0);
-    wall_contacts_.assign(walls_.size(), 0);
+    wall_sums_.reset(walls_.size());
 
     setup_done_   = true;
     need_rebuild_ = true;
@@ -313,8 +312,8 @@ namespace cairn::dem
     for (std::uint32_t w = 0; w < walls_.size(); ++w)
       for (std::uint32_t i = 0; i < balls_.n_owned; ++i)
         {
-          const double reach = balls_.radius[i] + skin_;
-          if ((balls_.x[i] - walls_[w].closest_point(balls_.x[i])).squaredNorm() < reach * reach)
+          Vec2 n;
+          if (walls_[w].distance(balls_.x[i], n) < balls_.radius[i] + skin_)
             {
               typename Law::State s{};
               if (auto f = wall_states.find({-1 - static_cast<BallId>(w), balls_.id[i]});
@@ -408,9 +407,7 @@ namespace cairn::dem
   {
     std::fill(balls_.f.begin(), balls_.f.end(), Vec2::Zero());
     std::fill(balls_.moment.begin(), balls_.moment.end(), 0.0);
-    std::fill(wall_force_.begin(), wall_force_.end(), Vec2::Zero());
-    std::fill(wall_stiffness_.begin(), wall_stiffness_.end(), 0.0);
-    std::fill(wall_contacts_.begin(), wall_contacts_.end(), 0);
+    wall_sums_.reset(walls_.size());
     sums_ = ForceSums();
     const ForceContext ctx{dt_,
                            {domain_.periodic[0], domain_.periodic[1]},
@@ -423,14 +420,12 @@ namespace cairn::dem
         if (diagnose)
           {
             compute_pair_forces<Law, true>(store, balls_, ctx, sums_);
-            compute_wall_forces<Law, true>(store, balls_, walls_, wall_force_, wall_stiffness_,
-                                           wall_contacts_, ctx, sums_);
+            compute_wall_forces<Law, true>(store, balls_, walls_, wall_sums_, ctx, sums_);
           }
         else
           {
             compute_pair_forces<Law, false>(store, balls_, ctx, sums_);
-            compute_wall_forces<Law, false>(store, balls_, walls_, wall_force_, wall_stiffness_,
-                                            wall_contacts_, ctx, sums_);
+            compute_wall_forces<Law, false>(store, balls_, walls_, wall_sums_, ctx, sums_);
           }
       },
       stores_);
@@ -441,22 +436,14 @@ namespace cairn::dem
       std::any_of(walls_.begin(), walls_.end(), [](const Wall &w) { return w.servo; });
     if (!walls_.empty() && (diagnose || any_servo))
       {
-        const std::size_t  nw = walls_.size();
-        std::vector<double> buf(3 * nw), sum(3 * nw);
-        for (std::size_t w = 0; w < nw; ++w)
+        WallSums global = wall_sums_;
+        MPI_Allreduce(wall_sums_.values.data(), global.values.data(),
+                      static_cast<int>(global.values.size()), MPI_INT64_T, MPI_SUM, comm_);
+        for (std::size_t w = 0; w < walls_.size(); ++w)
           {
-            buf[3 * w]     = wall_force_[w].x();
-            buf[3 * w + 1] = wall_force_[w].y();
-            buf[3 * w + 2] = wall_stiffness_[w];
-          }
-        MPI_Allreduce(buf.data(), sum.data(), 3 * nw, MPI_DOUBLE, MPI_SUM, comm_);
-        std::vector<long> nc(nw);
-        MPI_Allreduce(wall_contacts_.data(), nc.data(), nw, MPI_LONG, MPI_SUM, comm_);
-        for (std::size_t w = 0; w < nw; ++w)
-          {
-            walls_[w].force             = Vec2(sum[3 * w], sum[3 * w + 1]);
-            walls_[w].contact_stiffness = sum[3 * w + 2];
-            walls_[w].contacts          = nc[w];
+            walls_[w].force             = global.force(w);
+            walls_[w].contact_stiffness = global.stiffness(w);
+            walls_[w].contacts          = global.contacts(w);
           }
       }
   }
@@ -839,6 +826,161 @@ namespace cairn::dem
                                                       (a.ball_a == b.ball_a && a.ball_b < b.ball_b)));
     });
     return all;
+  }
+
+  void Simulation::scale_radii(const double factor)
+  {
+    require_positive("radius scale factor", factor);
+    for (std::size_t i = 0; i < balls_.size(); ++i)
+      {
+        balls_.radius[i] *= factor;
+        balls_.mass[i] *= factor * factor;
+        balls_.inertia[i] *= factor * factor * factor * factor;
+      }
+    double local = 0, global = 0;
+    for (std::size_t i = 0; i < balls_.n_owned; ++i)
+      local = std::max(local, balls_.radius[i]);
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    if (2 * global + skin_ > reach_ * (1 + 1e-12))
+      throw InputError("radius expansion: the radii grow beyond the largest radius the "
+                       "decomposition was set up for (SimulationParameters::max_radius)");
+    need_rebuild_ = true;
+  }
+
+  std::vector<int> Simulation::contact_counts() const
+  {
+    std::vector<int> n(balls_.n_owned, 0);
+    const double hx = 0.5 * domain_.length(0), hy = 0.5 * domain_.length(1);
+    std::visit(
+      [&](const auto &store) {
+        for (const auto &p : store.pairs)
+          {
+            Vec2 d = balls_.x[p.j] - balls_.x[p.i];
+            if (domain_.periodic[0])
+              d.x() -= d.x() > hx ? domain_.length(0) : (d.x() < -hx ? -domain_.length(0) : 0);
+            if (domain_.periodic[1])
+              d.y() -= d.y() > hy ? domain_.length(1) : (d.y() < -hy ? -domain_.length(1) : 0);
+            const double r = balls_.radius[p.i] + balls_.radius[p.j];
+            if (d.squaredNorm() < r * r)
+              {
+                ++n[p.i];
+                if (p.j < balls_.n_owned)
+                  ++n[p.j];
+              }
+          }
+        for (const auto &p : store.wall_pairs)
+          {
+            Vec2 nw;
+            if (walls_[p.wall].distance(balls_.x[p.i], nw) < balls_.radius[p.i])
+              ++n[p.i];
+          }
+      },
+      stores_);
+    return n;
+  }
+
+  void Simulation::remove_owned(const std::vector<char> &remove)
+  {
+    // Keep the bonds' and contacts' history of the remaining balls: it is keyed by ids and
+    // merged at the rebuild that follows; removed balls' entries simply find no partner.
+    balls_.clear_ghosts();
+    std::size_t keep = 0;
+    std::vector<std::uint32_t> new_slot(balls_.n_owned, ~0u);
+    for (std::size_t i = 0; i < balls_.n_owned; ++i)
+      if (!remove[i])
+        {
+          new_slot[i] = static_cast<std::uint32_t>(keep);
+          if (keep != i)
+            {
+              balls_.id[keep]      = balls_.id[i];
+              balls_.x[keep]       = balls_.x[i];
+              balls_.v[keep]       = balls_.v[i];
+              balls_.f_ext[keep]   = balls_.f_ext[i];
+              balls_.theta[keep]   = balls_.theta[i];
+              balls_.omega[keep]   = balls_.omega[i];
+              balls_.radius[keep]  = balls_.radius[i];
+              balls_.mass[keep]    = balls_.mass[i];
+              balls_.inertia[keep] = balls_.inertia[i];
+              balls_.fixity[keep]  = balls_.fixity[i];
+            }
+          ++keep;
+        }
+    balls_.n_owned = keep;
+    balls_.resize(keep);
+    // Drop every contact and bond: the next rebuild starts them afresh (used only before
+    // bonds are installed, during specimen genesis).
+    std::visit(
+      [](auto &store) {
+        store.pairs.clear();
+        store.keys.clear();
+        store.wall_pairs.clear();
+      },
+      stores_);
+    bonds_.clear();
+    bond_keys_.clear();
+    x_at_build_.assign(balls_.x.begin(), balls_.x.begin() + balls_.n_owned);
+    need_rebuild_ = true;
+    detect_contacts();
+  }
+
+  Eigen::Matrix2d Simulation::average_stress(const Vec2 &lo, const Vec2 &hi) const
+  {
+    // Love-Weber: sigma_ij = (1/A) sum_c x_c,i f_c,j with the branch vector: for a pair the sum
+    // over its two balls is (x_b - x_a) (x) F_on_b. Compression gives negative values here.
+    Eigen::Matrix2d s = Eigen::Matrix2d::Zero();
+    const double hx = 0.5 * domain_.length(0), hy = 0.5 * domain_.length(1);
+    std::visit(
+      [&](const auto &store) {
+        const auto &law = store.ball_law;
+        for (const auto &p : store.pairs)
+          {
+            if (!(p.j < balls_.n_owned || balls_.id[p.i] < balls_.id[p.j]))
+              continue; // count a shared pair once
+            Vec2 d = balls_.x[p.j] - balls_.x[p.i];
+            if (domain_.periodic[0])
+              d.x() -= d.x() > hx ? domain_.length(0) : (d.x() < -hx ? -domain_.length(0) : 0);
+            if (domain_.periodic[1])
+              d.y() -= d.y() > hy ? domain_.length(1) : (d.y() < -hy ? -domain_.length(1) : 0);
+            const double r = balls_.radius[p.i] + balls_.radius[p.j];
+            const double dist = d.norm();
+            if (!(dist < r))
+              continue;
+            const Vec2 n  = d / dist;
+            const Vec2 xc = balls_.x[p.i] + (balls_.radius[p.i] - 0.5 * (r - dist)) * n;
+            if (xc.x() < lo.x() || xc.x() > hi.x() || xc.y() < lo.y() || xc.y() > hi.y())
+              continue;
+            // The force of the last step is not stored per pair; rebuild it from the law's
+            // state: F = fn n + fs t with fn from the overlap (linear) or the state.
+            const double fn = contact_normal_force(law, p.s, r - dist);
+            const double fs = contact_shear_force(law, p.s);
+            const Vec2   F  = fn * n + fs * perp(n);
+            s -= d * F.transpose();
+          }
+      },
+      stores_);
+    for (const auto &b : bonds_)
+      {
+        if (!(b.i < balls_.n_owned))
+          continue;
+        Vec2 d = balls_.x[b.j] - balls_.x[b.i];
+        if (domain_.periodic[0])
+          d.x() -= d.x() > hx ? domain_.length(0) : (d.x() < -hx ? -domain_.length(0) : 0);
+        if (domain_.periodic[1])
+          d.y() -= d.y() > hy ? domain_.length(1) : (d.y() < -hy ? -domain_.length(1) : 0);
+        const double r = balls_.radius[b.i] + balls_.radius[b.j], dist = d.norm();
+        const Vec2   n  = d / dist;
+        const Vec2   xc = balls_.x[b.i] + (balls_.radius[b.i] - 0.5 * (r - dist)) * n;
+        if (xc.x() < lo.x() || xc.x() > hi.x() || xc.y() < lo.y() || xc.y() > hi.y())
+          continue;
+        const Vec2 F = b.s.fn * n + b.s.fs * perp(n);
+        s -= d * F.transpose();
+      }
+    double loc[4] = {s(0, 0), s(0, 1), s(1, 0), s(1, 1)}, glob[4];
+    MPI_Allreduce(loc, glob, 4, MPI_DOUBLE, MPI_SUM, comm_);
+    const double area = (hi.x() - lo.x()) * (hi.y() - lo.y());
+    Eigen::Matrix2d out;
+    out << glob[0], glob[1], glob[2], glob[3];
+    return out / area;
   }
 
   Vec2 Simulation::contact_force(const BallId id) const

@@ -28,6 +28,7 @@ namespace cairn::dem
     double safety_factor  = 0.8;          ///< of the critical step, for the automatic step
     double skin           = 0.0;          ///< m; 0 = 0.2 x the mean radius
     bool   track_energy   = false;        ///< accumulate kinetic, strain and damping energy
+    double max_radius     = 0.0;          ///< m; 0 = from the balls. Larger if radii will grow
   };
 
   /// Strengths of the bonds: normal distributions truncated at zero, drawn per bond from a
@@ -121,6 +122,30 @@ namespace cairn::dem
     std::vector<Crack> gather_cracks() const;
     const ParallelBondLaw &bond_law() const { return bond_law_; }
 
+    /// Sets the friction coefficient of the ball and wall contact laws (e.g. after genesis).
+    void set_friction(double ball_mu, double wall_mu)
+    {
+      std::visit(
+        [&](auto &store) {
+          store.ball_law.mu = ball_mu;
+          store.wall_law.mu = wall_mu;
+        },
+        stores_);
+    }
+
+    /// Multiplies every radius by `factor` (masses follow, density kept): radius expansion.
+    void scale_radii(double factor);
+    /// Removes the owned balls for which `remove(record, touching contacts)` is true (floaters);
+    /// returns how many were removed on all ranks.
+    template <typename Predicate>
+    long remove_balls(Predicate remove);
+    /// Number of touching contacts (balls and walls) of each owned ball, in the last step.
+    std::vector<int> contact_counts() const;
+    /// Stress in the balls, Love-Weber average sigma = (1/A) sum_c x_c (x) f_c over the
+    /// ball-ball contacts whose contact point lies in the box [lo, hi] (A = its area);
+    /// tension positive, Pa (unit thickness). Sums over all ranks.
+    Eigen::Matrix2d average_stress(const Vec2 &lo, const Vec2 &hi) const;
+
     /// Sum over all ranks of the contact force on a ball (by global id) in the last step.
     Vec2 contact_force(BallId id) const;
     /// Applies a constant external force to a ball (by global id), e.g. a creep load.
@@ -132,6 +157,7 @@ namespace cairn::dem
   private:
     template <typename Law>
     void rebuild(ContactStore<Law> &store);
+    void remove_owned(const std::vector<char> &remove);
     template <typename Law>
     void estimate_time_step(ContactStore<Law> &store);
     void update_walls();
@@ -166,9 +192,7 @@ namespace cairn::dem
     Diagnostics diag_;
     double damping_work_ = 0;
     ForceSums sums_;
-    std::vector<Vec2> wall_force_;
-    std::vector<double> wall_stiffness_;
-    std::vector<long> wall_contacts_;
+    WallSums wall_sums_;
 
     struct Bond
     {
@@ -183,4 +207,21 @@ namespace cairn::dem
     long                   cracks_local_[3] = {0, 0, 0};
     double                 bond_energy_ = 0;
   };
+
+  template <typename Predicate>
+  long Simulation::remove_balls(Predicate remove)
+  {
+    const std::vector<int> counts = contact_counts();
+    std::vector<char>      flag(balls_.n_owned, 0);
+    long                   n = 0, total = 0;
+    for (std::size_t i = 0; i < balls_.n_owned; ++i)
+      if (remove(balls_.record(i), counts[i]))
+        {
+          flag[i] = 1;
+          ++n;
+        }
+    remove_owned(flag);
+    MPI_Allreduce(&n, &total, 1, MPI_LONG, MPI_SUM, comm_);
+    return total;
+  }
 } // namespace cairn::dem

@@ -35,6 +35,28 @@ namespace cairn::dem
     /// Compressive normal force of the balls on the wall (N).
     double normal_force() const { return -force.dot(inward_normal()); }
 
+    /**
+     * Contact geometry of a point with the wall: the distance along the normal `n` that points
+     * from the wall to the point. Over the segment the wall is one-sided: n is the inward
+     * normal and the distance is signed, so a ball pushed past the wall line is pushed back,
+     * never out through it; beyond the ends, the distance to the nearer end.
+     */
+    double distance(const Vec2 &p, Vec2 &n) const
+    {
+      const Vec2   e  = p1 - p0;
+      const double l2 = e.squaredNorm();
+      const double s  = l2 > 0 ? (p - p0).dot(e) / l2 : 0.0;
+      if (s >= 0 && s <= 1)
+        {
+          n = inward_normal();
+          return (p - p0).dot(n);
+        }
+      const Vec2   d    = p - (s < 0 ? p0 : p1);
+      const double dist = d.norm();
+      n                 = dist > 0 ? Vec2(d / dist) : inward_normal();
+      return dist;
+    }
+
     /// Closest point of the segment to p.
     Vec2 closest_point(const Vec2 &p) const
     {

@@ -139,6 +139,37 @@ cairn_case(burgers_creep verification/kelvin_relaxation.prm
   SET "Relaxation/mode=creep" "Contact/model=burgers"
       "Contact/Viscoelastic/Normal/C_m=1e8" "Contact/Viscoelastic/Shear/C_m=1e8"
   CHECK "max_relative_error < 1e-6")
+# >>> viscoelastic sweep and pile (issue 3, items 4 and 6)
+# Error against dt/tau, timings off (a test never checks speed). Trapezoidal: Crank-Nicolson is
+# second order; over dt/tau <= 0.1 the leading error term (dt/tau)^2/12 dominates the next one
+# by 1/(dt/tau)^2 >= 100, so the fitted slope is 2 within ~1e-2: [1.9, 2.1]. Exponential: exact
+# for a held overlap at any step, only round-off accumulates, ~n eps with n <= 5000 steps: 1e-12.
+cairn_case(viscoelastic_sweep bench/viscoelastic_sweep.prm SET "Sweep/timing seconds=0"
+  CHECK "trapezoidal_order > 1.9" "trapezoidal_order < 2.1" "trapezoidal_order_points >= 2"
+        "exponential_max_error < 1e-12")
+# Gravity pile with Kelvin contacts. Critical step: the scene rebuilds PFC's estimate with K_m
+# from a brute-force contact count, the same arithmetic: round-off (1e-12); with the relaxed
+# stiffness (half of K_m here, normal and shear) it would be sqrt(2) larger (1e-9, round-off).
+# Energy (kinetic + springs + gravity) between records: dashpots and slip only dissipate; the
+# central-difference energy error of the contact vibrations is far smaller than what the
+# viscous dashpots (ratio 0.2) remove over a record (100 steps, several periods of the fastest
+# mode), and in the settled pile the energy still falls by ~1e-4 J per record (4e-7 of the
+# 240 J scale) through the Kelvin dashpots: 1e-9 of the scale is round-off margin only.
+# Creep: at rest (unbalanced ratio < 1e-6) the floor carries the weight W, so K_m sum(floor
+# overlaps)/W = 1 + (K_m/K_k)(1 - exp(-K_k (T - s)/C_k)) for a load applied at s in
+# [0, t_settled]: between the two bounds the scene reports; 2e-3 covers floor contacts that
+# open or close during the creep (they restart from the instantaneous state). All contacts:
+# the mean overlap against the settled record is diluted by contacts that form while the pile
+# compacts, so only "at least half way to the relaxed ratio 2" is checked.
+cairn_case(kelvin_pile verification/kelvin_pile.prm
+  CHECK "critical_time_step_relative_error < 1e-12"
+        "abs(critical_time_step_from_relaxed_s/critical_time_step_s - math.sqrt(2)) < 1e-9"
+        "energy_max_increase_relative < 1e-9" "unbalanced_ratio_final < 1e-6"
+        "mean_overlap_ratio_final > mean_overlap_ratio_creep_low_floor*(1 - 2e-3)"
+        "mean_overlap_ratio_final < mean_overlap_ratio_creep_high_floor*(1 + 2e-3)"
+        "mean_overlap_ratio_final < mean_overlap_ratio_relaxed*(1 + 2e-3)"
+        "mean_overlap_ratio_all_contacts_final > 1 + 0.5*(mean_overlap_ratio_relaxed - 1)")
+# <<< viscoelastic sweep and pile
 
 # ------------------------------------------------------------------ bad input
 # Each must exit with code 2 and one line on stderr that names the parameter.

@@ -157,6 +157,52 @@ namespace cairn
     f << svg.str();
   }
 
+  void write_cracks_csv(const std::filesystem::path &path, const std::vector<dem::Crack> &cracks)
+  {
+    FILE *f = std::fopen(path.c_str(), "w");
+    if (!f)
+      throw InputError("output: cannot write " + path.string());
+    std::fprintf(f, "step,t,x,y,angle_rad,length_m,mode,ball_a,ball_b\n");
+    for (const auto &c : cracks)
+      std::fprintf(f, "%llu,%.9g,%.9g,%.9g,%.6g,%.6g,%s,%lld,%lld\n",
+                   static_cast<unsigned long long>(c.step), c.time, c.x, c.y, c.angle, c.length,
+                   c.mode == dem::BondFailure::tension ? "tension" : "shear",
+                   static_cast<long long>(c.ball_a), static_cast<long long>(c.ball_b));
+    std::fclose(f);
+  }
+
+  void write_crack_map(const std::filesystem::path &path, const std::string &title,
+                       const std::vector<dem::Balls::Record> &balls,
+                       const std::vector<dem::Crack> &cracks, const dem::Vec2 &lo,
+                       const dem::Vec2 &hi)
+  {
+    const double w = hi.x() - lo.x(), h = hi.y() - lo.y();
+    const double scale = 700.0 / std::max(w, h);
+    const double W = w * scale + 20, H = h * scale + 60;
+    std::ofstream f(path);
+    f << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+      << "' font-family='sans-serif' font-size='13'>\n<rect width='100%' height='100%' "
+         "fill='white'/>\n<text x='10' y='20'>"
+      << title << "</text>\n<g transform='translate(10," << H - 10 << ") scale(" << scale
+      << "," << -scale << ") translate(" << -lo.x() << "," << -lo.y() << ")'>\n";
+    f << "<g fill='none' stroke='#bbb' stroke-width='" << 0.6 / scale << "'>\n";
+    for (const auto &b : balls)
+      f << "<circle cx='" << b.x.x() << "' cy='" << b.x.y() << "' r='" << b.radius << "'/>\n";
+    f << "</g>\n";
+    long nt = 0, ns = 0;
+    for (const auto &c : cracks)
+      {
+        const double dx = 0.5 * c.length * std::cos(c.angle), dy = 0.5 * c.length * std::sin(c.angle);
+        const bool   t  = c.mode == dem::BondFailure::tension;
+        (t ? nt : ns) += 1;
+        f << "<line x1='" << c.x - dx << "' y1='" << c.y - dy << "' x2='" << c.x + dx
+          << "' y2='" << c.y + dy << "' stroke='" << (t ? "#d62728" : "#1f4fd6")
+          << "' stroke-width='" << 2.0 / scale << "'/>\n";
+      }
+    f << "</g>\n<text x='10' y='40'><tspan fill='#d62728'>tension: " << nt
+      << "</tspan>  <tspan fill='#1f4fd6'>shear: " << ns << "</tspan></text>\n</svg>\n";
+  }
+
   BallVtkSeries::BallVtkSeries(const std::filesystem::path &dir, MPI_Comm comm)
     : dir_(dir), comm_(comm)
   {}

@@ -47,6 +47,19 @@ namespace cairn
   void write_svg_plot(const std::filesystem::path &path, const PlotAxes &axes,
                       const std::vector<PlotSeries> &series);
 
+  /// cracks.csv: one row per broken bond (step, time, position, angle, length, mode, balls).
+  void write_cracks_csv(const std::filesystem::path &path, const std::vector<dem::Crack> &cracks);
+
+  /**
+   * @brief A crack map as SVG: ball outlines in grey, each crack a segment perpendicular to the
+   * line of centres, length the mean radius, red for tension and blue for shear (the seed's
+   * Fig. 4). `lo`, `hi` bound the drawing.
+   */
+  void write_crack_map(const std::filesystem::path &path, const std::string &title,
+                       const std::vector<dem::Balls::Record> &balls,
+                       const std::vector<dem::Crack> &cracks, const dem::Vec2 &lo,
+                       const dem::Vec2 &hi);
+
   /**
    * @brief ParaView output of the balls: `balls_NNNNN.vtu` files and a `balls.pvd` series
    * (time stamps), written by rank 0 from the gathered balls.

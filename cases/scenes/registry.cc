@@ -1,6 +1,7 @@
 // The scenes the driver knows: one line per scene.
 #include "cases/driver/scene.h"
 #include "dem_scenes.h"
+#include "kirsch.h"
 
 namespace cairn
 {
@@ -18,6 +19,11 @@ namespace cairn
        &make_gas_scene},
       {"kelvin_relaxation", "two balls: Kelvin/Burgers relaxation and creep (seed Fig. 2)",
        &make_kelvin_relaxation_scene},
+      {"lab", "bonded specimen: genesis and uniaxial, biaxial or Brazilian test",
+       &make_lab_scene},
+      {"viscoelastic_sweep", "Kelvin contact: error and ns/update against dt/tau", &make_viscoelastic_sweep_scene},
+      {"kelvin_pile", "gravity pile with Kelvin contacts creeping to its relaxed state", &make_kelvin_pile_scene},
+      {"kirsch", "elastic far field around a circular hole vs Kirsch (issue 5)", &make_kirsch_scene},
     };
     return scenes;
   }

@@ -283,7 +283,7 @@ namespace cairn::dem
     s.f = f1;
   }
 
-  /// History of a viscoelastic contact. Default-constructed = a fresh contact.
+  /// History of a Burgers contact. Default-constructed = a fresh contact.
   struct ViscoelasticContactState
   {
     ViscoelasticUnit::State normal; ///< chain on the overlap
@@ -294,10 +294,148 @@ namespace cairn::dem
   static_assert(std::is_trivially_copyable_v<ViscoelasticContactState>,
                 "contact history must be a plain value (copied, migrated between ranks)");
 
+  /**
+   * @brief History of a generalized Kelvin contact: 4 doubles (32 bytes), no Burgers dashpot
+   * and no flag. Default-constructed = a fresh contact, marked by normal.f = -1: a loaded
+   * contact never carries tension (f_n >= 0 after every compute()), so a negative normal
+   * force cannot be a loaded state. The force loop copies and stores one of these per contact
+   * and per step: it is kept small on purpose (the Burgers state is 56 bytes).
+   */
+  struct KelvinContactState
+  {
+    /// One chain: force f it carries and displacement u_k of its Kelvin unit (as in
+    /// ViscoelasticUnit::State, u_c = 0).
+    struct Chain
+    {
+      double f  = 0.0; ///< N
+      double uk = 0.0; ///< m
+    };
+    Chain normal{-1.0, 0.0}; ///< chain on the overlap; f < 0 = fresh contact
+    Chain shear;             ///< chain on the accumulated shear displacement
+
+    bool loaded() const { return !(normal.f < 0.0); }
+  };
+
+  static_assert(std::is_trivially_copyable_v<KelvinContactState>,
+                "contact history must be a plain value (copied, migrated between ranks)");
+  static_assert(sizeof(KelvinContactState) == 4 * sizeof(double), "no padding, no flag");
+
   namespace viscoelastic_detail
   {
     /**
-     * The contact kernel shared by KelvinLaw and BurgersLaw.
+     * @brief The step of one generalized Kelvin chain as an affine map, the same shape for
+     * both integrators (so the contact kernel has no branch on the integrator):
+     *
+     *   attached (end displaced by du):  f^{n+1}   = ff f^n + fu u_k^n + fd du
+     *                                    u_k^{n+1} = uf f^n + uu u_k^n + ud du
+     *   prescribed force f^n -> f^{n+1}: u_k^{n+1} = pu u_k^n + p0 f^n + p1 f^{n+1}
+     *
+     * Trapezoidal (REFERENCE.md 2.1, C_m term dropped, X = dt/(2 C_k A)): the f line is
+     * f^{n+1} = [du + (1 - B/A) u_k^n + (1/K_m - X) f^n]/(X + 1/K_m); substituted into
+     * u_k^{n+1} = B/A u_k^n + X (f^{n+1} + f^n), the u_k line. Prescribed force: the same
+     * u_k line, pu = B/A, p0 = p1 = X.
+     * Exponential (REFERENCE.md 2.3, written incrementally as in
+     * ViscoelasticUnit::advance_displacement), E = exp(-lambda dt), lambda = (K_k+K_m)/C_k,
+     * r = K_m/(K_m+K_k), phi = (1-E)/(lambda dt):
+     *   u_k^{n+1} = u_k^n - (1-E)(K_k u_k^n - f^n)/(K_m+K_k) + r (1 - phi) du
+     *   f^{n+1}   = f^n + K_m (1-E)(K_k u_k^n - f^n)/(K_m+K_k) + K_m (1 - r + r phi) du;
+     * prescribed force (exact for f linear over the step, a = K_k/C_k):
+     *   u_k^{n+1} = e^{-a dt} u_k^n + (dt/C_k)[phi1 f^n + phi2 (f^{n+1} - f^n)].
+     * 1 - E comes from expm1, so the coefficients keep full precision at small dt.
+     */
+    struct KelvinStep
+    {
+      double inv_km = 0.0;                                    ///< 1/K_m (the chain end)
+      double ff = 0.0, fu = 0.0, fd = 0.0;                    ///< attached, force line
+      double uf = 0.0, uu = 0.0, ud = 0.0;                    ///< attached, u_k line
+      double pu = 0.0, p0 = 0.0, p1 = 0.0;                    ///< prescribed force
+
+      static KelvinStep of(const ViscoelasticUnit &u, double dt, ViscoelasticIntegrator integ)
+      {
+        KelvinStep k;
+        k.inv_km = 1.0 / u.km;
+        if (integ == ViscoelasticIntegrator::trapezoidal)
+          {
+            const ViscoelasticUnit::Step c = u.step(dt, integ);
+            k.ff                           = c.flex_minus_x * c.inv_den;
+            k.fu                           = c.one_minus_ba * c.inv_den;
+            k.fd                           = c.inv_den;
+            k.uf                           = c.hc * (1.0 + k.ff);
+            k.uu                           = c.b_over_a + c.hc * k.fu;
+            k.ud                           = c.hc * k.fd;
+            k.pu                           = c.b_over_a;
+            k.p0                           = c.hc;
+            k.p1                           = c.hc;
+            return k;
+          }
+        const double z   = -(u.kk + u.km) / u.ck * dt;
+        const double ome = -std::expm1(z); // 1 - E
+        const double phi = phi1(z);
+        const double r   = u.km / (u.km + u.kk);
+        k.ff             = 1.0 - r * ome;
+        k.fu             = r * u.kk * ome;
+        k.fd             = u.km * (1.0 - r + r * phi);
+        k.uf             = ome / (u.km + u.kk);
+        k.uu             = 1.0 - ome * u.kk / (u.km + u.kk);
+        k.ud             = r * (1.0 - phi);
+        const double za  = -u.kk / u.ck * dt;
+        const double c1 = dt * phi1(za) / u.ck, c2 = dt * phi2(za) / u.ck;
+        k.pu = std::exp(za);
+        k.p0 = c1 - c2;
+        k.p1 = c2;
+        return k;
+      }
+    };
+
+    /**
+     * @brief The generalized Kelvin contact kernel (the hot path of KelvinLaw): the rules of
+     * viscoelastic_force below for C_m = infinity, with the steps as KelvinStep maps.
+     */
+    inline ContactForce kelvin_force(const ViscoelasticUnit &normal, const KelvinStep &cn,
+                                     const ViscoelasticUnit &shear, const KelvinStep &cs,
+                                     double mu, const ContactKinematics &k,
+                                     KelvinContactState &st)
+    {
+      if (!st.loaded())
+        {
+          // instantaneous elastic state (REFERENCE.md 2.2 at t = 0), Kelvin units unstrained
+          const double fn  = normal.km * k.overlap;
+          const double fs  = shear.km * k.shear_increment;
+          const double cap = mu * fn;
+          st.normal        = {fn, 0.0};
+          st.shear         = {std::abs(fs) > cap ? std::copysign(cap, fs) : fs, 0.0};
+          return {st.normal.f, -st.shear.f};
+        }
+
+      // normal: the chain end moves from u_k + f/K_m to the overlap; no tension
+      const double f0 = st.normal.f, v0 = st.normal.uk;
+      const double du = k.overlap - (v0 + f0 * cn.inv_km);
+      double       fn = cn.ff * f0 + cn.fu * v0 + cn.fd * du;
+      double       uk = cn.uf * f0 + cn.uu * v0 + cn.ud * du;
+      if (fn < 0.0)
+        {
+          // the chain comes off: prescribed-force step from f^n to 0
+          fn = 0.0;
+          uk = cn.pu * v0 + cn.p0 * f0;
+        }
+      st.normal = {fn, uk};
+
+      // shear: trial attached step, then the Coulomb cap as a prescribed-force step
+      const double g0 = st.shear.f, w0 = st.shear.uk, ds = k.shear_increment;
+      double       fs  = cs.ff * g0 + cs.fu * w0 + cs.fd * ds;
+      double       uks = cs.uf * g0 + cs.uu * w0 + cs.ud * ds;
+      const double cap = mu * fn;
+      if (std::abs(fs) > cap)
+        {
+          fs  = std::copysign(cap, fs);
+          uks = cs.pu * w0 + cs.p0 * g0 + cs.p1 * fs;
+        }
+      st.shear = {fs, uks};
+      return {fn, -fs};
+    }
+
+    /**
+     * The contact kernel of BurgersLaw (and the reference form of kelvin_force).
      *
      * Fresh contact (state default): instantaneous elastic state, f_n = K_m u0, f_s = -K_m du_s,
      * Kelvin units unstrained (the analytic solution at t = 0, REFERENCE.md 2.2).
@@ -357,50 +495,24 @@ namespace cairn::dem
       return {st.normal.f, -st.shear.f};
     }
 
-    /// Common members of KelvinLaw and BurgersLaw.
+    /// Common members of KelvinLaw and BurgersLaw: the constants of the two chains.
     struct ViscoelasticLawBase
     {
-      using State = ViscoelasticContactState;
-
       ViscoelasticUnit       normal;
       ViscoelasticUnit       shear;
       double                 mu         = 0.0;
       ViscoelasticIntegrator integrator = ViscoelasticIntegrator::exponential;
-
-      /// Precomputes the step coefficients for dt (the loop's step); other dt are computed
-      /// on the fly in compute() (a few exp per call).
-      void set_time_step(double dt)
-      {
-        normal_step = normal.step(dt, integrator);
-        shear_step  = shear.step(dt, integrator);
-      }
 
       /// Stiffness bound for the critical time step: the instantaneous stiffness K_m
       /// (REFERENCE.md 2.4).
       double normal_stiffness() const { return normal.km; }
       double shear_stiffness() const { return shear.km; }
 
-      ContactForce compute(const ContactKinematics &k, State &s) const
-      {
-        if (k.dt == normal_step.dt && normal_step.integrator == integrator)
-          return viscoelastic_force(normal, normal_step, shear, shear_step, mu, k, s);
-        return viscoelastic_force(normal, normal.step(k.dt, integrator), shear,
-                                  shear.step(k.dt, integrator), mu, k, s);
-      }
-
-      /// Elastic energy in the springs of both chains (J); dashpots store none.
-      double stored_energy(const ContactKinematics &, const State &s) const
-      {
-        return normal.stored_energy(s.normal) + shear.stored_energy(s.shear);
-      }
-
     protected:
       void check_mu(const std::string &name) const
       {
         require(mu >= 0, name + "/friction", mu, "non-negative");
       }
-      ViscoelasticUnit::Step normal_step;
-      ViscoelasticUnit::Step shear_step;
     };
   } // namespace viscoelastic_detail
 
@@ -443,6 +555,50 @@ namespace cairn::dem
       if (dt >= 0)
         set_time_step(dt);
     }
+
+    using State = KelvinContactState;
+
+    /// Precomputes the step maps for dt (the loop's step, set once per list build); other dt
+    /// are computed on the fly in compute() (a few exp per call).
+    void set_time_step(double dt)
+    {
+      step_dt_     = dt;
+      step_integ_  = integrator;
+      normal_step_ = viscoelastic_detail::KelvinStep::of(normal, dt, integrator);
+      shear_step_  = viscoelastic_detail::KelvinStep::of(shear, dt, integrator);
+    }
+
+    /// The hot path is small enough to be inlined into the force loop; a step other than the
+    /// precomputed one goes through an out-of-line call (it needs a few exp).
+    ContactForce compute(const ContactKinematics &k, State &s) const
+    {
+      if (k.dt == step_dt_ && step_integ_ == integrator)
+        return viscoelastic_detail::kelvin_force(normal, normal_step_, shear, shear_step_, mu,
+                                                 k, s);
+      return compute_other_step(k, s);
+    }
+
+    /// Elastic energy in the springs of both chains (J); dashpots store none.
+    double stored_energy(const ContactKinematics &, const State &s) const
+    {
+      if (!s.loaded())
+        return 0.0;
+      const ViscoelasticUnit::State n{s.normal.f, s.normal.uk, 0.0}, t{s.shear.f, s.shear.uk, 0.0};
+      return normal.stored_energy(n) + shear.stored_energy(t);
+    }
+
+  private:
+    [[gnu::noinline]] ContactForce compute_other_step(const ContactKinematics &k, State &s) const
+    {
+      using viscoelastic_detail::KelvinStep;
+      return viscoelastic_detail::kelvin_force(normal, KelvinStep::of(normal, k.dt, integrator),
+                                               shear, KelvinStep::of(shear, k.dt, integrator),
+                                               mu, k, s);
+    }
+
+    double                          step_dt_ = -1.0; ///< dt of the precomputed maps
+    ViscoelasticIntegrator          step_integ_ = ViscoelasticIntegrator::exponential;
+    viscoelastic_detail::KelvinStep normal_step_, shear_step_;
   };
 
   /**
@@ -465,5 +621,33 @@ namespace cairn::dem
       if (dt >= 0)
         set_time_step(dt);
     }
+
+    using State = ViscoelasticContactState;
+
+    /// Precomputes the step coefficients for dt (the loop's step); other dt are computed
+    /// on the fly in compute() (a few exp per call).
+    void set_time_step(double dt)
+    {
+      normal_step_ = normal.step(dt, integrator);
+      shear_step_  = shear.step(dt, integrator);
+    }
+
+    ContactForce compute(const ContactKinematics &k, State &s) const
+    {
+      using viscoelastic_detail::viscoelastic_force;
+      if (k.dt == normal_step_.dt && normal_step_.integrator == integrator)
+        return viscoelastic_force(normal, normal_step_, shear, shear_step_, mu, k, s);
+      return viscoelastic_force(normal, normal.step(k.dt, integrator), shear,
+                                shear.step(k.dt, integrator), mu, k, s);
+    }
+
+    /// Elastic energy in the springs of both chains (J); dashpots store none.
+    double stored_energy(const ContactKinematics &, const State &s) const
+    {
+      return normal.stored_energy(s.normal) + shear.stored_energy(s.shear);
+    }
+
+  private:
+    ViscoelasticUnit::Step normal_step_, shear_step_;
   };
 } // namespace cairn::dem

@@ -1,0 +1,373 @@
+// Virtual laboratory tests on a bonded-particle specimen (issue 4; Potyondy & Cundall 2004):
+// specimen genesis (or a saved specimen), parallel bonds installed at the isotropic stress,
+// then one of
+//   uniaxial:  platens at a set strain rate, no lateral walls;
+//   biaxial:   the same with servo side walls holding a confining stress;
+//   brazilian: a disc cut from the specimen, diametral compression between two platens,
+//              tensile strength 2 F_peak / (pi D t).
+// Strains come from the least-squares affine fit of the ball displacements in the
+// measurement region (the central 80 % of the specimen), stresses from the platen forces and
+// from the Love-Weber average in the same region. Compression positive in all outputs.
+#include <deal.II/base/mpi.h>
+
+#include <cmath>
+
+#include "cases/driver/dem_parameters.h"
+#include "cases/driver/output.h"
+#include "dem/error.h"
+#include "dem/lab/genesis.h"
+#include "dem_scenes.h"
+
+namespace cairn
+{
+  namespace
+  {
+    using dem::Vec2;
+
+    /// Slope of y against x (least squares).
+    double slope(const std::vector<double> &x, const std::vector<double> &y)
+    {
+      const double n = x.size();
+      double sx = 0, sy = 0, sxx = 0, sxy = 0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
+      const double d = n * sxx - sx * sx;
+      return d != 0 ? (n * sxy - sx * sy) / d : 0.0;
+    }
+
+    class LabScene : public Scene
+    {
+    public:
+      void declare_parameters(dealii::ParameterHandler &prm) override
+      {
+        // Lac du Bonnet granite of Potyondy & Cundall (2004), REFERENCE.md 5:
+        // E_c = 62 GPa gives k_n = t E_c = 6.2e10 N/m; k_n/k_s = 2.5.
+        DemDefaults d;
+        d.normal_stiffness = 6.2e10;
+        d.shear_stiffness  = 2.48e10;
+        d.friction         = 0.5;
+        d.local_damping    = 0.7;
+        declare_dem_parameters(prm, d);
+        prm.enter_subsection("Specimen");
+        prm.declare_entry("width", "0.0317", dealii::Patterns::Double(), "m");
+        prm.declare_entry("height", "0.0634", dealii::Patterns::Double(), "m");
+        prm.declare_entry("minimum radius", "0.27e-3", dealii::Patterns::Double(), "m");
+        prm.declare_entry("maximum radius", "0.4482e-3", dealii::Patterns::Double(),
+                          "m (R_max/R_min = 1.66)");
+        prm.declare_entry("density", "2630", dealii::Patterns::Double(), "kg/m^3");
+        prm.declare_entry("porosity", "0.16", dealii::Patterns::Double(), "2D target porosity");
+        prm.declare_entry("isotropic stress", "0.1e6", dealii::Patterns::Double(),
+                          "Stress installed by the servo walls before bonding (Pa).");
+        prm.declare_entry("seed", "1", dealii::Patterns::Integer(0), "");
+        prm.declare_entry("stress tolerance", "0.05", dealii::Patterns::Double(),
+                          "Genesis ends when every wall is within this fraction of the isotropic "
+                          "stress ...");
+        prm.declare_entry("ratio tolerance", "5e-3", dealii::Patterns::Double(),
+                          "... and the unbalanced-force ratio is below this.");
+        prm.declare_entry("maximum steps", "400000", dealii::Patterns::Integer(1),
+                          "Limit of the genesis steps.");
+        prm.declare_entry("load from", "", dealii::Patterns::Anything(),
+                          "A specimen file written by `save to`; empty = make one.");
+        prm.declare_entry("save to", "", dealii::Patterns::Anything(),
+                          "Write the specimen here (relative paths: in the output directory).");
+        prm.leave_subsection();
+        prm.enter_subsection("Bonds");
+        prm.declare_entry("modulus", "62e9", dealii::Patterns::Double(), "Ebar_c (Pa)");
+        prm.declare_entry("stiffness ratio", "2.5", dealii::Patterns::Double(), "kbar_n/kbar_s");
+        prm.declare_entry("radius multiplier", "1", dealii::Patterns::Double(), "lambda");
+        prm.declare_entry("tensile strength mean", "157e6", dealii::Patterns::Double(), "Pa");
+        prm.declare_entry("tensile strength std", "36e6", dealii::Patterns::Double(), "Pa");
+        prm.declare_entry("shear strength mean", "157e6", dealii::Patterns::Double(), "Pa");
+        prm.declare_entry("shear strength std", "36e6", dealii::Patterns::Double(), "Pa");
+        prm.declare_entry("gap", "1e-6", dealii::Patterns::Double(),
+                          "Bonds join balls closer than R_a + R_b + gap (m).");
+        prm.declare_entry("seed", "11", dealii::Patterns::Integer(0), "");
+        prm.leave_subsection();
+        prm.enter_subsection("Test");
+        prm.declare_entry("type", "uniaxial", dealii::Patterns::Selection("uniaxial|biaxial|brazilian"), "");
+        prm.declare_entry("platen speed", "0.05", dealii::Patterns::Double(),
+                          "Speed of each platen toward the other (m/s).");
+        prm.declare_entry("confinement", "1e6", dealii::Patterns::Double(),
+                          "Confining stress of the biaxial test (Pa).");
+        prm.declare_entry("post-peak fraction", "0.7", dealii::Patterns::Double(),
+                          "Stop when the stress has fallen below this fraction of the peak.");
+        prm.declare_entry("maximum strain", "0.02", dealii::Patterns::Double(),
+                          "Stop at this axial strain (platens) in any case.");
+        prm.declare_entry("record interval", "500", dealii::Patterns::Integer(1), "steps");
+        prm.leave_subsection();
+      }
+
+      void parse_parameters(dealii::ParameterHandler &prm) override
+      {
+        dem_ = parse_dem_parameters(prm);
+        prm.enter_subsection("Specimen");
+        sp_.width            = prm.get_double("width");
+        sp_.height           = prm.get_double("height");
+        sp_.rmin             = prm.get_double("minimum radius");
+        sp_.rmax             = prm.get_double("maximum radius");
+        sp_.density          = prm.get_double("density");
+        sp_.porosity         = prm.get_double("porosity");
+        sp_.isotropic_stress = prm.get_double("isotropic stress");
+        sp_.seed             = prm.get_integer("seed");
+        sp_.stress_tolerance = prm.get_double("stress tolerance");
+        sp_.ratio_tolerance  = prm.get_double("ratio tolerance");
+        sp_.max_steps        = prm.get_integer("maximum steps");
+        load_                = prm.get("load from");
+        save_                = prm.get("save to");
+        prm.leave_subsection();
+        prm.enter_subsection("Bonds");
+        bond_.modulus           = prm.get_double("modulus");
+        bond_.stiffness_ratio   = prm.get_double("stiffness ratio");
+        bond_.radius_multiplier = prm.get_double("radius multiplier");
+        strength_.tensile_mean  = prm.get_double("tensile strength mean");
+        strength_.tensile_std   = prm.get_double("tensile strength std");
+        strength_.shear_mean    = prm.get_double("shear strength mean");
+        strength_.shear_std     = prm.get_double("shear strength std");
+        strength_.seed          = prm.get_integer("seed");
+        gap_                    = prm.get_double("gap");
+        prm.leave_subsection();
+        prm.enter_subsection("Test");
+        type_      = prm.get("type");
+        speed_     = prm.get_double("platen speed");
+        confine_   = prm.get_double("confinement");
+        post_peak_ = prm.get_double("post-peak fraction");
+        max_strain_ = prm.get_double("maximum strain");
+        every_     = prm.get_integer("record interval");
+        prm.leave_subsection();
+        require_positive("Test/platen speed", speed_);
+        require_non_negative("Test/confinement", confine_);
+        require_positive("Test/maximum strain", max_strain_);
+        if (!(post_peak_ > 0 && post_peak_ < 1))
+          throw InputError("Test/post-peak fraction: must be in (0, 1)");
+        if (!load_.empty() && !std::filesystem::exists(load_))
+          throw InputError("Specimen/load from: no such file " + load_);
+      }
+
+      void run(const RunContext &ctx, Summary &summary) override
+      {
+        const bool root = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
+        Progress   progress(ctx.comm, dem_.progress_interval_s);
+        dem::Specimen sp;
+        if (!load_.empty())
+          sp = dem::load_specimen(load_);
+        else
+          {
+            ctx.pcout << "lab: specimen genesis ..." << std::endl;
+            sp = dem::make_specimen(ctx.comm, sp_, dem_.sim, dem_.ball_law, dem_.wall_law,
+                                    [&](const dem::Simulation &s, const char *) {
+                                      progress.update(s, -1);
+                                    });
+            ctx.pcout << "lab: " << sp.balls.size() << " balls, porosity " << sp.porosity
+                      << ", " << sp.floaters_removed << " floaters removed, " << sp.steps
+                      << " steps" << std::endl;
+          }
+        if (!save_.empty())
+          dem::save_specimen(std::filesystem::path(save_).is_absolute() ?
+                               save_ :
+                               (ctx.output_dir / save_).string(),
+                             sp, ctx.comm);
+
+        Vec2 lo = sp.lo, hi = sp.hi;
+        std::vector<dem::Balls::Record> balls = sp.balls;
+        const Vec2 c = 0.5 * (lo + hi);
+        double     D = 0;
+        if (type_ == "brazilian")
+          {
+            // The disc: balls wholly inside the inscribed circle.
+            D = std::min(hi.x() - lo.x(), hi.y() - lo.y());
+            std::vector<dem::Balls::Record> disc;
+            for (const auto &b : balls)
+              if ((b.x - c).norm() + b.radius <= 0.5 * D)
+                disc.push_back(b);
+            balls = disc;
+            double top = -1e300, bottom = 1e300;
+            for (const auto &b : balls)
+              top = std::max(top, b.x.y() + b.radius), bottom = std::min(bottom, b.x.y() - b.radius);
+            lo = Vec2(c.x() - 0.5 * D, bottom);
+            hi = Vec2(c.x() + 0.5 * D, top);
+          }
+        const double W0 = hi.x() - lo.x(), H0 = hi.y() - lo.y();
+        dem::Domain  domain;
+        domain.lo = lo - Vec2(W0, H0);
+        domain.hi = hi + Vec2(W0, H0);
+        dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
+        for (const auto &b : balls)
+          sim.add_ball(b);
+        const double m = 0.5 * std::max(W0, H0);
+        dem::Wall bottom, top;
+        bottom.p0 = Vec2(lo.x() - m, lo.y());
+        bottom.p1 = Vec2(hi.x() + m, lo.y());
+        top.p0    = Vec2(hi.x() + m, hi.y());
+        top.p1    = Vec2(lo.x() - m, hi.y());
+        bottom.velocity = Vec2(0, speed_);
+        top.velocity    = Vec2(0, -speed_);
+        sim.add_wall(bottom);
+        sim.add_wall(top);
+        if (type_ == "biaxial")
+          {
+            dem::Wall left, right;
+            left.p0  = Vec2(lo.x(), hi.y() + m);
+            left.p1  = Vec2(lo.x(), lo.y() - m);
+            right.p0 = Vec2(hi.x(), lo.y() - m);
+            right.p1 = Vec2(hi.x(), hi.y() + m);
+            left.servo = right.servo = true;
+            left.target_force = right.target_force = confine_ * H0;
+            sim.add_wall(left);
+            sim.add_wall(right);
+          }
+        sim.setup();
+        for (auto &w : sim.walls())
+          if (w.servo)
+            w.max_speed = 1e-4 * sp_.rmin / sim.time_step();
+        const long n_bonds = sim.install_bonds(bond_, strength_, gap_);
+        ctx.pcout << "lab: " << type_ << " test, " << sim.total_balls() << " balls, " << n_bonds
+                  << " bonds, dt = " << sim.time_step() << " s" << std::endl;
+
+        // Reference positions for the strain fit (rank 0).
+        std::vector<Vec2> x0;
+        if (root)
+          for (const auto &b : sim.gather_balls())
+            x0.push_back(b.x);
+        else
+          sim.gather_balls();
+        const Vec2 mlo = c - 0.4 * Vec2(W0, H0), mhi = c + 0.4 * Vec2(W0, H0);
+
+        CsvWriter history(ctx.output_dir / "history.csv",
+                          {"step", "t", "axial_strain_platens", "axial_strain", "lateral_strain",
+                           "axial_stress_MPa", "axial_stress_love_weber_MPa",
+                           "lateral_stress_love_weber_MPa", "cracks_tension", "cracks_shear"},
+                          ctx.comm);
+        std::vector<double> e_ax, e_lat, s_ax, cracks_n, e_pl;
+        double peak = 0, peak_force = 0;
+        std::size_t peak_index = 0;
+        BallVtkSeries vtk(ctx.output_dir, ctx.comm);
+        vtk.write(sim);
+        while (true)
+          {
+            sim.cycle(every_);
+            auto &walls = sim.walls();
+            const double H = walls[1].p0.y() - walls[0].p0.y();
+            if (type_ == "biaxial")
+              walls[2].target_force = walls[3].target_force = confine_ * H;
+            const double F = 0.5 * (walls[0].normal_force() + walls[1].normal_force());
+            const double sigma =
+              type_ == "brazilian" ? 2 * F / (M_PI * D) : F / W0; // Pa, unit thickness
+            // Affine fit of the ball displacements in the measurement region.
+            const auto all = sim.gather_balls();
+            double ex = 0, ey = 0;
+            if (root)
+              {
+                std::vector<double> px, ux, py, uy;
+                for (std::size_t k = 0; k < all.size() && k < x0.size(); ++k)
+                  {
+                    const Vec2 &p = x0[k];
+                    if (p.x() < mlo.x() || p.x() > mhi.x() || p.y() < mlo.y() || p.y() > mhi.y())
+                      continue;
+                    px.push_back(p.x());
+                    ux.push_back(all[k].x.x() - p.x());
+                    py.push_back(p.y());
+                    uy.push_back(all[k].x.y() - p.y());
+                  }
+                ex = slope(px, ux);
+                ey = slope(py, uy);
+              }
+            double e[2] = {ex, ey};
+            MPI_Bcast(e, 2, MPI_DOUBLE, 0, ctx.comm);
+            const Eigen::Matrix2d lw = sim.average_stress(mlo, mhi);
+            const auto &d = sim.diagnostics();
+            const double eps_pl = (H0 - H) / H0;
+            history.row({double(d.step), d.time, eps_pl, -e[1], -e[0], sigma / 1e6,
+                         -lw(1, 1) / 1e6, -lw(0, 0) / 1e6, double(d.cracks_tension),
+                         double(d.cracks_shear)});
+            e_pl.push_back(eps_pl);
+            e_ax.push_back(-e[1]);
+            e_lat.push_back(-e[0]);
+            s_ax.push_back(sigma);
+            cracks_n.push_back(d.cracks_tension + d.cracks_shear);
+            if (sigma > peak)
+              {
+                peak       = sigma;
+                peak_force = F;
+                peak_index = s_ax.size() - 1;
+              }
+            progress.update(sim, std::min(1.0, eps_pl / max_strain_));
+            if ((peak > 0 && sigma < post_peak_ * peak && s_ax.size() > peak_index + 2) ||
+                eps_pl > max_strain_)
+              break;
+          }
+        vtk.write(sim);
+
+        // Moduli from the pre-peak stretch between 10 % and 50 % of the peak.
+        std::vector<double> xs, ys, ls;
+        for (std::size_t k = 0; k <= peak_index; ++k)
+          if (s_ax[k] >= 0.1 * peak && s_ax[k] <= 0.5 * peak)
+            {
+              xs.push_back(e_ax[k]);
+              ys.push_back(s_ax[k]);
+              ls.push_back(e_lat[k]);
+            }
+        const double E  = xs.size() >= 2 ? slope(xs, ys) : 0.0;
+        const double nu = xs.size() >= 2 ? -slope(xs, ls) : 0.0;
+        // Crack initiation: the stress when the cracks first exceed 1 % of those at the peak.
+        double sigma_ci = 0;
+        for (std::size_t k = 0; k <= peak_index; ++k)
+          if (cracks_n[k] > 0.01 * cracks_n[peak_index])
+            {
+              sigma_ci = s_ax[k];
+              break;
+            }
+        const auto cracks = sim.gather_cracks();
+        const auto &d     = sim.diagnostics();
+        summary.set("test", type_);
+        summary.set("balls", sim.total_balls());
+        summary.set("bonds_installed", n_bonds);
+        summary.set("porosity", sp.porosity);
+        summary.set("time_step_s", sim.time_step());
+        summary.set("peak_stress_MPa", peak / 1e6);
+        if (type_ == "uniaxial")
+          summary.set("ucs_MPa", peak / 1e6);
+        if (type_ == "brazilian")
+          summary.set("tensile_strength_MPa", peak / 1e6);
+        summary.set("peak_force_N", peak_force);
+        summary.set("youngs_modulus_GPa", E / 1e9);
+        summary.set("poisson_ratio", nu);
+        summary.set("crack_initiation_stress_MPa", sigma_ci / 1e6);
+        summary.set("cracks_tension", d.cracks_tension);
+        summary.set("cracks_shear", d.cracks_shear);
+        summary.set("cracks_at_peak", cracks_n[peak_index]);
+        summary.set("steps", static_cast<long>(sim.step()));
+        ctx.pcout << "lab: peak " << peak / 1e6 << " MPa, E " << E / 1e9 << " GPa, nu " << nu
+                  << ", cracks " << d.cracks_tension << " tension + " << d.cracks_shear
+                  << " shear" << std::endl;
+        if (root)
+          {
+            write_cracks_csv(ctx.output_dir / "cracks.csv", cracks);
+            std::vector<double> s_mpa;
+            for (const double s : s_ax)
+              s_mpa.push_back(s / 1e6);
+            write_svg_plot(ctx.output_dir / "stress_strain.svg",
+                           {type_ + " test: stress against strain", "strain (-)", "stress (MPa)"},
+                           {{"axial (balls)", e_ax, s_mpa},
+                            {"axial (platens)", e_pl, s_mpa, false, true},
+                            {"lateral (balls)", e_lat, s_mpa}});
+            write_crack_map(ctx.output_dir / "crack_map.svg",
+                            type_ + " test: cracks at the end (" + std::to_string(cracks.size()) + ")",
+                            sim.gather_balls(), cracks, lo, hi);
+          }
+        else
+          sim.gather_balls();
+      }
+
+    private:
+      DemConfig                 dem_;
+      dem::SpecimenParameters   sp_;
+      dem::ParallelBondLaw      bond_;
+      dem::BondStrengths        strength_;
+      double                    gap_ = 0, speed_ = 0, confine_ = 0, post_peak_ = 0, max_strain_ = 0;
+      std::string               load_, save_, type_;
+      unsigned int              every_ = 500;
+    };
+  } // namespace
+
+  std::unique_ptr<Scene> make_lab_scene() { return std::make_unique<LabScene>(); }
+} // namespace cairn

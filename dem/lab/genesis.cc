@@ -1,0 +1,217 @@
+#include "genesis.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "dem/error.h"
+#include "dem/random.h"
+
+namespace cairn::dem
+{
+  namespace
+  {
+    /// Four servo walls around [lo, hi], each longer than its side so the corners stay closed
+    /// while they move; drawn so that their inward normals point into the box (walls.h).
+    std::vector<Wall> container(const Vec2 &lo, const Vec2 &hi)
+    {
+      const double m = 0.2 * std::max(hi.x() - lo.x(), hi.y() - lo.y());
+      Wall         left, bottom, right, top;
+      left.p0   = Vec2(lo.x(), hi.y() + m);
+      left.p1   = Vec2(lo.x(), lo.y() - m);
+      bottom.p0 = Vec2(lo.x() - m, lo.y());
+      bottom.p1 = Vec2(hi.x() + m, lo.y());
+      right.p0  = Vec2(hi.x(), lo.y() - m);
+      right.p1  = Vec2(hi.x(), hi.y() + m);
+      top.p0    = Vec2(hi.x() + m, hi.y());
+      top.p1    = Vec2(lo.x() - m, hi.y());
+      return {left, bottom, right, top};
+    }
+
+    void set_friction(ContactModel &m, double mu)
+    {
+      std::visit([mu](auto &law) { law.mu = mu; }, m);
+    }
+  } // namespace
+
+  double porosity(const std::vector<Balls::Record> &balls, const Vec2 &lo, const Vec2 &hi)
+  {
+    double solid = 0;
+    for (const auto &b : balls)
+      solid += M_PI * b.radius * b.radius;
+    return 1 - solid / ((hi.x() - lo.x()) * (hi.y() - lo.y()));
+  }
+
+  Specimen make_specimen(MPI_Comm comm, const SpecimenParameters &prm,
+                         SimulationParameters sim_prm, ContactModel ball_law,
+                         ContactModel wall_law,
+                         const std::function<void(const Simulation &, const char *)> &progress)
+  {
+    require_positive("Specimen/width", prm.width);
+    require_positive("Specimen/height", prm.height);
+    require_positive("Specimen/minimum radius", prm.rmin);
+    require_positive("Specimen/density", prm.density);
+    if (prm.rmax < prm.rmin)
+      throw InputError("Specimen/maximum radius: must not be below the minimum radius");
+    if (!(prm.porosity > 0.05 && prm.porosity < 0.6))
+      throw InputError("Specimen/porosity: must be in (0.05, 0.6), got " +
+                       std::to_string(prm.porosity));
+    require_positive("Specimen/isotropic stress", prm.isotropic_stress);
+    if (prm.width < 6 * prm.rmax || prm.height < 6 * prm.rmax)
+      throw InputError("Specimen/width: the container must be at least 6 maximum radii wide");
+
+    // Number of balls for the target porosity, E[R^2] of the uniform radius distribution.
+    const double r2 = prm.rmax > prm.rmin ?
+                        (std::pow(prm.rmax, 3) - std::pow(prm.rmin, 3)) / (3 * (prm.rmax - prm.rmin)) :
+                        prm.rmin * prm.rmin;
+    const Vec2   lo(0, 0), hi(prm.width, prm.height);
+    const long   n = std::lround((1 - prm.porosity) * prm.width * prm.height / (M_PI * r2));
+    if (n < 4)
+      throw InputError("Specimen/width: the container holds fewer than 4 balls");
+
+    const double initial = 0.5; // radius factor of the initial cloud
+    const double mu_ball = std::visit([](const auto &l) { return l.mu; }, ball_law);
+    set_friction(ball_law, 0.0);
+    set_friction(wall_law, 0.0);
+    sim_prm.max_radius    = prm.rmax;
+    sim_prm.local_damping = 0.7;
+    sim_prm.gravity       = Vec2::Zero();
+    sim_prm.time_step     = 0;
+    Domain domain;
+    const double margin = 0.25 * std::max(prm.width, prm.height);
+    domain.lo = lo - Vec2(margin, margin);
+    domain.hi = hi + Vec2(margin, margin);
+    Simulation sim(comm, domain, sim_prm, ball_law, wall_law);
+    Random     rng(prm.seed);
+    for (long k = 0; k < n; ++k)
+      {
+        const double R = prm.rmin + (prm.rmax - prm.rmin) * rng.uniform();
+        const Vec2   x(rng.uniform(lo.x() + prm.rmax, hi.x() - prm.rmax),
+                       rng.uniform(lo.y() + prm.rmax, hi.y() - prm.rmax));
+        sim.add_ball(Simulation::make_ball(k, x, initial * R, prm.density));
+      }
+    for (const auto &w : container(lo, hi))
+      sim.add_wall(w);
+    sim.setup();
+
+    // Radius expansion in stages, each relaxed for a few hundred steps.
+    const int stages = 10;
+    for (int s = 0; s < stages; ++s)
+      {
+        sim.scale_radii(std::pow(1.0 / initial, 1.0 / stages));
+        sim.cycle(300);
+        progress(sim, "expansion");
+      }
+    // Isotropic stress with servo walls (REFERENCE.md 3.2); the wall force targets follow the
+    // current side lengths. Ball friction is back on (frictionless walls): the packing jams
+    // instead of compacting for ever under the servo.
+    sim.set_friction(mu_ball, 0.0);
+    auto &walls = sim.walls();
+    for (auto &w : walls)
+      {
+        w.servo     = true;
+        w.max_speed = 1e-4 * prm.rmin / sim.time_step(); // 1e-4 of a radius per step at most
+      }
+    auto update_targets = [&] {
+      const double W = walls[2].p0.x() - walls[0].p0.x(), H = walls[3].p0.y() - walls[1].p0.y();
+      walls[0].target_force = walls[2].target_force = prm.isotropic_stress * H;
+      walls[1].target_force = walls[3].target_force = prm.isotropic_stress * W;
+    };
+    bool done = false;
+    while (!done && sim.step() < prm.max_steps)
+      {
+        update_targets();
+        sim.cycle(200);
+        bool stress_ok = true;
+        for (const auto &w : walls)
+          stress_ok = stress_ok && std::abs(w.normal_force() / w.target_force - 1) < prm.stress_tolerance;
+        done = stress_ok && sim.diagnostics().unbalanced_ratio < prm.ratio_tolerance;
+        progress(sim, "isotropic stress");
+      }
+    if (!done)
+      throw std::runtime_error("specimen genesis: no equilibrium at the isotropic stress after " +
+                               std::to_string(prm.max_steps) + " steps (Specimen/maximum steps)");
+
+    Specimen out;
+    // Floaters: fewer than min_contacts touching contacts.
+    out.floaters_removed = sim.remove_balls(
+      [&](const Balls::Record &, int contacts) { return contacts < prm.min_contacts; });
+    out.balls = sim.gather_balls();
+    // Every rank gets the specimen.
+    {
+      unsigned long long count = out.balls.size();
+      MPI_Bcast(&count, 1, MPI_UNSIGNED_LONG_LONG, 0, comm);
+      out.balls.resize(count);
+      MPI_Bcast(static_cast<void *>(out.balls.data()), static_cast<int>(count * sizeof(Balls::Record)),
+                MPI_BYTE, 0, comm);
+    }
+    for (auto &b : out.balls)
+      {
+        b.v     = Vec2::Zero();
+        b.omega = 0;
+        b.theta = 0;
+        b.fixity = 0;
+        b.f_ext = Vec2::Zero();
+      }
+    out.lo       = Vec2(walls[0].p0.x(), walls[1].p0.y());
+    out.hi       = Vec2(walls[2].p0.x(), walls[3].p0.y());
+    out.porosity = porosity(out.balls, out.lo, out.hi);
+    out.steps    = sim.step();
+    return out;
+  }
+
+  void save_specimen(const std::string &path, const Specimen &s, MPI_Comm comm)
+  {
+    int rank;
+    MPI_Comm_rank(comm, &rank);
+    if (rank != 0)
+      return;
+    const std::string tmp = path + ".tmp";
+    FILE *f = std::fopen(tmp.c_str(), "w");
+    if (!f)
+      throw InputError("Specimen/save to: cannot write " + path);
+    std::fprintf(f, "# cairn specimen\n# box %.17g %.17g %.17g %.17g\n", s.lo.x(), s.lo.y(),
+                 s.hi.x(), s.hi.y());
+    std::fprintf(f, "id,x,y,radius,mass,inertia\n");
+    for (const auto &b : s.balls)
+      std::fprintf(f, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g\n", static_cast<long long>(b.id),
+                   b.x.x(), b.x.y(), b.radius, b.mass, b.inertia);
+    std::fclose(f);
+    std::rename(tmp.c_str(), path.c_str());
+  }
+
+  Specimen load_specimen(const std::string &path)
+  {
+    std::ifstream in(path);
+    if (!in)
+      throw InputError("Specimen/load from: cannot open " + path);
+    Specimen    s;
+    std::string line;
+    bool        box = false;
+    while (std::getline(in, line))
+      {
+        if (line.rfind("# box", 0) == 0)
+          {
+            std::istringstream l(line.substr(5));
+            l >> s.lo.x() >> s.lo.y() >> s.hi.x() >> s.hi.y();
+            box = !l.fail();
+            continue;
+          }
+        if (line.empty() || line[0] == '#' || line[0] == 'i')
+          continue;
+        Balls::Record b;
+        long long     id;
+        if (std::sscanf(line.c_str(), "%lld,%lf,%lf,%lf,%lf,%lf", &id, &b.x.x(), &b.x.y(),
+                        &b.radius, &b.mass, &b.inertia) != 6)
+          throw InputError("Specimen/load from: " + path + ": cannot read line \"" + line + "\"");
+        b.id = id;
+        s.balls.push_back(b);
+      }
+    if (!box || s.balls.empty())
+      throw InputError("Specimen/load from: " + path + " is not a cairn specimen file");
+    s.porosity = porosity(s.balls, s.lo, s.hi);
+    return s;
+  }
+} // namespace cairn::dem

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <mpi.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dem/simulation.h"
+
+namespace cairn::dem
+{
+  /// The PFC specimen-genesis procedure's settings (Potyondy & Cundall 2004, section 2.2).
+  struct SpecimenParameters
+  {
+    double        width = 0.0317, height = 0.0634; ///< container (m)
+    double        rmin = 0.27e-3, rmax = 0.45e-3;   ///< radii uniform in [rmin, rmax] (m)
+    double        density          = 2630;          ///< kg/m^3
+    double        porosity         = 0.16;          ///< target 2D porosity of the container
+    double        isotropic_stress = 0.1e6;         ///< installed with servo walls (Pa)
+    double        stress_tolerance = 0.05;          ///< relative, on every wall
+    double        ratio_tolerance  = 5e-3;          ///< unbalanced-force ratio at the end
+    int           min_contacts     = 3;             ///< balls with fewer are floaters, removed
+    std::uint64_t seed             = 1;
+    std::uint64_t max_steps        = 400000;
+  };
+
+  /// A packed specimen: balls at rest in the box [lo, hi] that the walls enclose.
+  struct Specimen
+  {
+    std::vector<Balls::Record> balls;
+    Vec2                       lo = Vec2::Zero(), hi = Vec2::Zero();
+    long                       floaters_removed = 0;
+    double                     porosity         = 0;
+    std::uint64_t              steps            = 0;
+  };
+
+  /**
+   * @brief Makes a specimen the PFC way: balls at half their radii at random positions in the
+   * container, radius expansion to the target porosity, servo walls install the isotropic
+   * stress, floaters removed. Friction is off during genesis (a denser packing); the laws'
+   * other constants are used as given. Every rank returns the same specimen.
+   * `progress` is called between chunks of steps.
+   */
+  Specimen make_specimen(MPI_Comm comm, const SpecimenParameters &prm,
+                         SimulationParameters sim_prm, ContactModel ball_law,
+                         ContactModel wall_law,
+                         const std::function<void(const Simulation &, const char *)> &progress);
+
+  /// Writes the specimen as CSV (rank 0): header lines with the box, then id,x,y,radius,mass.
+  void save_specimen(const std::string &path, const Specimen &s, MPI_Comm comm);
+  /// Reads a specimen written by save_specimen (every rank); InputError if missing or bad.
+  Specimen load_specimen(const std::string &path);
+
+  /// 2D porosity of balls in a box: 1 - sum(pi R^2) / area.
+  double porosity(const std::vector<Balls::Record> &balls, const Vec2 &lo, const Vec2 &hi);
+} // namespace cairn::dem
