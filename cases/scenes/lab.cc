@@ -159,7 +159,7 @@ namespace cairn
                                     });
             ctx.pcout << "lab: " << sp.balls.size() << " balls, porosity " << sp.porosity
                       << ", " << sp.floaters_removed << " floaters removed, " << sp.steps
-                      << " steps" << std::endl;
+                      << " steps, box " << (sp.hi - sp.lo).transpose() << " m" << std::endl;
           }
         if (!save_.empty())
           dem::save_specimen(std::filesystem::path(save_).is_absolute() ?

@@ -84,26 +84,62 @@ namespace cairn::dem
     domain.lo = lo - Vec2(margin, margin);
     domain.hi = hi + Vec2(margin, margin);
     Simulation sim(comm, domain, sim_prm, ball_law, wall_law);
-    Random     rng(prm.seed);
-    for (long k = 0; k < n; ++k)
-      {
-        const double R = prm.rmin + (prm.rmax - prm.rmin) * rng.uniform();
-        const Vec2   x(rng.uniform(lo.x() + prm.rmax, hi.x() - prm.rmax),
-                       rng.uniform(lo.y() + prm.rmax, hi.y() - prm.rmax));
-        sim.add_ball(Simulation::make_ball(k, x, initial * R, prm.density));
-      }
+    Random rng(prm.seed);
+    // Random positions without overlap at the initial radii (rejection on a grid of cells of
+    // the largest diameter, so that each try looks at 9 cells).
+    {
+      const double cell = 2 * initial * prm.rmax;
+      const long   nx = std::max(1L, long(prm.width / cell)), ny = std::max(1L, long(prm.height / cell));
+      std::vector<std::vector<std::size_t>> grid(nx * ny);
+      std::vector<Vec2>   xs;
+      std::vector<double> rs;
+      for (long k = 0; k < n; ++k)
+        {
+          const double R = initial * (prm.rmin + (prm.rmax - prm.rmin) * rng.uniform());
+          bool         placed = false;
+          for (int attempt = 0; attempt < 10000 && !placed; ++attempt)
+            {
+              const Vec2 x(rng.uniform(lo.x() + R, hi.x() - R), rng.uniform(lo.y() + R, hi.y() - R));
+              const long cx = std::min(nx - 1, long(x.x() / cell)), cy = std::min(ny - 1, long(x.y() / cell));
+              bool       free = true;
+              for (long gy = std::max(0L, cy - 1); gy <= std::min(ny - 1, cy + 1) && free; ++gy)
+                for (long gx = std::max(0L, cx - 1); gx <= std::min(nx - 1, cx + 1) && free; ++gx)
+                  for (const std::size_t j : grid[gy * nx + gx])
+                    if ((xs[j] - x).squaredNorm() < (rs[j] + R) * (rs[j] + R))
+                      {
+                        free = false;
+                        break;
+                      }
+              if (free)
+                {
+                  grid[cy * nx + cx].push_back(xs.size());
+                  xs.push_back(x);
+                  rs.push_back(R);
+                  placed = true;
+                }
+            }
+          if (!placed)
+            throw InputError("Specimen/porosity: cannot place the balls at half radius; "
+                             "the target porosity is too low");
+        }
+      for (std::size_t k = 0; k < xs.size(); ++k)
+        sim.add_ball(Simulation::make_ball(static_cast<BallId>(k), xs[k], rs[k], prm.density));
+    }
     for (const auto &w : container(lo, hi))
       sim.add_wall(w);
     sim.setup();
 
-    // Radius expansion in stages, each relaxed for a few hundred steps.
-    const int stages = 10;
+    // Radius expansion in stages, each relaxed for a few hundred steps, then the kinetic
+    // energy is let out with the walls still fixed.
+    const int stages = 20;
     for (int s = 0; s < stages; ++s)
       {
         sim.scale_radii(std::pow(1.0 / initial, 1.0 / stages));
-        sim.cycle(300);
+        sim.cycle(400);
         progress(sim, "expansion");
       }
+    for (int k = 0; k < 100 && sim.diagnostics().unbalanced_ratio > 1e-2; ++k)
+      sim.cycle(200);
     // Isotropic stress with servo walls (REFERENCE.md 3.2); the wall force targets follow the
     // current side lengths. Ball friction is back on (frictionless walls): the packing jams
     // instead of compacting for ever under the servo.
