@@ -163,7 +163,7 @@ namespace cairn::dem
     setup_done_   = true;
     need_rebuild_ = true;
     detect_contacts();
-    if (prm_.time_step > 0 && prm_.time_step > dt_crit_)
+    if (prm_.time_step > 0 && prm_.time_step > dt_crit_ && !prm_.allow_above_critical)
       throw InputError("Time stepping/time step: " + fmt(prm_.time_step) +
                        " s is above the critical step " + fmt(dt_crit_) +
                        " s of this scene (min sqrt(m/k) over the balls)");
@@ -387,7 +387,7 @@ namespace cairn::dem
       dt_crit_ = 1.0; // every ball is fixed
     if (prm_.time_step > 0)
       {
-        if (prm_.time_step > dt_crit_ && step_ > 0)
+        if (prm_.time_step > dt_crit_ && step_ > 0 && !prm_.allow_above_critical)
           throw std::runtime_error(
             "step " + std::to_string(step_) + ": the time step " + fmt(prm_.time_step) +
             " s is now above the critical step " + fmt(dt_crit_) +
@@ -481,6 +481,22 @@ namespace cairn::dem
           }
         balls_.x[i] += v * dt;
         balls_.theta[i] += balls_.omega[i] * dt;
+        // Guards: a non-finite force or a jump of more than a fraction of the radius in one
+        // step means the run has gone unstable; stop while the output is still meaningful.
+        if (!(std::isfinite(F.x()) && std::isfinite(F.y()) && std::isfinite(M)))
+          guard_failure_ = "step " + std::to_string(step_) + ": the force on ball " +
+                           std::to_string(balls_.id[i]) +
+                           " is not finite: the run is unstable (time step " + fmt(dt) +
+                           " s against a critical step " + fmt(dt_crit_) + " s?)";
+        else if ((v * dt).squaredNorm() > prm_.guard_fraction * prm_.guard_fraction *
+                                             balls_.radius[i] * balls_.radius[i])
+          guard_failure_ = "step " + std::to_string(step_) + ": ball " +
+                           std::to_string(balls_.id[i]) + " moved " + fmt((v * dt).norm()) +
+                           " m in one step, more than " + fmt(prm_.guard_fraction) +
+                           " of its radius " + fmt(balls_.radius[i]) +
+                           " m: the time step is too large for the stiffness (dt " + fmt(dt) +
+                           " s, critical " + fmt(dt_crit_) +
+                           " s) or an impact is too fast; lower Time stepping/safety factor";
         if (energy || diagnose)
           {
             const Vec2   vm = 0.5 * (v0 + v);
@@ -509,6 +525,14 @@ namespace cairn::dem
         MPI_Allreduce(&damping, &global, 1, MPI_DOUBLE, MPI_SUM, comm_);
         damping_work_ -= global;
       }
+    // Every rank learns of a guard failure (one int per step; only when there is a failure
+    // does it cost a message more).
+    int bad = !guard_failure_.empty(), any_bad = bad;
+    if (decomp_->n_ranks() > 1)
+      MPI_Allreduce(&bad, &any_bad, 1, MPI_INT, MPI_MAX, comm_);
+    if (any_bad)
+      throw GuardError(bad ? guard_failure_ :
+                             "step " + std::to_string(step_) + ": the run went unstable on another rank");
     update_walls();
     decomp_->update_ghosts(balls_);
     ++step_;

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -29,6 +31,8 @@ namespace cairn::dem
     double skin           = 0.0;          ///< m; 0 = 0.2 x the mean radius
     bool   track_energy   = false;        ///< accumulate kinetic, strain and damping energy
     double max_radius     = 0.0;          ///< m; 0 = from the balls. Larger if radii will grow
+    double guard_fraction = 0.5;          ///< stop if a ball moves more than this x R per step
+    bool   allow_above_critical = false;  ///< accept a step above the estimate (studies only)
   };
 
   /// Strengths of the bonds: normal distributions truncated at zero, drawn per bond from a
@@ -38,6 +42,13 @@ namespace cairn::dem
     double        tensile_mean = 0, tensile_std = 0; ///< Pa
     double        shear_mean = 0, shear_std = 0;     ///< Pa
     std::uint64_t seed = 1;
+  };
+
+  /// The run went unstable (NaN force, a ball jumping more than a fraction of its radius).
+  class GuardError : public std::runtime_error
+  {
+  public:
+    explicit GuardError(const std::string &what) : std::runtime_error(what) {}
   };
 
   /// Global measures of the state after a step (reduced over all ranks).
@@ -206,6 +217,7 @@ namespace cairn::dem
     std::vector<Crack>     cracks_; ///< cracks recorded by this rank
     long                   cracks_local_[3] = {0, 0, 0};
     double                 bond_energy_ = 0;
+    std::string            guard_failure_;
   };
 
   template <typename Predicate>

@@ -203,4 +203,12 @@ cairn_bad_input(no_balls "no balls" ${_d} --set "Deposition/rows=0")
 set(_k ${CMAKE_SOURCE_DIR}/cases/verification/kelvin_relaxation.prm)
 cairn_bad_input(negative_kelvin_dashpot "Contact/Viscoelastic/Normal/C_k" ${_k}
   --set "Contact/Viscoelastic/Normal/C_k=-1")
+# The blow-up guard: a step 3.3 times the critical-step estimate (allowed explicitly) makes the
+# lattice unstable within a few steps; the run must stop with one line naming the step and the
+# ball, exit code 1.
+add_test(NAME guard.unstable_step
+  COMMAND ${CAIRN_EXPECT_ERROR} 1 "moved" -- $<TARGET_FILE:cairn>
+          ${CMAKE_SOURCE_DIR}/cases/bench/lattice.prm --set "Time stepping/time step=1e-4"
+          --set "Time stepping/allow above critical=true" --set "Lattice/balls=2000"
+          --set "Lattice/steps=5000" --output ${CMAKE_CURRENT_BINARY_DIR}/runs/guard_unstable)
 cairn_bad_input(unknown_model "Contact/model" ${_k} --set "Contact/model=maxwell")

@@ -146,6 +146,12 @@ namespace cairn
                       "min(sqrt(m/k), sqrt(I/k_rot)). A step above the critical one is refused.");
     prm.declare_entry("safety factor", std::to_string(d.safety_factor), Double(),
                       "Fraction of the critical step used by the automatic step, in (0, 1].");
+    prm.declare_entry("allow above critical", "false", Bool(),
+                      "Accept a time step above the critical-step estimate (stability studies "
+                      "only: the blow-up guard then stops an unstable run).");
+    prm.declare_entry("guard fraction", "0.5", Double(),
+                      "Stop the run if a ball moves more than this fraction of its radius in "
+                      "one step (a blow-up).");
     prm.leave_subsection();
 
     prm.enter_subsection("Contact detection");
@@ -188,6 +194,9 @@ namespace cairn
     prm.enter_subsection("Time stepping");
     c.sim.time_step     = prm.get_double("time step");
     c.sim.safety_factor = prm.get_double("safety factor");
+    c.sim.allow_above_critical = prm.get_bool("allow above critical");
+    c.sim.guard_fraction       = prm.get_double("guard fraction");
+    require_positive("Time stepping/guard fraction", c.sim.guard_fraction);
     prm.leave_subsection();
 
     prm.enter_subsection("Contact detection");
