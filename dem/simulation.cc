@@ -855,20 +855,28 @@ namespace cairn::dem
   void Simulation::scale_radii(const double factor)
   {
     require_positive("radius scale factor", factor);
-    for (std::size_t i = 0; i < balls_.size(); ++i)
-      {
-        balls_.radius[i] *= factor;
-        balls_.mass[i] *= factor * factor;
-        balls_.inertia[i] *= factor * factor * factor * factor;
-      }
+    scale_radii([factor](const Balls::Record &, int) { return factor; });
+  }
+
+  void Simulation::scale_radii(const std::function<double(const Balls::Record &, int)> &factor)
+  {
+    const std::vector<int> counts = contact_counts();
     double local = 0, global = 0;
     for (std::size_t i = 0; i < balls_.n_owned; ++i)
-      local = std::max(local, balls_.radius[i]);
+      {
+        const double f = factor(balls_.record(i), counts[i]);
+        balls_.radius[i] *= f;
+        balls_.mass[i] *= f * f;
+        balls_.inertia[i] *= f * f * f * f;
+        local = std::max(local, balls_.radius[i]);
+      }
     MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, comm_);
     if (2 * global + skin_ > reach_ * (1 + 1e-12))
       throw InputError("radius expansion: the radii grow beyond the largest radius the "
                        "decomposition was set up for (SimulationParameters::max_radius)");
+    // Ghost copies get the new radii at the rebuild that follows.
     need_rebuild_ = true;
+    detect_contacts();
   }
 
   std::vector<int> Simulation::contact_counts() const

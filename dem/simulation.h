@@ -3,6 +3,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -146,6 +147,9 @@ namespace cairn::dem
 
     /// Multiplies every radius by `factor` (masses follow, density kept): radius expansion.
     void scale_radii(double factor);
+    /// Multiplies each owned ball's radius by factor(record, touching contacts) (floater
+    /// growth); the radii must stay within SimulationParameters::max_radius.
+    void scale_radii(const std::function<double(const Balls::Record &, int)> &factor);
     /// Removes the owned balls for which `remove(record, touching contacts)` is true (floaters);
     /// returns how many were removed on all ranks.
     template <typename Predicate>

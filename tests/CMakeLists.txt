@@ -171,6 +171,49 @@ cairn_case(kelvin_pile verification/kelvin_pile.prm
         "mean_overlap_ratio_all_contacts_final > 1 + 0.5*(mean_overlap_ratio_relaxed - 1)")
 # <<< viscoelastic sweep and pile
 
+# ------------------------------------------------------------------ bonded-particle rock
+# Elastic bonded lattice (unbreakable bonds) against the closed-form lattice moduli
+# (REFERENCE.md 3.3). The issue allows 2 %; the discrete answer is exact for an affine field,
+# up to the geometric nonlinearity O(eps) = 1e-4 and the residual imbalance (ratio 1e-7):
+# 2e-3 is checked. With k_n = k_s the closed form has nu = 0: checked absolutely.
+cairn_case(bonded_lattice verification/bonded_lattice.prm
+  CHECK "youngs_modulus_relative_error < 2e-3" "abs(poisson_ratio_2d) < 2e-3"
+        "abs(youngs_modulus_2d_closed_form_GPa - 2*math.sqrt(3)*4e10*8e10/(3*4e10+4e10)/1e9) < 1e-9")
+cairn_case(bonded_lattice_ks verification/bonded_lattice.prm
+  SET "Contact/shear stiffness=5e9" "Bonds/stiffness ratio=2.5"
+  CHECK "youngs_modulus_relative_error < 2e-3" "poisson_ratio_relative_error < 2e-3")
+
+# A small specimen (10 x 20 mm, Lac du Bonnet micro-parameters) made once and saved; the lab
+# tests load it. Genesis checks: a packed, bonded specimen (porosity below 0.3 after floater
+# removal; few floaters removed).
+set(_spec ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_specimen/specimen.csv)
+cairn_case(lab_specimen lab/uniaxial.prm
+  SET "Specimen/width=0.01" "Specimen/height=0.02" "Specimen/save to=specimen.csv"
+  CHECK "porosity < 0.3" "balls > 300" "ucs_MPa > 0" "cracks_tension > 0")
+cairn_case(lab_uniaxial_1rank lab/uniaxial.prm SET "Specimen/load from=${_spec}")
+cairn_case(lab_uniaxial_2ranks lab/uniaxial.prm NP 2 SET "Specimen/load from=${_spec}")
+cairn_case(lab_uniaxial_half_speed lab/uniaxial.prm
+  SET "Specimen/load from=${_spec}" "Test/platen speed=0.025")
+cairn_case(lab_brazilian lab/brazilian.prm SET "Specimen/load from=${_spec}"
+  CHECK "tensile_strength_MPa > 0" "cracks_tension > 0")
+foreach(t lab_uniaxial_1rank lab_uniaxial_2ranks lab_uniaxial_half_speed lab_brazilian)
+  set_property(TEST ${t}.run APPEND PROPERTY FIXTURES_REQUIRED lab_specimen)
+endforeach()
+set(_cmp ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare_summaries.py)
+# The same seed and specimen on 1 and 2 ranks: the same cracks (the run is bitwise identical).
+add_test(NAME lab_uniaxial.ranks_agree
+  COMMAND ${_cmp} ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_1rank/summary.json
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_2ranks/summary.json
+          cracks_tension cracks_shear ucs_MPa)
+set_tests_properties(lab_uniaxial.ranks_agree PROPERTIES
+  FIXTURES_REQUIRED "lab_uniaxial_1rank;lab_uniaxial_2ranks")
+# Loading rate (issue 4): halving the platen speed changes the peak by less than 2 %.
+add_test(NAME lab_uniaxial.loading_rate
+  COMMAND ${_cmp} ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_1rank/summary.json
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_half_speed/summary.json ucs_MPa:0.02)
+set_tests_properties(lab_uniaxial.loading_rate PROPERTIES
+  FIXTURES_REQUIRED "lab_uniaxial_1rank;lab_uniaxial_half_speed")
+
 # ------------------------------------------------------------------ bad input
 # Each must exit with code 2 and one line on stderr that names the parameter.
 function(cairn_bad_input name pattern)
@@ -212,3 +255,5 @@ add_test(NAME guard.unstable_step
           --set "Time stepping/allow above critical=true" --set "Lattice/balls=2000"
           --set "Lattice/steps=5000" --output ${CMAKE_CURRENT_BINARY_DIR}/runs/guard_unstable)
 cairn_bad_input(unknown_model "Contact/model" ${_k} --set "Contact/model=maxwell")
+
+

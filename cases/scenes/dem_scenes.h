@@ -13,6 +13,7 @@ namespace cairn
   std::unique_ptr<Scene> make_gas_scene();
   std::unique_ptr<Scene> make_kelvin_relaxation_scene();
   std::unique_ptr<Scene> make_lab_scene();
+  std::unique_ptr<Scene> make_bonded_lattice_scene();
   std::unique_ptr<Scene> make_viscoelastic_sweep_scene();
   std::unique_ptr<Scene> make_kelvin_pile_scene();
 } // namespace cairn

@@ -291,7 +291,10 @@ namespace cairn
                 peak_index = s_ax.size() - 1;
               }
             progress.update(sim, std::min(1.0, eps_pl / max_strain_));
-            if ((peak > 0 && sigma < post_peak_ * peak && s_ax.size() > peak_index + 2) ||
+            // Past the peak: the stress has fallen below the set fraction of it after cracking
+            // began (early fluctuations of a fresh specimen are not a peak).
+            if ((peak > 0 && sigma < post_peak_ * peak && s_ax.size() > peak_index + 2 &&
+                 d.cracks_tension + d.cracks_shear > 0) ||
                 eps_pl > max_strain_)
               break;
           }

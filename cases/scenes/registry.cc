@@ -21,6 +21,8 @@ namespace cairn
        &make_kelvin_relaxation_scene},
       {"lab", "bonded specimen: genesis and uniaxial, biaxial or Brazilian test",
        &make_lab_scene},
+      {"bonded_lattice", "elastic bonded hexagonal lattice against its closed-form E and nu",
+       &make_bonded_lattice_scene},
       {"viscoelastic_sweep", "Kelvin contact: error and ns/update against dt/tau", &make_viscoelastic_sweep_scene},
       {"kelvin_pile", "gravity pile with Kelvin contacts creeping to its relaxed state", &make_kelvin_pile_scene},
       {"kirsch", "elastic far field around a circular hole vs Kirsch (issue 5)", &make_kirsch_scene},

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -72,7 +71,6 @@ namespace cairn::dem
       throw InputError("Specimen/width: the container holds fewer than 4 balls");
 
     const double initial = 0.5; // radius factor of the initial cloud
-    const double mu_ball = std::visit([](const auto &l) { return l.mu; }, ball_law);
     set_friction(ball_law, 0.0);
     set_friction(wall_law, 0.0);
     sim_prm.max_radius    = prm.rmax;
@@ -141,9 +139,7 @@ namespace cairn::dem
     for (int k = 0; k < 100 && sim.diagnostics().unbalanced_ratio > 1e-2; ++k)
       sim.cycle(200);
     // Isotropic stress with servo walls (REFERENCE.md 3.2); the wall force targets follow the
-    // current side lengths. Ball friction is back on (frictionless walls): the packing jams
-    // instead of compacting for ever under the servo.
-    sim.set_friction(mu_ball, 0.0);
+    // current side lengths. Still frictionless, as in PFC: a dense packing.
     auto &walls = sim.walls();
     for (auto &w : walls)
       {
@@ -171,7 +167,25 @@ namespace cairn::dem
                                std::to_string(prm.max_steps) + " steps (Specimen/maximum steps)");
 
     Specimen out;
-    // Floaters: fewer than min_contacts touching contacts.
+    // Floaters (fewer than min_contacts touching contacts) grow by 2 % at a time and the
+    // assembly is relaxed, until none is left or they would outgrow R_max (Potyondy &
+    // Cundall 2004); those left are removed.
+    for (int round = 0; round < 40; ++round)
+      {
+        const auto counts = sim.contact_counts();
+        long       floaters = 0, total = 0;
+        for (const int c : counts)
+          floaters += c < prm.min_contacts;
+        MPI_Allreduce(&floaters, &total, 1, MPI_LONG, MPI_SUM, comm);
+        if (total == 0)
+          break;
+        sim.scale_radii([&](const Balls::Record &b, int contacts) {
+          return contacts < prm.min_contacts && b.radius * 1.02 <= prm.rmax ? 1.02 : 1.0;
+        });
+        update_targets();
+        sim.cycle(300);
+        progress(sim, "floaters");
+      }
     out.floaters_removed = sim.remove_balls(
       [&](const Balls::Record &, int contacts) { return contacts < prm.min_contacts; });
     out.balls = sim.gather_balls();
