@@ -62,6 +62,10 @@ cairn_case(collision_damped verification/collision.prm
   SET "Damping/viscous normal ratio=0.3"
   CHECK "contact_duration_relative_error < 2e-3" "restitution_error < 2e-3"
         "abs(restitution_analytic - math.exp(-0.3*math.pi/math.sqrt(1-0.09))) < 1e-12")
+# JSON input (the same scene from a .json case, approach speed 2 m/s: the duration of a linear
+# contact does not depend on the speed).
+cairn_case(collision_json verification/collision.json
+  CHECK "contact_duration_relative_error < 1e-5" "parameters['Collision']['approach speed'] == '2'")
 # The same collision on 2 ranks (the balls sit on different ranks): the same analytic checks.
 cairn_case(collision_2ranks verification/collision.prm NP 2
   CHECK "contact_duration_relative_error < 1e-5" "abs(restitution - 1) < 1e-6")
@@ -257,3 +261,78 @@ add_test(NAME guard.unstable_step
 cairn_bad_input(unknown_model "Contact/model" ${_k} --set "Contact/model=maxwell")
 
 
+# >>> hard cases (issue 8; cases/hard/README.md)
+# 1. Time step at the edge: the undamped lattice, no slip (mu 1000), random velocities, 2x10^4
+# steps at 0.5, 0.9, 1.0 of the PFC estimate dt_est = 3.07e-5 s. Bounded: an unstable mode
+# multiplies the energy by orders of magnitude within 10^2-10^3 steps (5.34e-5 s blows up at
+# step 135), so a drift below 1e-3 means no growth; the fluctuation of the mid-step energy of
+# leapfrog is (omega dt)^2/4 of a mode's energy (derived in hard_oscillator.cc), at most
+# (omega_max dt)^2/4 = (2 f dt_est/dt_lim)^2/4 with dt_lim = 5.3307e-5 s: 0.083, 0.27, 0.33.
+foreach(_f 0.5 0.9 1.0)
+  if(_f STREQUAL "0.5")
+    set(_b 0.083)
+  elseif(_f STREQUAL "0.9")
+    set(_b 0.27)
+  else()
+    set(_b 0.33)
+  endif()
+  cairn_case(hard_timestep_${_f} hard/timestep_edge.prm SET "Time stepping/safety factor=${_f}"
+    CHECK "abs(time_step_s/critical_time_step_s - ${_f}) < 1e-12"
+          "abs(critical_time_step_s - math.sqrt(2700*math.pi*0.04/(6*6e10))) < 1e-6*critical_time_step_s"
+          "abs(energy_drift_relative) < 1e-3" "energy_fluctuation_relative < ${_b}")
+endforeach()
+# The true limit: dt_lim = 2/omega_max of the lattice's dynamical matrix (translation and
+# rotation, the engine's contact kinematics), computed by cases/hard/lattice_modes.py; it must
+# lie in the interval bisected by hand with the engine: stable 2x10^4 steps at 5.330e-5 s,
+# guard at step 315 at 5.332e-5 s.
+add_test(NAME hard_lattice_modes
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/cases/hard/lattice_modes.py --check 5.330e-5 5.332e-5)
+# Just below the true limit (0.994 dt_lim, 1.73 x the estimate, allowed explicitly): linear
+# stability holds, so the energy stays bounded (same bound on the drift as above).
+cairn_case(hard_timestep_below_limit hard/timestep_edge.prm
+  SET "Time stepping/time step=5.30e-5" "Time stepping/allow above critical=true"
+  CHECK "abs(energy_drift_relative) < 1e-3")
+# Just above it (1.013 dt_lim): the q = 0 rotation mode grows by ~1.3x per step; the guard must
+# stop the run with one line naming the ball and the step, exit code 1, never a silent NaN.
+add_test(NAME hard_timestep_above_limit
+  COMMAND ${CAIRN_EXPECT_ERROR} 1 "moved" -- $<TARGET_FILE:cairn>
+          ${CMAKE_SOURCE_DIR}/cases/hard/timestep_edge.prm --set "Time stepping/time step=5.40e-5"
+          --set "Time stepping/allow above critical=true"
+          --output ${CMAKE_CURRENT_BINARY_DIR}/runs/hard_timestep_above_limit)
+# 7. Long run (short form, 10^5 steps, omega dt = 0.65). Against the exact discrete solution
+# A cos(theta n): positions ~0.2 m carry ~4e-17 m of rounding per step against A = 5e-5 m, a
+# random walk of ~3e-10 A over 10^5 steps: 1e-8. Frequency from upward zero crossings (linear
+# interpolation, error bounded per crossing, not accumulating) over 10^4 periods: 1e-6 of
+# omega_num, and the measured shift against the continuous omega equals the predicted
+# (2/dt) asin(omega dt/2)/omega - 1 = 1.87e-2 to the same 1e-6. The mid-step energy fluctuates
+# by exactly (omega dt)^2/4 (algebra); its drift, as means over the first and last tenth (1059
+# periods, a non-integer number), is bounded by the fluctuation / periods ~ 1e-4. The leapfrog
+# invariant H is conserved up to round-off (1e-9). The contact never opens (min overlap
+# delta0 - A = 0.5 delta0) and is the one contact at every step.
+cairn_case(hard_oscillator hard/oscillator.prm
+  CHECK "abs(phase_error_vs_discrete_max_rad) < 1e-8"
+        "abs(frequency_error_vs_central_difference) < 1e-6"
+        "abs(frequency_error_vs_analytic - frequency_shift_predicted) < 1e-6"
+        "abs(frequency_shift_predicted - 2/omega_dt*math.asin(omega_dt/2) + 1) < 1e-12"
+        "abs(energy_fluctuation_relative - omega_dt**2/4) < 1e-6"
+        "abs(energy_drift_relative) < 1e-4" "abs(shadow_energy_drift_relative) < 1e-9"
+        "min_overlap_over_static > 0.5 - 1e-6" "contacts_min == 1" "contacts_max == 1")
+# Shear history: a tangential load F_t = 0.2 mu F0 stretches the shear spring to F_t/k_s on
+# average; the ball on a ball is an inverted pendulum, softer sideways by F0/(2R) = 5e-4 k_s,
+# so 2e-3. A reset of the shear state would shift the mean by up to 2 F_t/k_s (order 1). It
+# never slips (|F_s| <= 2 F_t < mu (F0 - k_n A)) and the contact never opens.
+cairn_case(hard_oscillator_shear hard/oscillator.prm SET "Oscillator/tangential load=0.2"
+  CHECK "tangential_mean_relative_error < 2e-3" "max_shear_over_friction_limit < 1"
+        "contacts_min == 1" "min_overlap_m > 0")
+# 3. Size contrast, radius ratio 10: the engine's touching contacts equal a brute-force count
+# over all pairs at every one of the 30 records (exact integers), on 1 and 2 ranks; the fines do
+# touch (2508 fine-large contacts when all are closed; rattling opens a few). Loose cages: the
+# fines bounce across their cages, the Verlet list is rebuilt many times, still exact.
+cairn_case(hard_size_contrast hard/size_contrast.prm
+  CHECK "records_checked == 30" "records_mismatched == 0" "mean_fine_large_contacts > 2400")
+cairn_case(hard_size_contrast_2ranks hard/size_contrast.prm NP 2
+  CHECK "records_checked == 30" "records_mismatched == 0" "mean_fine_large_contacts > 2400")
+cairn_case(hard_size_contrast_loose hard/size_contrast.prm
+  SET "Size contrast/fine overlap=-8e-3" "Size contrast/fine speed=10"
+  CHECK "records_checked == 30" "records_mismatched == 0" "list_builds > 5")
+# <<< hard cases

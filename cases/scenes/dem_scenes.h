@@ -16,4 +16,6 @@ namespace cairn
   std::unique_ptr<Scene> make_bonded_lattice_scene();
   std::unique_ptr<Scene> make_viscoelastic_sweep_scene();
   std::unique_ptr<Scene> make_kelvin_pile_scene();
+  std::unique_ptr<Scene> make_hard_oscillator_scene();
+  std::unique_ptr<Scene> make_hard_size_contrast_scene();
 } // namespace cairn

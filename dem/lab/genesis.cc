@@ -163,8 +163,24 @@ namespace cairn::dem
         progress(sim, "isotropic stress");
       }
     if (!done)
-      throw std::runtime_error("specimen genesis: no equilibrium at the isotropic stress after " +
-                               std::to_string(prm.max_steps) + " steps (Specimen/maximum steps)");
+      {
+        // Close enough (every wall within twice the stress tolerance) is accepted with a
+        // warning: the bonds lock the packing in any case; farther off is an error.
+        double worst = 0;
+        for (const auto &w : walls)
+          worst = std::max(worst, std::abs(w.normal_force() / w.target_force - 1));
+        if (worst > 2 * prm.stress_tolerance)
+          throw std::runtime_error(
+            "specimen genesis: the walls are still " + std::to_string(100 * worst) +
+            " % off the isotropic stress after " + std::to_string(prm.max_steps) +
+            " steps (raise Specimen/maximum steps or Specimen/stress tolerance)");
+        int rank;
+        MPI_Comm_rank(comm, &rank);
+        if (rank == 0)
+          std::printf("specimen genesis: warning: stopped at Specimen/maximum steps with the "
+                      "unbalanced-force ratio %.3g and the walls within %.2g %% of the stress\n",
+                      sim.diagnostics().unbalanced_ratio, 100 * worst);
+      }
 
     Specimen out;
     // Floaters (fewer than min_contacts touching contacts) grow by 2 % at a time and the
