@@ -68,6 +68,22 @@ namespace cairn::dem
               omega[i], radius[i], mass[i], inertia[i], fixity[i]};
     }
 
+    /// Copies ball `from` into slot `to` (all per-ball fields except the per-step sums); used
+    /// to compact the owned balls after migration or removal.
+    void move(std::size_t from, std::size_t to)
+    {
+      id[to]      = id[from];
+      x[to]       = x[from];
+      v[to]       = v[from];
+      f_ext[to]   = f_ext[from];
+      theta[to]   = theta[from];
+      omega[to]   = omega[from];
+      radius[to]  = radius[from];
+      mass[to]    = mass[from];
+      inertia[to] = inertia[from];
+      fixity[to]  = fixity[from];
+    }
+
     /// Appends a ball (as owned if no ghosts exist yet, else at the end).
     void push_back(const Record &r)
     {

@@ -149,18 +149,7 @@ namespace cairn::dem
       if (direction[i] < 0)
         {
           if (keep != i)
-            {
-              balls.id[keep]      = balls.id[i];
-              balls.x[keep]       = balls.x[i];
-              balls.v[keep]       = balls.v[i];
-              balls.f_ext[keep]   = balls.f_ext[i];
-              balls.theta[keep]   = balls.theta[i];
-              balls.omega[keep]   = balls.omega[i];
-              balls.radius[keep]  = balls.radius[i];
-              balls.mass[keep]    = balls.mass[i];
-              balls.inertia[keep] = balls.inertia[i];
-              balls.fixity[keep]  = balls.fixity[i];
-            }
+            balls.move(i, keep);
           ++keep;
         }
     const std::size_t left = balls.n_owned - keep;

@@ -671,7 +671,6 @@ namespace cairn::dem
     bond_energy_ = 0;
     if (bonds_.empty())
       return;
-    const double hx = 0.5 * domain_.length(0), hy = 0.5 * domain_.length(1);
     const double dt = dt_;
     bool         any_broken = false;
     std::vector<std::uint8_t> broken;
@@ -679,16 +678,7 @@ namespace cairn::dem
       {
         Bond               &bd = bonds_[k];
         const std::uint32_t i = bd.i, j = bd.j;
-        Vec2                d = balls_.x[j] - balls_.x[i];
-        for (int c = 0; c < 2; ++c)
-          if (domain_.periodic[c])
-            {
-              const double h = c ? hy : hx, L = domain_.length(c);
-              if (d[c] > h)
-                d[c] -= L;
-              else if (d[c] < -h)
-                d[c] += L;
-            }
+        const Vec2          d = minimum_image(balls_.x[j] - balls_.x[i]);
         const double ri = balls_.radius[i], rj = balls_.radius[j];
         const double dist = d.norm();
         const Vec2   n    = d / dist;
@@ -756,7 +746,6 @@ namespace cairn::dem
     if (gap > skin_)
       throw InputError("Bonds/gap: must not exceed the Verlet skin " + fmt(skin_) + " m");
     bond_law_ = law;
-    const double hx = 0.5 * domain_.length(0), hy = 0.5 * domain_.length(1);
     std::visit(
       [&](const auto &store) {
         for (std::size_t k = 0; k < store.pairs.size(); ++k)
@@ -764,11 +753,7 @@ namespace cairn::dem
             const auto &p = store.pairs[k];
             if (p.j >= balls_.n_owned && !(balls_.id[p.i] < balls_.id[p.j]))
               continue; // the owner of the smaller id installs a shared bond
-            Vec2 d = balls_.x[p.j] - balls_.x[p.i];
-            if (domain_.periodic[0])
-              d.x() -= d.x() > hx ? domain_.length(0) : (d.x() < -hx ? -domain_.length(0) : 0);
-            if (domain_.periodic[1])
-              d.y() -= d.y() > hy ? domain_.length(1) : (d.y() < -hy ? -domain_.length(1) : 0);
+            const Vec2 d = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
             const double reach = balls_.radius[p.i] + balls_.radius[p.j] + gap;
             if (d.squaredNorm() > reach * reach)
               continue;
@@ -879,19 +864,28 @@ namespace cairn::dem
     detect_contacts();
   }
 
+  Vec2 Simulation::minimum_image(Vec2 d) const
+  {
+    for (int c = 0; c < 2; ++c)
+      if (domain_.periodic[c])
+        {
+          const double L = domain_.length(c);
+          if (d[c] > 0.5 * L)
+            d[c] -= L;
+          else if (d[c] < -0.5 * L)
+            d[c] += L;
+        }
+    return d;
+  }
+
   std::vector<int> Simulation::contact_counts() const
   {
     std::vector<int> n(balls_.n_owned, 0);
-    const double hx = 0.5 * domain_.length(0), hy = 0.5 * domain_.length(1);
     std::visit(
       [&](const auto &store) {
         for (const auto &p : store.pairs)
           {
-            Vec2 d = balls_.x[p.j] - balls_.x[p.i];
-            if (domain_.periodic[0])
-              d.x() -= d.x() > hx ? domain_.length(0) : (d.x() < -hx ? -domain_.length(0) : 0);
-            if (domain_.periodic[1])
-              d.y() -= d.y() > hy ? domain_.length(1) : (d.y() < -hy ? -domain_.length(1) : 0);
+            const Vec2 d = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
             const double r = balls_.radius[p.i] + balls_.radius[p.j];
             if (d.squaredNorm() < r * r)
               {
@@ -917,24 +911,11 @@ namespace cairn::dem
     // merged at the rebuild that follows; removed balls' entries simply find no partner.
     balls_.clear_ghosts();
     std::size_t keep = 0;
-    std::vector<std::uint32_t> new_slot(balls_.n_owned, ~0u);
     for (std::size_t i = 0; i < balls_.n_owned; ++i)
       if (!remove[i])
         {
-          new_slot[i] = static_cast<std::uint32_t>(keep);
           if (keep != i)
-            {
-              balls_.id[keep]      = balls_.id[i];
-              balls_.x[keep]       = balls_.x[i];
-              balls_.v[keep]       = balls_.v[i];
-              balls_.f_ext[keep]   = balls_.f_ext[i];
-              balls_.theta[keep]   = balls_.theta[i];
-              balls_.omega[keep]   = balls_.omega[i];
-              balls_.radius[keep]  = balls_.radius[i];
-              balls_.mass[keep]    = balls_.mass[i];
-              balls_.inertia[keep] = balls_.inertia[i];
-              balls_.fixity[keep]  = balls_.fixity[i];
-            }
+            balls_.move(i, keep);
           ++keep;
         }
     balls_.n_owned = keep;
@@ -960,7 +941,6 @@ namespace cairn::dem
     // Love-Weber: sigma_ij = (1/A) sum_c x_c,i f_c,j with the branch vector: for a pair the sum
     // over its two balls is (x_b - x_a) (x) F_on_b. Compression gives negative values here.
     Eigen::Matrix2d s = Eigen::Matrix2d::Zero();
-    const double hx = 0.5 * domain_.length(0), hy = 0.5 * domain_.length(1);
     std::visit(
       [&](const auto &store) {
         const auto &law = store.ball_law;
@@ -968,11 +948,7 @@ namespace cairn::dem
           {
             if (!(p.j < balls_.n_owned || balls_.id[p.i] < balls_.id[p.j]))
               continue; // count a shared pair once
-            Vec2 d = balls_.x[p.j] - balls_.x[p.i];
-            if (domain_.periodic[0])
-              d.x() -= d.x() > hx ? domain_.length(0) : (d.x() < -hx ? -domain_.length(0) : 0);
-            if (domain_.periodic[1])
-              d.y() -= d.y() > hy ? domain_.length(1) : (d.y() < -hy ? -domain_.length(1) : 0);
+            const Vec2 d = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
             const double r = balls_.radius[p.i] + balls_.radius[p.j];
             const double dist = d.norm();
             if (!(dist < r))
@@ -994,11 +970,7 @@ namespace cairn::dem
       {
         if (!(b.i < balls_.n_owned))
           continue;
-        Vec2 d = balls_.x[b.j] - balls_.x[b.i];
-        if (domain_.periodic[0])
-          d.x() -= d.x() > hx ? domain_.length(0) : (d.x() < -hx ? -domain_.length(0) : 0);
-        if (domain_.periodic[1])
-          d.y() -= d.y() > hy ? domain_.length(1) : (d.y() < -hy ? -domain_.length(1) : 0);
+        const Vec2 d = minimum_image(balls_.x[b.j] - balls_.x[b.i]);
         const double r = balls_.radius[b.i] + balls_.radius[b.j], dist = d.norm();
         const Vec2   n  = d / dist;
         const Vec2   xc = balls_.x[b.i] + (balls_.radius[b.i] - 0.5 * (r - dist)) * n;

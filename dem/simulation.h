@@ -173,6 +173,9 @@ namespace cairn::dem
     template <typename Law>
     void rebuild(ContactStore<Law> &store);
     void remove_owned(const std::vector<char> &remove);
+    /// d with the minimum-image convention on the periodic axes (same operations as the
+    /// contact kernel of forces.h, so results do not depend on which copy of a ball is used).
+    Vec2 minimum_image(Vec2 d) const;
     template <typename Law>
     void estimate_time_step(ContactStore<Law> &store);
     void update_walls();
