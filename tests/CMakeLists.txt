@@ -259,8 +259,57 @@ add_test(NAME guard.unstable_step
           --set "Time stepping/allow above critical=true" --set "Lattice/balls=2000"
           --set "Lattice/steps=5000" --output ${CMAKE_CURRENT_BINARY_DIR}/runs/guard_unstable)
 cairn_bad_input(unknown_model "Contact/model" ${_k} --set "Contact/model=maxwell")
+# >>> reproducibility (issue 7, item 3)
+# The same case on the same rank count twice: the DEM must give bitwise identical balls
+# (tolerance 0, and the CSV rows must be equal as text). The first run is mpi_gas_2ranks above.
+cairn_case(mpi_gas_2ranks_repeat verification/mpi_gas.prm NP 2)
+add_test(NAME reproducibility.mpi_gas_2ranks_twice
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare_balls.py
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/mpi_gas_2ranks/balls.csv
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/mpi_gas_2ranks_repeat/balls.csv 0)
+set_tests_properties(reproducibility.mpi_gas_2ranks_twice PROPERTIES
+  FIXTURES_REQUIRED "mpi_gas_2ranks;mpi_gas_2ranks_repeat"
+  PASS_REGULAR_EXPRESSION "bitwise identical: True" FAIL_REGULAR_EXPRESSION "FAIL")
+# What summary.json records to reproduce a run: every parameter (here the seed), the rank
+# count, the compiler and the git revision (12 hex digits, "-dirty" for local changes; only
+# "unknown" outside a git checkout).
+if(EXISTS ${CMAKE_SOURCE_DIR}/.git)
+  set(_rev_check "git_revision.replace('-dirty', '').strip('0123456789abcdef') == ''"
+                 "git_revision[11:12] != ''")
+else()
+  set(_rev_check "git_revision != ''")
+endif()
+add_test(NAME reproducibility.summary_records
+  COMMAND ${CAIRN_CHECK} ${CMAKE_CURRENT_BINARY_DIR}/runs/mpi_gas_2ranks_repeat/summary.json
+          "ranks == 2" "parameters['Gas']['seed'] == '3'" "scene == 'gas'"
+          "parameters['Contact']['normal stiffness'] == '1e7'"
+          "compiler.startswith('gcc ') or compiler.startswith('clang ')" ${_rev_check})
+set_tests_properties(reproducibility.summary_records PROPERTIES
+  FIXTURES_REQUIRED mpi_gas_2ranks_repeat)
+# <<< reproducibility
 
+# >>> output paths (issue 7, item 4)
+# An output folder that cannot be written (below a file; read-only file system; full disk)
+# stops before the run with exit code 2 and one line naming --output. The read-only and
+# full-disk checks mount small tmpfs folders and run only as root (skipped otherwise, with a
+# note in the output).
+add_test(NAME bad_input.output_paths
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check_output_paths.py
+          $<TARGET_FILE:cairn> ${CMAKE_SOURCE_DIR}/cases/verification/collision.prm)
+# <<< output paths
 
+# >>> fuzz (issue 7, item 4)
+# Seeded random mutations of the shipped case files (cases/**/*.prm) and of --set arguments,
+# each run through the real executable: every run must end with exit 0, or 1/2 and one line
+# "cairn: error: ...", never a crash, sanitizer report, hang or multi-line stderr. Bounded form:
+# 60 mutants, seed 1, 2 at a time (about 1.5 s each: MPI start-up dominates). The long form:
+#   tests/fuzz/fuzz_prm.py --cairn build/cairn --minutes 30 --seed N --jobs 2
+add_test(NAME fuzz.prm_bounded
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_prm.py
+          --cairn $<TARGET_FILE:cairn> --count 60 --seed 1 --jobs 2 --timeout 60)
+set_tests_properties(fuzz.prm_bounded PROPERTIES PROCESSORS 2 TIMEOUT 600
+  ENVIRONMENT "${CAIRN_MPI_ENV}")
+# <<< fuzz
 # >>> hard cases (issue 8; cases/hard/README.md)
 # 1. Time step at the edge: the undamped lattice, no slip (mu 1000), random velocities, 2x10^4
 # steps at 0.5, 0.9, 1.0 of the PFC estimate dt_est = 3.07e-5 s. Bounded: an unstable mode

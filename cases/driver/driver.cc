@@ -8,10 +8,10 @@
 
 #include <cairn/revision.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -37,33 +37,77 @@ namespace cairn
       "input, 1 failure during the run.\n";
 
     /// deal.II exceptions are multi-line; keep the user-facing part on one line.
-    std::string one_line(const std::exception &e)
+    std::string one_line_text(std::string s)
     {
-      std::string s = e.what();
       if (const auto p = s.find("Additional information:"); p != std::string::npos)
         s = s.substr(p + 23);
       if (const auto p = s.find("Stacktrace:"); p != std::string::npos)
         s = s.substr(0, p);
+      // Whitespace (also \v, \f) becomes one space, other control characters (from a binary
+      // case file echoed by deal.II) '?': one line, safe on a terminal.
       std::string out;
       bool        space = false;
       for (const char c : s)
         {
-          if (c == '\n' || c == '\t' || c == ' ' || c == '\r')
+          if (c == '\n' || c == '\t' || c == ' ' || c == '\r' || c == '\v' || c == '\f')
             space = !out.empty();
           else
             {
               if (space)
                 out += ' ';
-              out += c;
+              const auto u = static_cast<unsigned char>(c);
+              out += u < 0x20 || u == 0x7f ? '?' : c;
               space = false;
             }
         }
-      // Strip deal.II's separator lines.
-      out = std::regex_replace(out, std::regex("-{8,}"), "");
+      // Strip deal.II's separator lines (runs of 8 to 100 '-'; longer runs are the user's
+      // text). By hand: std::regex recurses once per character and overflowed the stack on
+      // a 10^6-character run (issue 7, fuzzing).
+      {
+        std::string kept;
+        for (std::size_t i = 0; i < out.size();)
+          {
+            std::size_t j = i + 1;
+            if (out[i] == '-')
+              while (j < out.size() && out[j] == '-')
+                ++j;
+            if (out[i] != '-' || j - i < 8 || j - i > 100)
+              kept.append(out, i, j - i);
+            i = j;
+          }
+        out = std::move(kept);
+      }
       while (!out.empty() && out.back() == ' ')
         out.pop_back();
       while (!out.empty() && out.front() == ' ')
         out.erase(out.begin());
+      return out;
+    }
+    std::string one_line(const std::exception &e)
+    {
+      return one_line_text(e.what());
+    }
+
+    /// An error line stays readable whatever the input: every word longer than 80 characters
+    /// (a 1 MB value or name echoed by deal.II) is cut to its first 60 and its length.
+    std::string shorten_words(const std::string &msg)
+    {
+      constexpr std::size_t max_word = 80, keep = 60;
+      std::string           out;
+      std::size_t           start = 0;
+      while (start < msg.size())
+        {
+          const auto end  = std::min(msg.find(' ', start), msg.size());
+          const auto word = msg.substr(start, end - start);
+          if (word.size() > max_word)
+            out += word.substr(0, keep) + "...(" + std::to_string(word.size()) +
+                   " characters)";
+          else
+            out += word;
+          if (end < msg.size())
+            out += ' ';
+          start = end + 1;
+        }
       return out;
     }
 
@@ -83,7 +127,119 @@ namespace cairn
       return s;
     }
 
+    bool is_space(char c)
+    {
+      return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+    }
+    bool is_name_char(char c)
+    {
+      return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+             c == '_' || c == '-';
+    }
+    std::size_t skip_space(const std::string &t, std::size_t i)
+    {
+      while (i < t.size() && is_space(t[i]))
+        ++i;
+      return i;
+    }
+    /// The name [A-Za-z0-9_-]+ at t[i], empty if none; i moves past it.
+    std::string take_name(const std::string &t, std::size_t &i)
+    {
+      const std::size_t start = i;
+      while (i < t.size() && is_name_char(t[i]))
+        ++i;
+      return t.substr(start, i - start);
+    }
+
+    /// `set scene = NAME` at the start of a line (after blanks), as in a .prm file.
+    std::string prm_scene(const std::string &t)
+    {
+      for (std::size_t line = 0; line < t.size();)
+        {
+          std::size_t i = skip_space(t, line);
+          if (t.compare(i, 3, "set") == 0 && i + 3 < t.size() && is_space(t[i + 3]))
+            {
+              i = skip_space(t, i + 3);
+              if (t.compare(i, 5, "scene") == 0)
+                {
+                  i = skip_space(t, i + 5);
+                  if (i < t.size() && t[i] == '=')
+                    {
+                      i = skip_space(t, i + 1);
+                      if (auto name = take_name(t, i); !name.empty())
+                        return name;
+                    }
+                }
+            }
+          const auto nl = t.find('\n', line);
+          line          = nl == std::string::npos ? t.size() : nl + 1;
+        }
+      return "";
+    }
+
+    /// "scene": "NAME" or "scene": {... "value": "NAME"}, as in a .json file.
+    std::string json_scene(const std::string &t)
+    {
+      for (auto k = t.find("\"scene\""); k != std::string::npos;
+           k      = t.find("\"scene\"", k + 1))
+        {
+          std::size_t i = skip_space(t, k + 7);
+          if (i >= t.size() || t[i] != ':')
+            continue;
+          i = skip_space(t, i + 1);
+          if (i < t.size() && t[i] == '{')
+            {
+              const auto close = t.find('}', i);
+              const auto value = t.find("\"value\"", i);
+              if (value == std::string::npos || value > close)
+                continue;
+              i = skip_space(t, value + 7);
+              if (i >= t.size() || t[i] != ':')
+                continue;
+              i = skip_space(t, i + 1);
+            }
+          if (i >= t.size() || t[i] != '"')
+            continue;
+          ++i;
+          auto name = take_name(t, i);
+          if (!name.empty() && i < t.size() && t[i] == '"')
+            return name;
+        }
+      return "";
+    }
+
+    /// Deepest nesting of {} and [] outside strings in a JSON text. The JSON reader behind
+    /// ParameterHandler::parse_input_from_json (boost::property_tree) recurses once per level
+    /// and overflowed the stack on 10^5 nested brackets (issue 7, fuzzing); deeper input is
+    /// refused before it is parsed.
+    constexpr std::size_t max_json_depth = 64;
+    std::size_t           json_depth(const std::string &t)
+    {
+      std::size_t depth = 0, deepest = 0;
+      bool        in_string = false;
+      for (std::size_t i = 0; i < t.size(); ++i)
+        {
+          const char c = t[i];
+          if (in_string)
+            {
+              if (c == '\\')
+                ++i;
+              else if (c == '"')
+                in_string = false;
+            }
+          else if (c == '"')
+            in_string = true;
+          else if (c == '{' || c == '[')
+            deepest = std::max(deepest, ++depth);
+          else if ((c == '}' || c == ']') && depth > 0)
+            --depth;
+        }
+      return deepest;
+    }
+
     /// The scene named in a case file: `set scene = NAME` (prm) or "scene": "NAME" (json).
+    /// Scanned by hand: std::regex recurses once per character and overflowed the stack on a
+    /// case file with a 10^6-character scene name (issue 7, fuzzing).
     std::string scene_of_file(const std::string &file)
     {
       std::ifstream in(file);
@@ -92,11 +248,10 @@ namespace cairn
       std::stringstream buf;
       buf << in.rdbuf();
       const std::string text = buf.str();
-      std::smatch       m;
-      static const std::regex prm("(^|\\n)\\s*set\\s+scene\\s*=\\s*([A-Za-z0-9_\\-]+)");
-      static const std::regex json("\"scene\"\\s*:\\s*(\\{[^}]*\"value\"\\s*:\\s*)?\"([A-Za-z0-9_\\-]+)\"");
-      if (std::regex_search(text, m, prm) || std::regex_search(text, m, json))
-        return m[2];
+      if (auto name = prm_scene(text); !name.empty())
+        return name;
+      if (auto name = json_scene(text); !name.empty())
+        return name;
       throw InputError("case file " + file + ": no `set scene = NAME` entry (scenes: " +
                        scene_names() + ")");
     }
@@ -151,7 +306,14 @@ namespace cairn
         prm.leave_subsection();
     }
 
-    /// Writes a probe file so that an unwritable output directory fails before the run.
+    /// Free space below which a run does not start: a full disk is reported before the run,
+    /// not when its first output is lost. 1 MiB is less than the smallest scene writes
+    /// (summary, parameters, histories, plots); larger outputs that do not fit are reported
+    /// when their write fails.
+    constexpr std::uintmax_t minimum_free_bytes = 1 << 20;
+
+    /// Creates the output directory and writes a probe file, so that an unwritable or full
+    /// output directory fails before the run.
     void check_writable(const std::filesystem::path &dir)
     {
       std::error_code ec;
@@ -159,13 +321,22 @@ namespace cairn
       if (ec)
         throw InputError("--output " + dir.string() + ": cannot create the directory (" +
                          ec.message() + ")");
+      const auto space = std::filesystem::space(dir, ec);
+      const bool full  = !ec && space.available < minimum_free_bytes;
+      const std::string free_text =
+        full ? std::to_string(space.available / 1024) + " KiB free on its file system" : "";
       const auto    probe = dir / ".cairn-write-test";
       std::ofstream f(probe);
       f << "x";
       f.close();
-      if (!f)
-        throw InputError("--output " + dir.string() + ": the directory is not writable");
       std::filesystem::remove(probe, ec);
+      if (!f)
+        throw InputError("--output " + dir.string() + ": the directory is not writable" +
+                         (full ? " (" + free_text + ")" : ""));
+      if (full)
+        throw InputError("--output " + dir.string() + ": only " + free_text +
+                         " (a run needs at least " + std::to_string(minimum_free_bytes / 1024) +
+                         " KiB)");
     }
 
     std::string compiler()
@@ -187,7 +358,7 @@ namespace cairn
     dealii::ConditionalOStream pcout(std::cout, rank == 0);
     auto fail = [&](const std::string &msg, int code) {
       if (rank == 0)
-        std::cerr << "cairn: error: " << msg << std::endl;
+        std::cerr << "cairn: error: " << shorten_words(one_line_text(msg)) << std::endl;
       return code;
     };
 
@@ -265,15 +436,27 @@ namespace cairn
                                   case_file.substr(case_file.size() - 5) == ".json";
                 if (json)
                   {
-                    std::ifstream in(case_file);
-                    prm.parse_input_from_json(in, false);
+                    std::ifstream     in(case_file);
+                    std::stringstream text;
+                    text << in.rdbuf();
+                    if (json_depth(text.str()) > max_json_depth)
+                      throw InputError("nested deeper than " +
+                                       std::to_string(max_json_depth) +
+                                       " levels (parameter files have a few)");
+                    prm.parse_input_from_json(text, false);
                   }
                 else
                   prm.parse_input(case_file, "", false, false);
               }
             catch (const std::exception &e)
               {
-                throw InputError(case_file + ": " + one_line(e));
+                // deal.II repeats the file name ("Line <3> of file <F>: ..."); keep one.
+                std::string msg = one_line(e);
+                for (const std::string &dup : {" of file <" + case_file + ">",
+                                               " of file <" + case_file})
+                  if (const auto p = msg.find(dup); p != std::string::npos)
+                    msg.erase(p, dup.size());
+                throw InputError(case_file + ": " + msg);
               }
           }
         for (const auto &s : sets)
@@ -301,6 +484,14 @@ namespace cairn
             try
               {
                 check_writable(out);
+                // Written here, before the run and before the other ranks are told that the
+                // output is usable: a failure stops every rank.
+                std::ofstream used(out / "parameters.prm");
+                prm.print_parameters(used, dealii::ParameterHandler::ShortPRM);
+                used.close();
+                if (!used)
+                  throw InputError("--output " + out.string() + ": cannot write " +
+                                   (out / "parameters.prm").string());
               }
             catch (const InputError &e)
               {
@@ -316,11 +507,6 @@ namespace cairn
         Summary summary;
         summary.set("scene", scene_name);
         summary.set("case_file", case_file);
-        if (rank == 0)
-          {
-            std::ofstream used(out / "parameters.prm");
-            prm.print_parameters(used, dealii::ParameterHandler::ShortPRM);
-          }
 
         pcout << "cairn: scene " << scene_name << " on " << ranks << " rank"
               << (ranks > 1 ? "s" : "") << ", output in " << out.string() << std::endl;
