@@ -829,11 +829,11 @@ namespace cairn::fem
   }
 
   template <int dim>
-  std::vector<Tensor<1, dim>>
-  ElasticFarField<dim>::evaluate_displacement(
-    const std::vector<Point<dim>> &points) const
+  void
+  ElasticFarField<dim>::prepare_evaluation(const std::vector<Point<dim>> &points,
+                                           const char *caller) const
   {
-    TimerOutput::Scope t(timer_, "evaluate");
+    // The remote point evaluation is rebuilt only when some rank's points changed.
     const int changed = (!rpe_ || rpe_points_ != points) ? 1 : 0;
     if (Utilities::MPI::max(changed, comm_) == 1)
       {
@@ -842,8 +842,17 @@ namespace cairn::fem
         rpe_points_ = points;
       }
     if (Utilities::MPI::min(rpe_->all_points_found() ? 1 : 0, comm_) == 0)
-      throw std::invalid_argument(
-        "evaluate_displacement: a point lies outside the far-field mesh");
+      throw std::invalid_argument(std::string(caller) +
+                                  ": a point lies outside the far-field mesh");
+  }
+
+  template <int dim>
+  std::vector<Tensor<1, dim>>
+  ElasticFarField<dim>::evaluate_displacement(
+    const std::vector<Point<dim>> &points) const
+  {
+    TimerOutput::Scope t(timer_, "evaluate");
+    prepare_evaluation(points, "evaluate_displacement");
     return VectorTools::point_values<dim>(*rpe_, dof_handler_, solution_);
   }
 
@@ -853,16 +862,7 @@ namespace cairn::fem
     const std::vector<Point<dim>> &points) const
   {
     TimerOutput::Scope t(timer_, "evaluate");
-    const int changed = (!rpe_ || rpe_points_ != points) ? 1 : 0;
-    if (Utilities::MPI::max(changed, comm_) == 1)
-      {
-        rpe_ = std::make_unique<Utilities::MPI::RemotePointEvaluation<dim>>();
-        rpe_->reinit(points, triangulation_, mapping_);
-        rpe_points_ = points;
-      }
-    if (Utilities::MPI::min(rpe_->all_points_found() ? 1 : 0, comm_) == 0)
-      throw std::invalid_argument(
-        "evaluate_stress: a point lies outside the far-field mesh");
+    prepare_evaluation(points, "evaluate_stress");
     const auto grads =
       VectorTools::point_gradients<dim>(*rpe_, dof_handler_, solution_);
     std::vector<SymmetricTensor<2, dim>> sigma(grads.size());

@@ -291,6 +291,9 @@ namespace cairn::fem
       dealii::Utilities::MPI::RemotePointEvaluation<dim>>
                                     rpe_;
     mutable std::vector<dealii::Point<dim>> rpe_points_;
+    /// (Re)builds rpe_ for `points` if any rank's points changed; throws if one is outside.
+    void prepare_evaluation(const std::vector<dealii::Point<dim>> &points,
+                            const char *caller) const;
 
     SolveStats                                   last_solve_;
     double                                       preconditioner_seconds_ = 0.;
