@@ -1330,6 +1330,31 @@ namespace cairn::dem
     integrate(true);
   }
 
+  namespace
+  {
+    /// Sum of 2x2 terms over all ranks in fixed point (a quantum of 2^-40 of the largest term
+    /// on any rank): the result does not depend on the order of the terms, i.e. on the
+    /// decomposition.
+    Eigen::Matrix2d fixed_point_sum(const std::vector<Eigen::Matrix2d> &terms, MPI_Comm comm)
+    {
+      double big = 0, gbig = 0;
+      for (const auto &t : terms)
+        big = std::max(big, t.cwiseAbs().maxCoeff());
+      MPI_Allreduce(&big, &gbig, 1, MPI_DOUBLE, MPI_MAX, comm);
+      if (!(gbig > 0) || !std::isfinite(gbig))
+        return Eigen::Matrix2d::Zero();
+      const double q = std::ldexp(1.0, std::ilogb(gbig) - 40); // a power of two: exact scaling
+      std::int64_t loc[4] = {0, 0, 0, 0}, glob[4];
+      for (const auto &t : terms)
+        for (int k = 0; k < 4; ++k)
+          loc[k] += std::llround(t(k / 2, k % 2) / q);
+      MPI_Allreduce(loc, glob, 4, MPI_INT64_T, MPI_SUM, comm);
+      Eigen::Matrix2d out;
+      out << glob[0] * q, glob[1] * q, glob[2] * q, glob[3] * q;
+      return out;
+    }
+  } // namespace
+
   Eigen::Matrix2d Simulation::average_stress(const std::function<bool(const Vec2 &)> &inside,
                                              const double area) const
   {
@@ -1380,21 +1405,65 @@ namespace cairn::dem
         const Vec2 F = b.s.fn * n + b.s.fs * perp(n);
         terms.push_back(-d * F.transpose());
       }
-    double big = 0, gbig = 0;
-    for (const auto &t : terms)
-      big = std::max(big, t.cwiseAbs().maxCoeff());
-    MPI_Allreduce(&big, &gbig, 1, MPI_DOUBLE, MPI_MAX, comm_);
-    if (!(gbig > 0) || !std::isfinite(gbig))
-      return Eigen::Matrix2d::Zero();
-    const double  q = std::ldexp(1.0, std::ilogb(gbig) - 40); // a power of two: exact scaling
-    std::int64_t  loc[4] = {0, 0, 0, 0}, glob[4];
-    for (const auto &t : terms)
-      for (int k = 0; k < 4; ++k)
-        loc[k] += std::llround(t(k / 2, k % 2) / q);
-    MPI_Allreduce(loc, glob, 4, MPI_INT64_T, MPI_SUM, comm_);
-    Eigen::Matrix2d out;
-    out << glob[0] * q, glob[1] * q, glob[2] * q, glob[3] * q;
-    return out / area;
+    return fixed_point_sum(terms, comm_) / area;
+  }
+
+  Simulation::BallStress
+  Simulation::ball_stress(const std::function<bool(const Vec2 &)> &inside) const
+  {
+    // Each pair is visited once over all ranks (the rule of average_stress); its two halves
+    // (x_c - x_a) (x) F_on_a go to the balls whose centres are inside, ghosts included (the
+    // pair is not seen again on the ghost's rank).
+    std::vector<Eigen::Matrix2d> terms;
+    const auto add_pair = [&](std::size_t i, std::size_t j, const Vec2 &d, const Vec2 &F) {
+      // d = x_j - x_i, F the force on j; contact point as in average_stress.
+      const double r = balls_.radius[i] + balls_.radius[j], dist = d.norm();
+      const Vec2   n  = d / dist;
+      const Vec2   ci = (balls_.radius[i] - 0.5 * (r - dist)) * n; // x_c - x_i
+      if (inside(balls_.x[i]))
+        terms.push_back(-ci * F.transpose());
+      if (inside(balls_.x[j]))
+        terms.push_back((ci - d) * F.transpose());
+    };
+    std::visit(
+      [&](const auto &store) {
+        const auto &law = store.ball_law;
+        for (const auto &p : store.pairs)
+          {
+            if (!(p.j < balls_.n_owned || balls_.id[p.i] < balls_.id[p.j]))
+              continue;
+            const Vec2   d    = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
+            const double r    = balls_.radius[p.i] + balls_.radius[p.j];
+            const double dist = d.norm();
+            if (!(dist < r))
+              continue;
+            const Vec2   n  = d / dist;
+            const double fn = contact_normal_force(law, p.s, r - dist);
+            const double fs = contact_shear_force(law, p.s);
+            add_pair(p.i, p.j, d, fn * n + fs * perp(n));
+          }
+      },
+      stores_);
+    for (const auto &b : bonds_)
+      {
+        if (!(b.i < balls_.n_owned))
+          continue;
+        const Vec2 d = minimum_image(balls_.x[b.j] - balls_.x[b.i]);
+        const Vec2 n = d.normalized();
+        add_pair(b.i, b.j, d, b.s.fn * n + b.s.fs * perp(n));
+      }
+    Eigen::Matrix2d v = Eigen::Matrix2d::Zero();
+    std::vector<Eigen::Matrix2d> vols;
+    for (std::size_t i = 0; i < balls_.n_owned; ++i)
+      if (inside(balls_.x[i]))
+        {
+          v(0, 0) = M_PI * balls_.radius[i] * balls_.radius[i];
+          vols.push_back(v);
+        }
+    BallStress out;
+    out.moment = fixed_point_sum(terms, comm_);
+    out.volume = fixed_point_sum(vols, comm_)(0, 0);
+    return out;
   }
 
   Vec2 Simulation::contact_force(const BallId id) const

@@ -214,6 +214,19 @@ namespace cairn::dem
     /// The same over the contacts whose contact point satisfies `inside`, divided by `area`.
     Eigen::Matrix2d average_stress(const std::function<bool(const Vec2 &)> &inside,
                                    double area) const;
+    /// Stress carried by the balls whose centres satisfy `inside`, PFC's measurement-region
+    /// form: sum over those balls of sum_c (x_c - x_p) (x) f_c (ball-ball contacts and bonds),
+    /// and their volume sum_p pi R_p^2 (unit thickness); `moment / volume` is the balls' mean
+    /// stress, times the packing's solid fraction (1 - n) the stress of the material. Whole
+    /// balls in numerator and denominator: a region boundary that cuts a layered packing
+    /// between rows does not alias (the contact-point average above counts a row of contact
+    /// points wholly in or out against a fixed area). Sums over all ranks in fixed point.
+    struct BallStress
+    {
+      Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();
+      double          volume = 0;
+    };
+    BallStress ball_stress(const std::function<bool(const Vec2 &)> &inside) const;
 
     /// Weights contact and bond forces by an overlap band's particle weight (forces.h).
     void set_blend(const BlendZone &zone)

@@ -589,15 +589,18 @@ cairn_case(coupling_rigid_2ranks verification/coupling_rigid.prm NP 2
 # Elastic tunnel through the coupling against Kirsch (far field 20 a, REFERENCE.md 4.1) with the
 # far field's measured G and nu: side-wall convergence within 5 %; the crown's convergence is
 # small for sigma1 = 2 sigma3 (P - Q (3 - 4 nu) nearly cancels: a 0.03 error in nu moves it by
-# 20 %), so it is checked to 5 % of the side-wall value; sigma_theta next to the wall within
-# 10 % at the side wall and 15 % at the crown (measured -11 %: the Love-Weber ring next to a
-# wall cut through a lattice is softer than the continuum; ball-scale scatter of a sector
-# average, README).
+# 20 %), so it is checked to 5 % of the side-wall value; sigma_theta next to the wall (the
+# balls of the sector ring a + 2 R_max < r < a + 2 R_max + 4 R_mean, +-10 degrees, PFC's
+# measurement region, against Kirsch at their centres) within 10 % at both: the issue's bound.
+# Measured +1.2 % at the crown, -7.2 % at the side wall (where sigma_theta = 3 p_y - p_x is
+# the small difference of two terms); the rings further out scatter by 2-5 % (ball scale,
+# sigma_theta_profile.csv). The contact-point average over the same ring gave -12 % at the
+# crown (a ring edge between rows of the lattice, tunnel.cc).
 cairn_case(coupling_kirsch verification/coupling_kirsch.prm
   CHECK "abs(wall_convergence_sidewall_m / kirsch_convergence_sidewall_m - 1) < 0.05"
         "abs(wall_convergence_crown_m - kirsch_convergence_crown_m) < 0.05 * kirsch_convergence_sidewall_m"
         "abs(sigma_theta_sidewall_MPa / kirsch_sigma_theta_sidewall_MPa - 1) < 0.10"
-        "abs(sigma_theta_crown_MPa / kirsch_sigma_theta_crown_MPa - 1) < 0.15"
+        "abs(sigma_theta_crown_MPa / kirsch_sigma_theta_crown_MPa - 1) < 0.10"
         "cracks_tension + cracks_shear == 0")
 # The coupled tunnel with bond failure on 1 and 2 ranks (issue 6, item 7): a small zone
 # (r < 18 m), two stages, a weaker rock (bond strengths 12 MPa instead of 30, so that the wall

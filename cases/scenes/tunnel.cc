@@ -1065,10 +1065,19 @@ namespace cairn
         uc_e = mean_ur(theta_max);
         us_e = mean_ur(theta_max - M_PI / 2);
       }
-      // sigma_theta in the ring a + 2 R_max < r < a + 2 R_max + 4 R_mean within 10 degrees of
-      // the axes, against Kirsch averaged over the same region. The first layer of balls is
-      // left out: the excavated wall is rough at the ball scale, and the Love-Weber area of a
-      // region that reaches into it is not the area of the material.
+      // sigma_theta beside the wall, within 10 degrees of the axes, two measures:
+      // - wall_stress: the Love-Weber average over the contact points in a sector ring,
+      //   against Kirsch averaged over the ring's area;
+      // - ball_wall_stress: PFC's measurement region of whole balls (the balls whose centres
+      //   lie in the ring), against Kirsch at those centres.
+      // The contact points of a layered packing lie on rows: a ring whose edge falls between
+      // rows holds two rows or three against the same area, and the first measure swings by
+      // +-10 % from ring to ring (the elastic lattice of coupling_kirsch.prm: -13.6 %, +8.5 %
+      // in the first two rings of 4 R_mean at the crown); the second has the rows' balls in
+      // numerator and denominator and does not (-8.5 %, +1.8 %). The summary reports the
+      // second in the ring a + 2 R_max < r < a + 2 R_max + 4 R_mean: the first layer of balls is
+      // left out, the excavated wall is rough at the ball scale (balls that stick out of the
+      // cut carry little) and is a boundary layer of the packing, not of the continuum.
       auto wall_stress = [&](double theta, double r0, double r1) {
         const double half = 10 * M_PI / 180;
         const double area = 2 * half * 0.5 * (r1 * r1 - r0 * r0);
@@ -1096,39 +1105,78 @@ namespace cairn
             }
         return std::pair<double, double>(st, st_k / wsum);
       };
+      // The same sector ring measured PFC's way (a measurement region of whole balls):
+      // (1 - n) times the balls' mean stress, against Kirsch averaged over those balls'
+      // centres, volume-weighted (Simulation::ball_stress).
+      const std::vector<dem::Balls::Record> all_balls = sim.gather_balls(); // rank 0
+      auto ball_wall_stress = [&](double theta, double r0, double r1) {
+        const double half = 10 * M_PI / 180;
+        auto in_wedge = [&](const Vec2 &x, double th) {
+          const double r = x.norm();
+          return r >= r0 && r < r1 &&
+                 std::abs(std::remainder(std::atan2(x.y(), x.x()) - th, 2 * M_PI)) <= half;
+        };
+        double st = 0;
+        for (const double th : {theta, theta + M_PI})
+          {
+            const auto bs = sim.ball_stress([&](const Vec2 &x) { return in_wedge(x, th); });
+            if (bs.volume > 0)
+              st += 0.5 * (1 - porosity) * polar(bs.moment / bs.volume, th)[1];
+          }
+        double k[2] = {0, 0};
+        for (const auto &b : all_balls)
+          if (in_wedge(b.x, theta) || in_wedge(b.x, theta + M_PI))
+            {
+              const double v = b.radius * b.radius;
+              k[0] += v * ks.polar_stress(b.x.norm(), std::atan2(b.x.y(), b.x.x())).sigma_theta;
+              k[1] += v;
+            }
+        MPI_Bcast(k, 2, MPI_DOUBLE, 0, ctx.comm);
+        return std::pair<double, double>(st, k[1] > 0 ? k[0] / k[1] : 0.0);
+      };
       const double r_wall0 = a_ + 2 * sp_.rmax, r_wall1 = r_wall0 + 4 * rmean;
-      const auto [st_crown, st_crown_k] = wall_stress(theta_max, r_wall0, r_wall1);
-      const auto [st_side, st_side_k]   = wall_stress(theta_max - M_PI / 2, r_wall0, r_wall1);
+      const auto [st_crown, st_crown_k] = ball_wall_stress(theta_max, r_wall0, r_wall1);
+      const auto [st_side, st_side_k]   = ball_wall_stress(theta_max - M_PI / 2, r_wall0, r_wall1);
       // The profile behind those numbers: sigma_theta in sector rings of 4 R_mean from the wall
-      // to the band, crown and side wall, against Kirsch over the same rings
-      // (sigma_theta_profile.csv and .svg). The first ring (r < a + 2 R_max) holds the wall's
-      // rough layer of balls; the summary's values are the second.
+      // to the band, crown and side wall, both measures against their Kirsch averages
+      // (sigma_theta_profile.csv and .svg). The first ring (r < a + 0.8 m) holds the wall's
+      // rough layer of balls.
       {
         const double w = 4 * rmean;
-        std::vector<double> rm, sc, kc, ss, kss;
+        std::vector<double> rm, sc, kc, ss, kss, lc, lkc, ls, lks;
         for (double r0 = a_; r0 + w <= r_in - rmean; r0 += w)
           {
-            const auto c  = wall_stress(theta_max, r0, r0 + w);
-            const auto sd = wall_stress(theta_max - M_PI / 2, r0, r0 + w);
+            const auto c  = ball_wall_stress(theta_max, r0, r0 + w);
+            const auto sd = ball_wall_stress(theta_max - M_PI / 2, r0, r0 + w);
+            const auto lw_c = wall_stress(theta_max, r0, r0 + w);
+            const auto lw_s = wall_stress(theta_max - M_PI / 2, r0, r0 + w);
             rm.push_back((r0 + 0.5 * w) / a_);
             sc.push_back(c.first / 1e6);
             kc.push_back(c.second / 1e6);
             ss.push_back(sd.first / 1e6);
             kss.push_back(sd.second / 1e6);
+            lc.push_back(lw_c.first / 1e6);
+            lkc.push_back(lw_c.second / 1e6);
+            ls.push_back(lw_s.first / 1e6);
+            lks.push_back(lw_s.second / 1e6);
           }
         CsvWriter prof(ctx.output_dir / "sigma_theta_profile.csv",
                        {"r_over_a", "sigma_theta_crown_MPa", "kirsch_crown_MPa",
-                        "sigma_theta_sidewall_MPa", "kirsch_sidewall_MPa"},
+                        "sigma_theta_sidewall_MPa", "kirsch_sidewall_MPa",
+                        "contact_point_crown_MPa", "kirsch_ring_crown_MPa",
+                        "contact_point_sidewall_MPa", "kirsch_ring_sidewall_MPa"},
                        ctx.comm);
         for (std::size_t k = 0; k < rm.size(); ++k)
-          prof.row({rm[k], sc[k], kc[k], ss[k], kss[k]});
+          prof.row({rm[k], sc[k], kc[k], ss[k], kss[k], lc[k], lkc[k], ls[k], lks[k]});
         if (root)
           write_svg_plot(ctx.output_dir / "sigma_theta_profile.svg",
                          {"sigma_theta beside the tunnel (sector rings of 4 R_mean, +-10 deg)",
                           "r / a", "sigma_theta (MPa)"},
-                         {{"particles, crown", rm, sc, true, false},
+                         {{"balls of the ring, crown", rm, sc, true, false},
+                          {"contact points of the ring, crown", rm, lc, true, false},
                           {"Kirsch, crown", rm, kc, false, true},
-                          {"particles, side wall", rm, ss, true, false},
+                          {"balls of the ring, side wall", rm, ss, true, false},
+                          {"contact points of the ring, side wall", rm, ls, true, false},
                           {"Kirsch, side wall", rm, kss, false, true}});
       }
       const auto &d = sim.diagnostics();

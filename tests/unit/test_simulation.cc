@@ -186,3 +186,41 @@ TEST(Simulation, DisplaceAndRefreshKeepEachBallsVelocityAcrossAMigration)
         }
     }
 }
+
+TEST(Simulation, BallStressOfAUniformlyCompressedLatticeDoesNotAliasWithTheRegion)
+{
+  // A hexagonal lattice of equal discs (R = 0.1 m) at spacing L = 2R (1 - 1e-3): every contact
+  // overlaps by 2R - L, F_n = k_n (2R - L). Reference (closed form): the lattice's stress is
+  // isotropic, sigma = -sqrt(3) F_n / L (3 contacts per cell of area sqrt(3)/2 L^2), and its
+  // solid fraction is pi R^2 / (sqrt(3)/2 L^2). PFC's measurement region of whole balls,
+  // (1 - n) moment / volume, must give it for any strip of rows, whichever way the strip's
+  // edges cut between the rows (7 offsets over one row spacing, width 2.3 row spacings, the
+  // case where a contact-point average holds two rows or three against the same area). On 2
+  // ranks the strip's balls and pairs straddle the subdomain boundary. Tolerance 1e-9: the
+  // sums' fixed-point quantum is 2^-40 of the largest term, the forces are exact.
+  const double R = 0.1, L = 2 * R * (1 - 1e-3), kn = 1e9, h = L * std::sqrt(3.0) / 2;
+  SimulationParameters p;
+  p.local_damping = 0;
+  p.time_step     = 1e-6;
+  Simulation sim(MPI_COMM_WORLD, box(3), p, law(kn, 0.5 * kn, 0.5), law(kn, 0.5 * kn, 0.5));
+  BallId id = 0;
+  for (int k = -10; k <= 10; ++k)
+    for (int i = -10; i <= 10; ++i)
+      sim.add_ball(Simulation::make_ball(id++, Vec2((i + 0.5 * (k & 1)) * L, k * h), R, 2700));
+  sim.setup();
+  sim.refresh_forces();
+  const double fn = kn * (2 * R - L), sigma = -std::sqrt(3.0) * fn / L;
+  const double solid = M_PI * R * R / (std::sqrt(3.0) / 2 * L * L);
+  for (int o = 0; o < 7; ++o)
+    {
+      const double y0 = -1.15 * h + o * h / 7, y1 = y0 + 2.3 * h;
+      const auto   bs = sim.ball_stress([&](const Vec2 &x) {
+        return x.y() >= y0 && x.y() < y1 && std::abs(x.x()) < 5 * L;
+      });
+      ASSERT_GT(bs.volume, 0);
+      const Eigen::Matrix2d s = solid * bs.moment / bs.volume;
+      EXPECT_NEAR(s(0, 0) / sigma, 1, 1e-9) << "offset " << o;
+      EXPECT_NEAR(s(1, 1) / sigma, 1, 1e-9) << "offset " << o;
+      EXPECT_NEAR(s(0, 1) / sigma, 0, 1e-9) << "offset " << o;
+    }
+}
