@@ -1355,6 +1355,40 @@ namespace cairn::dem
     }
   } // namespace
 
+  template <typename Visit>
+  void Simulation::visit_pair_forces(Visit &&visit) const
+  {
+    std::visit(
+      [&](const auto &store) {
+        const auto &law = store.ball_law;
+        for (const auto &p : store.pairs)
+          {
+            if (!(p.j < balls_.n_owned || balls_.id[p.i] < balls_.id[p.j]))
+              continue; // count a shared pair once
+            const Vec2   d    = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
+            const double r    = balls_.radius[p.i] + balls_.radius[p.j];
+            const double dist = d.norm();
+            if (!(dist < r))
+              continue;
+            // The force of the last step is not stored per pair; rebuild it from the law's
+            // state: F = fn n + fs t with fn from the overlap (linear) or the state.
+            const Vec2   n  = d / dist;
+            const double fn = contact_normal_force(law, p.s, r - dist);
+            const double fs = contact_shear_force(law, p.s);
+            visit(p.i, p.j, d, Vec2(fn * n + fs * perp(n)));
+          }
+      },
+      stores_);
+    for (const auto &b : bonds_)
+      {
+        if (!(b.i < balls_.n_owned))
+          continue; // a bond is owned once
+        const Vec2 d = minimum_image(balls_.x[b.j] - balls_.x[b.i]);
+        const Vec2 n = d.normalized();
+        visit(b.i, b.j, d, Vec2(b.s.fn * n + b.s.fs * perp(n)));
+      }
+  }
+
   Eigen::Matrix2d Simulation::average_stress(const std::function<bool(const Vec2 &)> &inside,
                                              const double area) const
   {
@@ -1367,92 +1401,30 @@ namespace cairn::dem
     // steps). Each term is the same on any decomposition (a shared pair is counted once, its
     // branch vector and force flip sign together).
     std::vector<Eigen::Matrix2d> terms;
-    std::visit(
-      [&](const auto &store) {
-        const auto &law = store.ball_law;
-        for (const auto &p : store.pairs)
-          {
-            if (!(p.j < balls_.n_owned || balls_.id[p.i] < balls_.id[p.j]))
-              continue; // count a shared pair once
-            const Vec2 d = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
-            const double r = balls_.radius[p.i] + balls_.radius[p.j];
-            const double dist = d.norm();
-            if (!(dist < r))
-              continue;
-            const Vec2 n  = d / dist;
-            const Vec2 xc = balls_.x[p.i] + (balls_.radius[p.i] - 0.5 * (r - dist)) * n;
-            if (!inside(xc))
-              continue;
-            // The force of the last step is not stored per pair; rebuild it from the law's
-            // state: F = fn n + fs t with fn from the overlap (linear) or the state.
-            const double fn = contact_normal_force(law, p.s, r - dist);
-            const double fs = contact_shear_force(law, p.s);
-            const Vec2   F  = fn * n + fs * perp(n);
-            terms.push_back(-d * F.transpose());
-          }
-      },
-      stores_);
-    for (const auto &b : bonds_)
-      {
-        if (!(b.i < balls_.n_owned))
-          continue;
-        const Vec2 d = minimum_image(balls_.x[b.j] - balls_.x[b.i]);
-        const double r = balls_.radius[b.i] + balls_.radius[b.j], dist = d.norm();
-        const Vec2   n  = d / dist;
-        const Vec2   xc = balls_.x[b.i] + (balls_.radius[b.i] - 0.5 * (r - dist)) * n;
-        if (!inside(xc))
-          continue;
-        const Vec2 F = b.s.fn * n + b.s.fs * perp(n);
+    visit_pair_forces([&](std::size_t i, std::size_t j, const Vec2 &d, const Vec2 &F) {
+      const double r = balls_.radius[i] + balls_.radius[j], dist = d.norm();
+      const Vec2   xc = balls_.x[i] + (balls_.radius[i] - 0.5 * (r - dist)) * (d / dist);
+      if (inside(xc))
         terms.push_back(-d * F.transpose());
-      }
+    });
     return fixed_point_sum(terms, comm_) / area;
   }
 
   Simulation::BallStress
   Simulation::ball_stress(const std::function<bool(const Vec2 &)> &inside) const
   {
-    // Each pair is visited once over all ranks (the rule of average_stress); its two halves
-    // (x_c - x_a) (x) F_on_a go to the balls whose centres are inside, ghosts included (the
-    // pair is not seen again on the ghost's rank).
+    // Each pair's two halves (x_c - x_a) (x) F_on_a go to the balls whose centres are inside,
+    // ghosts included (visit_pair_forces sees a pair once over all ranks).
     std::vector<Eigen::Matrix2d> terms;
-    const auto add_pair = [&](std::size_t i, std::size_t j, const Vec2 &d, const Vec2 &F) {
-      // d = x_j - x_i, F the force on j; contact point as in average_stress.
+    visit_pair_forces([&](std::size_t i, std::size_t j, const Vec2 &d, const Vec2 &F) {
       const double r = balls_.radius[i] + balls_.radius[j], dist = d.norm();
-      const Vec2   n  = d / dist;
-      const Vec2   ci = (balls_.radius[i] - 0.5 * (r - dist)) * n; // x_c - x_i
+      const Vec2   ci = (balls_.radius[i] - 0.5 * (r - dist)) * (d / dist); // x_c - x_i
       if (inside(balls_.x[i]))
         terms.push_back(-ci * F.transpose());
       if (inside(balls_.x[j]))
         terms.push_back((ci - d) * F.transpose());
-    };
-    std::visit(
-      [&](const auto &store) {
-        const auto &law = store.ball_law;
-        for (const auto &p : store.pairs)
-          {
-            if (!(p.j < balls_.n_owned || balls_.id[p.i] < balls_.id[p.j]))
-              continue;
-            const Vec2   d    = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
-            const double r    = balls_.radius[p.i] + balls_.radius[p.j];
-            const double dist = d.norm();
-            if (!(dist < r))
-              continue;
-            const Vec2   n  = d / dist;
-            const double fn = contact_normal_force(law, p.s, r - dist);
-            const double fs = contact_shear_force(law, p.s);
-            add_pair(p.i, p.j, d, fn * n + fs * perp(n));
-          }
-      },
-      stores_);
-    for (const auto &b : bonds_)
-      {
-        if (!(b.i < balls_.n_owned))
-          continue;
-        const Vec2 d = minimum_image(balls_.x[b.j] - balls_.x[b.i]);
-        const Vec2 n = d.normalized();
-        add_pair(b.i, b.j, d, b.s.fn * n + b.s.fs * perp(n));
-      }
-    Eigen::Matrix2d v = Eigen::Matrix2d::Zero();
+    });
+    Eigen::Matrix2d              v = Eigen::Matrix2d::Zero();
     std::vector<Eigen::Matrix2d> vols;
     for (std::size_t i = 0; i < balls_.n_owned; ++i)
       if (inside(balls_.x[i]))

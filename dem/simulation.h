@@ -284,6 +284,11 @@ namespace cairn::dem
     /// d with the minimum-image convention on the periodic axes (same operations as the
     /// contact kernel of forces.h, so results do not depend on which copy of a ball is used).
     Vec2 minimum_image(Vec2 d) const;
+    /// Calls visit(i, j, d, F) once over all ranks for every touching ball pair and every bond
+    /// (i owned, j owned or ghost): d = x_j - x_i, F the force on j (a contact's rebuilt from
+    /// its law's state, a bond's without its moment). The stress measures' walk.
+    template <typename Visit>
+    void visit_pair_forces(Visit &&visit) const;
     template <typename Law>
     void estimate_time_step(ContactStore<Law> &store);
     void update_walls();

@@ -240,10 +240,13 @@ foreach(t lab_uniaxial_1rank lab_uniaxial_2ranks lab_uniaxial_half_speed lab_bra
   set_property(TEST ${t}.run APPEND PROPERTY FIXTURES_REQUIRED lab_specimen)
 endforeach()
 # The seed material (Table 2, radii in [0.16, 0.24] m) on the periodic-cell genesis the tunnel
-# uses: a tiled, cut and seated specimen that is bonded and fails. The packing's porosity: the
+# uses (8 x 16 m, two copies of an 8 m cell; the shipped case makes a 16 x 32 m specimen within
+# walls): a tiled, cut and seated specimen that is bonded and fails. The packing's porosity: the
 # frictionless jamming porosity of polydisperse discs is about 0.16 (O'Hern et al. 2003), the
 # floaters removed add up to 0.04 (unit test PeriodicGenesis): below 0.21.
 cairn_case(lab_seed_periodic lab/seed_uniaxial.prm
+  SET "Specimen/genesis=periodic" "Specimen/width=8" "Specimen/height=16" "Specimen/cell size=8"
+      "Test/platen speed=0.1"
   CHECK "genesis == 'periodic'" "porosity < 0.21" "ucs_MPa > 0" "cracks_tension > 0"
         "bonds_installed > 1.5*balls")
 set(_cmp ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare_summaries.py)
@@ -592,7 +595,7 @@ cairn_case(coupling_rigid_2ranks verification/coupling_rigid.prm NP 2
 # 20 %), so it is checked to 5 % of the side-wall value; sigma_theta next to the wall (the
 # balls of the sector ring a + 2 R_max < r < a + 2 R_max + 4 R_mean, +-10 degrees, PFC's
 # measurement region, against Kirsch at their centres) within 10 % at both: the issue's bound.
-# Measured +1.2 % at the crown, -7.2 % at the side wall (where sigma_theta = 3 p_y - p_x is
+# Measured +1.3 % at the crown, -7.3 % at the side wall (where sigma_theta = 3 p_y - p_x is
 # the small difference of two terms); the rings further out scatter by 2-5 % (ball scale,
 # sigma_theta_profile.csv). The contact-point average over the same ring gave -12 % at the
 # crown (a ring edge between rows of the lattice, tunnel.cc).
@@ -608,9 +611,11 @@ cairn_case(coupling_kirsch verification/coupling_kirsch.prm
 # the same on any rank count to the last bit (fixed-point Love-Weber sums; the far field's
 # displacements handed to the balls rounded to 1e-10 m, coupling/README.md), so 1 rank, 2 ranks
 # and 2 ranks again give byte-identical cracks.csv; the issue's bounds (crack count within 2 %,
-# r_f/a within 0.05 a) follow and are checked as well.
+# r_f/a within 0.05 a) follow and are checked as well. The in-situ stress is pinned at
+# sigma1/sigma3 = 10.64/5.32 MPa (Tunnel/sigma_c = 26.6 MPa, the rough-ended specimen's UCS
+# before session 6): the tests need a failing case, not a calibrated one.
 set(_tun SET "Tunnel/zone radius=18" "Tunnel/stages=2" "Bonds/tensile strength mean=12e6"
-             "Bonds/shear strength mean=12e6")
+             "Bonds/shear strength mean=12e6" "Tunnel/sigma_c=26.6e6")
 cairn_case(tunnel_small_1rank tunnel.prm ${_tun})
 cairn_case(tunnel_small_2ranks tunnel.prm NP 2 ${_tun})
 cairn_case(tunnel_small_2ranks_repeat tunnel.prm NP 2 ${_tun})
@@ -654,7 +659,7 @@ set(_krt ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/kill_and_r
          --case ${CMAKE_SOURCE_DIR}/cases/tunnel.prm --files cracks.csv,stages.csv
          --ignore peak_memory_bytes --ignore bytes_per_ball
          --rtol elastic_box_convergence_crown_m=1e-12 --rtol elastic_box_convergence_sidewall_m=1e-12
-         --set "Tunnel/zone radius=18" --set "Tunnel/stages=3"
+         --set "Tunnel/zone radius=18" --set "Tunnel/stages=3" --set "Tunnel/sigma_c=26.6e6"
          --set "Bonds/tensile strength mean=12e6" --set "Bonds/shear strength mean=12e6")
 add_test(NAME checkpoint.tunnel_kill_1rank
   COMMAND ${_krt} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_kill_1rank --seed 8)

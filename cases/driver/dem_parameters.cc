@@ -203,7 +203,8 @@ namespace cairn
     c.genesis_law           = parse_law(prm, "Contact", "linear");
     prm.leave_subsection();
     prm.enter_subsection("Wall contact");
-    c.wall_law = parse_law(prm, "Wall contact", model);
+    c.wall_law         = parse_law(prm, "Wall contact", model);
+    c.genesis_wall_law = parse_law(prm, "Wall contact", "linear");
     prm.leave_subsection();
 
     prm.enter_subsection("Damping");

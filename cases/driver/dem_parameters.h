@@ -49,6 +49,7 @@ namespace cairn
     /// The linear law of the same Contact stiffness and friction, whatever the model: scenes
     /// that make a packing for several models make it with this one (the same specimen).
     dem::ContactModel genesis_law;
+    dem::ContactModel genesis_wall_law; ///< the same for the walls
     double                    progress_interval_s = 2.0; ///< wall seconds between progress lines
     unsigned int              vtk_interval        = 0;   ///< steps between ParaView snapshots
     unsigned int              history_interval    = 100; ///< steps between CSV history rows

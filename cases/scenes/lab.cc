@@ -1,5 +1,7 @@
 // Virtual laboratory tests on a bonded-particle specimen (issue 4; Potyondy & Cundall 2004):
-// specimen genesis (or a saved specimen), parallel bonds installed at the isotropic stress,
+// specimen genesis (with linear contacts of the Contact stiffnesses whatever the model, as
+// the tunnel's: every contact model is tested on the same packing) or a saved specimen,
+// parallel bonds installed at the isotropic stress,
 // then one of
 //   uniaxial:  platens at a set strain rate, no lateral walls;
 //   biaxial:   the same with servo side walls holding a confining stress;
@@ -225,8 +227,8 @@ namespace cairn
                 if (genesis_ == "periodic")
                   sp = periodic_specimen(ctx, report);
                 else
-                  sp = dem::make_specimen(ctx.comm, sp_, dem_.sim, dem_.ball_law, dem_.wall_law,
-                                          report);
+                  sp = dem::make_specimen(ctx.comm, sp_, dem_.sim, dem_.genesis_law,
+                                          dem_.genesis_wall_law, report);
                 ctx.pcout << "lab: " << sp.balls.size() << " balls, porosity " << sp.porosity
                           << ", " << sp.floaters_removed << " floaters removed, " << sp.steps
                           << " steps, box " << (sp.hi - sp.lo).transpose() << " m" << std::endl;
@@ -570,7 +572,7 @@ namespace cairn
         dem::SpecimenParameters cp = sp_;
         cp.width = cp.height = cell_ > 0 ? cell_ : sp_.width;
         const dem::Specimen cell =
-          dem::make_periodic_specimen(ctx.comm, cp, dem_.sim, dem_.ball_law, report);
+          dem::make_periodic_specimen(ctx.comm, cp, dem_.sim, dem_.genesis_law, report);
         ctx.pcout << "lab: periodic cell " << cp.width << " m, " << cell.balls.size()
                   << " balls, porosity " << cell.porosity << ", mean stress "
                   << cell.mean_stress / 1e6 << " MPa" << std::endl;

@@ -83,7 +83,7 @@ namespace cairn
     std::array<double, 3> polar(const Mat2 &s, double theta)
     {
       const Vec2 er(std::cos(theta), std::sin(theta)), et(-std::sin(theta), std::cos(theta));
-      return {-er.dot(s * er), -et.dot(s * et), -er.dot(s * et)};
+      return {{-er.dot(s * er), -et.dot(s * et), -er.dot(s * et)}};
     }
 
     class TunnelScene : public Scene
@@ -282,9 +282,10 @@ namespace cairn
         s1_ = k0_ * s3_;
       }
 
-      /// Measured UCS of the seed material: cases/lab/seed_uniaxial.prm over 5 seeds,
-      /// 26.6 +- 3.7 MPa (cases/lab/calibrate.sh, README "Bonded-particle rock").
-      static constexpr double default_sigma_c = 26.6e6;
+      /// Measured UCS of the seed material: cases/lab/seed_uniaxial.prm (16 x 32 m, walled
+      /// genesis, platens at 0.025 m/s) over 5 seeds, 33.1 +- 2.2 MPa (cases/lab/calibrate.sh,
+      /// README "Bonded-particle rock").
+      static constexpr double default_sigma_c = 33.1e6;
 
       bool resumable() const override { return true; }
       void run(const RunContext &ctx, Summary &summary) override;
@@ -973,12 +974,14 @@ namespace cairn
         }
 
       // 6. Results: depth of failure (README: rings of width 2 R_mean from the wall within
-      // +-15 degrees of the sigma_max axis, failed when the broken fraction of their initial
-      // bonds reaches `failure density`; r_f = outer edge of the failed rings contiguous with
-      // the wall), wall convergence against Kirsch, sigma_theta at the wall.
+      // +-15 degrees of the sigma_max axis, on each side of the tunnel (the crown's and the
+      // invert's notch), failed when the broken fraction of their initial bonds reaches
+      // `failure density`; a notch's depth is the outer edge of its failed rings contiguous
+      // with the wall, r_f the deeper notch), wall convergence against Kirsch, sigma_theta at
+      // the wall.
       const auto cracks = sim.gather_cracks();
       const auto all    = sim.gather_balls();
-      double     rf = a_;
+      double     rf_side[2] = {a_, a_};
       if (root)
         {
           const double w = 2 * rmean, half = 15 * M_PI / 180;
@@ -986,32 +989,37 @@ namespace cairn
           // Bond density per ring: bonds per unit area ~ n_bonds / zone area.
           const double bonds_per_area =
             n_bonds / (full_ ? ff_width_ * ff_width_ : M_PI * r_pack * r_pack);
-          std::vector<double> broken(nb, 0);
+          std::vector<double> broken[2] = {std::vector<double>(nb, 0), std::vector<double>(nb, 0)};
           for (const auto &c : cracks)
             {
               const Vec2   x(c.x, c.y);
-              const double d = std::remainder(std::atan2(x.y(), x.x()) - theta_max, M_PI);
-              if (std::abs(d) > half)
+              const double d = std::remainder(std::atan2(x.y(), x.x()) - theta_max, 2 * M_PI);
+              const int    side = std::abs(d) <= half ? 0 : (M_PI - std::abs(d) <= half ? 1 : -1);
+              if (side < 0)
                 continue;
               const int k = static_cast<int>((x.norm() - a_) / w);
               if (k >= 0 && k < nb)
-                broken[k] += 1;
+                broken[side][k] += 1;
             }
-          int gap = 0;
-          for (int k = 0; k < nb; ++k)
+          for (int side = 0; side < 2; ++side)
             {
-              const double r0 = a_ + k * w, r1 = r0 + w;
-              const double area = 2 * half * 0.5 * (r1 * r1 - r0 * r0) * 2; // both sides
-              if (broken[k] >= fail_density_ * bonds_per_area * area)
+              int gap = 0;
+              for (int k = 0; k < nb; ++k)
                 {
-                  rf  = r1;
-                  gap = 0;
+                  const double r0 = a_ + k * w, r1 = r0 + w;
+                  const double area = 2 * half * 0.5 * (r1 * r1 - r0 * r0); // one side
+                  if (broken[side][k] >= fail_density_ * bonds_per_area * area)
+                    {
+                      rf_side[side] = r1;
+                      gap           = 0;
+                    }
+                  else if (++gap > 1)
+                    break;
                 }
-              else if (++gap > 1)
-                break;
             }
         }
-      MPI_Bcast(&rf, 1, MPI_DOUBLE, 0, ctx.comm);
+      MPI_Bcast(rf_side, 2, MPI_DOUBLE, 0, ctx.comm);
+      const double rf = std::max(rf_side[0], rf_side[1]);
       const double martin = 0.49 + 1.25 * D_;
       const double uc = wall_convergence(theta_max), us = wall_convergence(theta_max - M_PI / 2);
       // Kirsch (plane strain, the far field's G and nu): u_r at the wall.
@@ -1181,6 +1189,9 @@ namespace cairn
       }
       const auto &d = sim.diagnostics();
       summary.set("depth_of_failure_ratio", rf / a_);
+      // The two notches: along theta_max (the crown for horizontal sigma1) and opposite.
+      summary.set("depth_of_failure_ratio_crown", rf_side[0] / a_);
+      summary.set("depth_of_failure_ratio_invert", rf_side[1] / a_);
       summary.set("martin_depth_ratio", martin);
       summary.set("cracks_tension", d.cracks_tension);
       summary.set("cracks_shear", d.cracks_shear);
