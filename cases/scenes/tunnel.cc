@@ -1116,7 +1116,6 @@ namespace cairn
       // The same sector ring measured PFC's way (a measurement region of whole balls):
       // (1 - n) times the balls' mean stress, against Kirsch averaged over those balls'
       // centres, volume-weighted (Simulation::ball_stress).
-      const std::vector<dem::Balls::Record> all_balls = sim.gather_balls(); // rank 0
       auto ball_wall_stress = [&](double theta, double r0, double r1) {
         const double half = 10 * M_PI / 180;
         auto in_wedge = [&](const Vec2 &x, double th) {
@@ -1132,7 +1131,7 @@ namespace cairn
               st += 0.5 * (1 - porosity) * polar(bs.moment / bs.volume, th)[1];
           }
         double k[2] = {0, 0};
-        for (const auto &b : all_balls)
+        for (const auto &b : all) // gathered on rank 0 above
           if (in_wedge(b.x, theta) || in_wedge(b.x, theta + M_PI))
             {
               const double v = b.radius * b.radius;
