@@ -22,6 +22,7 @@
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
 #include "coupling/overlap_coupling.h"
+#include "dem/bond/notch_depth.h"
 #include "dem/error.h"
 #include "dem/lab/genesis.h"
 #include "dem_scenes.h"
@@ -213,6 +214,7 @@ namespace cairn
       std::vector<dem::Balls::Record> all;    ///< gathered on rank 0
       std::array<double, 2>           rf_side{}; ///< depth of failure: crown and invert (m)
       double                          rf = 0, martin = 0;
+      double                          rf_rings = 0; ///< the same on the fixed ring grid (m)
       double uc = 0, us = 0, uc_k = 0, us_k = 0, uc_e = 0, us_e = 0; ///< u_r: crown, side wall
       double st_crown = 0, st_crown_k = 0, st_side = 0, st_side_k = 0;
     };
@@ -504,8 +506,8 @@ namespace cairn
         prm.declare_entry("installation tolerance", "0.005", dealii::Patterns::Double(),
                           "Relative error of the zone's mean stress at the in-situ state.");
         prm.declare_entry("failure density", "0.1", dealii::Patterns::Double(),
-                          "Depth of failure: a ring is failed when this fraction of its "
-                          "bonds broke (README).");
+                          "Depth of failure: a window (2 R_mean wide, +-15 degrees) is failed "
+                          "when this fraction of its bonds broke (README).");
         prm.leave_subsection();
       }
 
@@ -667,7 +669,8 @@ namespace cairn
                    const fem::ElasticFarFieldParameters &fp, const TunnelState &state,
                    Summary &summary) const;
       std::array<double, 2> depth_of_failure(const TunnelRun &tr, const TunnelState &state,
-                                             const ZoneResults &z, double theta_max) const;
+                                             const ZoneResults &z, double theta_max,
+                                             double step) const;
       void write_sigma_theta_profile(const TunnelRun &tr, const WallStress &ws, double theta_max) const;
       void report_results(const TunnelRun &tr, const dem::Simulation &sim, const Excavation &ex,
                           const TunnelState &state, const ZoneResults &z, Summary &summary) const;
@@ -1400,18 +1403,22 @@ namespace cairn
                               const fem::ElasticFarFieldParameters &fp, const TunnelState &state,
                               Summary &summary) const
     {
-      // 6. Results: depth of failure (README: rings of width 2 R_mean from the wall within
-      // +-15 degrees of the sigma_max axis, on each side of the tunnel (the crown's and the
-      // invert's notch), failed when the broken fraction of their initial bonds reaches
-      // `failure density`; a notch's depth is the outer edge of its failed rings contiguous
-      // with the wall, r_f the deeper notch), wall convergence against Kirsch, sigma_theta at
-      // the wall.
+      // 6. Results: depth of failure (README: windows 2 R_mean wide slid outward from the wall
+      // within +-15 degrees of the sigma_max axis, on each side of the tunnel (the crown's and
+      // the invert's notch), failed when the broken fraction of their initial bonds reaches
+      // `failure density`; a notch's depth is the outer edge of its failed windows contiguous
+      // with the wall, `dem::notch_depths`; r_f the deeper notch), wall convergence against
+      // Kirsch, sigma_theta at the wall.
       const double theta_max = ex.theta_max;
       ZoneResults  z;
       z.cracks  = sim.gather_cracks();
       z.all     = sim.gather_balls();
-      z.rf_side = depth_of_failure(tr, state, z, theta_max);
+      // Windows slid in steps of R_mean / 4 (a tenth of their width); the fixed grid of
+      // sessions 1-9 (step = width: rings anchored at the wall) beside it.
+      z.rf_side = depth_of_failure(tr, state, z, theta_max, 0.25 * tr.g.rmean);
       z.rf      = std::max(z.rf_side[0], z.rf_side[1]);
+      const auto rings = depth_of_failure(tr, state, z, theta_max, 2 * tr.g.rmean);
+      z.rf_rings       = std::max(rings[0], rings[1]);
       z.martin  = 0.49 + 1.25 * D_;
       z.uc      = wall_convergence(z.all, state.x_before, theta_max, tr.ctx.comm);
       z.us      = wall_convergence(z.all, state.x_before, theta_max - M_PI / 2, tr.ctx.comm);
@@ -1450,45 +1457,19 @@ namespace cairn
 
     /// The depth of failure of the two notches (m, all ranks): along theta_max and opposite.
     std::array<double, 2> TunnelScene::depth_of_failure(const TunnelRun &tr, const TunnelState &state,
-                                                        const ZoneResults &z,
-                                                        double             theta_max) const
+                                                        const ZoneResults &z, double theta_max,
+                                                        double step) const
     {
       std::array<double, 2> rf_side = {{a_, a_}};
       if (tr.root)
         {
-          const double w = 2 * tr.g.rmean, half = 15 * M_PI / 180;
-          const int    nb = static_cast<int>((tr.g.r_in - a_) / w);
-          // Bond density per ring: bonds per unit area ~ n_bonds / zone area.
+          // Bond density: bonds per unit area ~ n_bonds / zone area.
           const double bonds_per_area =
             state.n_bonds / (full_ ? ff_width_ * ff_width_ : M_PI * tr.g.r_pack * tr.g.r_pack);
-          std::vector<double> broken[2] = {std::vector<double>(nb, 0), std::vector<double>(nb, 0)};
-          for (const auto &c : z.cracks)
-            {
-              const Vec2   x(c.x, c.y);
-              const double d = std::remainder(std::atan2(x.y(), x.x()) - theta_max, 2 * M_PI);
-              const int    side = std::abs(d) <= half ? 0 : (M_PI - std::abs(d) <= half ? 1 : -1);
-              if (side < 0)
-                continue;
-              const int k = static_cast<int>((x.norm() - a_) / w);
-              if (k >= 0 && k < nb)
-                broken[side][k] += 1;
-            }
-          for (int side = 0; side < 2; ++side)
-            {
-              int gap = 0;
-              for (int k = 0; k < nb; ++k)
-                {
-                  const double r0 = a_ + k * w, r1 = r0 + w;
-                  const double area = 2 * half * 0.5 * (r1 * r1 - r0 * r0); // one side
-                  if (broken[side][k] >= fail_density_ * bonds_per_area * area)
-                    {
-                      rf_side[side] = r1;
-                      gap           = 0;
-                    }
-                  else if (++gap > 1)
-                    break;
-                }
-            }
+          const double w  = 2 * tr.g.rmean;
+          const int    nb = static_cast<int>((tr.g.r_in - a_) / w);
+          rf_side = dem::notch_depths(z.cracks, {a_, a_ + nb * w, theta_max, 15 * M_PI / 180, w,
+                                                 step, fail_density_ * bonds_per_area});
         }
       MPI_Bcast(rf_side.data(), 2, MPI_DOUBLE, 0, tr.ctx.comm);
       return rf_side;
@@ -1550,6 +1531,7 @@ namespace cairn
       // The two notches: along theta_max (the crown for horizontal sigma1) and opposite.
       summary.set("depth_of_failure_ratio_crown", z.rf_side[0] / a_);
       summary.set("depth_of_failure_ratio_invert", z.rf_side[1] / a_);
+      summary.set("depth_of_failure_ratio_rings", z.rf_rings / a_);
       summary.set("martin_depth_ratio", z.martin);
       // A last stage that ended at `maximum stage steps` before it settled (bonds still
       // breaking or out of balance): the notch was still growing, r_f/a is a lower bound.
