@@ -58,6 +58,9 @@ def main():
             continue
         runs.append({"model": m.group(1), "D": float(m.group(2)), "seed": int(m.group(3)),
                      "r_f_over_a": r["depth_of_failure_ratio"],
+                     # the fixed ring grid of sessions 1-9 (absent from older runs)
+                     "r_f_over_a_rings": r.get("depth_of_failure_ratio_rings",
+                                               r["depth_of_failure_ratio"]),
                      "converged": r.get("excavation_converged", True),
                      "martin": r["martin_depth_ratio"], "kirsch_hb": kirsch_hb_depth(float(m.group(2))),
                      "cracks_tension": r.get("cracks_tension", 0),
@@ -70,11 +73,11 @@ def main():
     if not runs:
         print(f"tunnel_sweep_report: no finished runs under {top}")
         return 1
-    print(f"{'model':8} {'D':>5} {'seed':>4} {'r_f/a':>6} {'Martin':>6} {'K+HB':>6} "
+    print(f"{'model':8} {'D':>5} {'seed':>4} {'r_f/a':>6} {'rings':>6} {'Martin':>6} {'K+HB':>6} "
           f"{'cracks t/s (in situ)':>22} {'u crown':>8} {'u side':>7} {'balls':>7} {'wall s':>7}")
     for r in sorted(runs, key=lambda r: (r["model"], r["D"], r["seed"])):
-        rf = f"{r['r_f_over_a']:.2f}" + ("" if r["converged"] else "+")
-        print(f"{r['model']:8} {r['D']:5.2f} {r['seed']:4d} {rf:>6} "
+        rf = f"{r['r_f_over_a']:.3f}" + ("" if r["converged"] else "+")
+        print(f"{r['model']:8} {r['D']:5.2f} {r['seed']:4d} {rf:>6} {r['r_f_over_a_rings']:6.3f} "
               f"{r['martin']:6.2f} {r['kirsch_hb']:6.2f} "
               f"{r['cracks_tension']:7d}/{r['cracks_shear']:<6d} ({r['in_situ_cracks']:5d}) "
               f"{r['u_crown_mm']:8.2f} {r['u_side_mm']:7.2f} {r['balls']:7d} {r['wall_s']:7.0f}")
@@ -84,11 +87,14 @@ def main():
     # scatter over seeds
     groups = {}
     for r in runs:
-        groups.setdefault((r["model"], r["D"]), []).append(r["r_f_over_a"])
-    for (m, D), v in sorted(groups.items()):
-        if len(v) > 1:
+        groups.setdefault((r["model"], r["D"]), []).append(r)
+    for (m, D), g in sorted(groups.items()):
+        if len(g) > 1:
+            v = [r["r_f_over_a"] for r in g]
+            vr = [r["r_f_over_a_rings"] for r in g]
             print(f"{m} D = {D}: r_f/a over {len(v)} seeds: {min(v):.3f} .. {max(v):.3f} "
-                  f"(spread {max(v) - min(v):.3f} a)")
+                  f"(spread {max(v) - min(v):.3f} a; on the fixed rings {max(vr) - min(vr):.3f} a)"
+                  + ("" if all(r["converged"] for r in g) else ", lower bounds"))
     # the plot
     W, H, L, B, T, R = 640, 480, 70, 60, 40, 20
     Dmax = max(2.0, max(r["D"] for r in runs) * 1.1)

@@ -233,24 +233,36 @@ namespace cairn
   void write_crack_map(const std::filesystem::path &path, const std::string &title,
                        const std::vector<dem::Balls::Record> &balls,
                        const std::vector<dem::Crack> &cracks, const dem::Vec2 &lo,
-                       const dem::Vec2 &hi)
+                       const dem::Vec2 &hi, const std::string &overlay)
   {
     const double w = hi.x() - lo.x(), h = hi.y() - lo.y();
     const double scale = 700.0 / std::max(w, h);
     const double W = w * scale + 20, H = h * scale + 60;
+    const auto   inside = [&](double x, double y, double margin) {
+      return x + margin >= lo.x() && x - margin <= hi.x() && y + margin >= lo.y() &&
+             y - margin <= hi.y();
+    };
     std::ofstream f(path);
     f << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
       << "' font-family='sans-serif' font-size='13'>\n<rect width='100%' height='100%' "
          "fill='white'/>\n<text x='10' y='20'>"
-      << title << "</text>\n<g transform='translate(10," << H - 10 << ") scale(" << scale
-      << "," << -scale << ") translate(" << -lo.x() << "," << -lo.y() << ")'>\n";
+      << title << "</text>\n<clipPath id='view'><rect x='" << lo.x() << "' y='" << lo.y()
+      << "' width='" << w << "' height='" << h << "'/></clipPath>\n"
+      << "<g transform='translate(10," << H - 10 << ") scale(" << scale << "," << -scale
+      << ") translate(" << -lo.x() << "," << -lo.y() << ")' clip-path='url(#view)'>\n";
     f << "<g fill='none' stroke='#bbb' stroke-width='" << 0.6 / scale << "'>\n";
     for (const auto &b : balls)
-      f << "<circle cx='" << b.x.x() << "' cy='" << b.x.y() << "' r='" << b.radius << "'/>\n";
+      if (inside(b.x.x(), b.x.y(), b.radius))
+        f << "<circle cx='" << b.x.x() << "' cy='" << b.x.y() << "' r='" << b.radius << "'/>\n";
     f << "</g>\n";
-    long nt = 0, ns = 0;
+    long nt = 0, ns = 0, out = 0;
     for (const auto &c : cracks)
       {
+        if (!inside(c.x, c.y, c.length))
+          {
+            ++out;
+            continue;
+          }
         const double dx = 0.5 * c.length * std::cos(c.angle), dy = 0.5 * c.length * std::sin(c.angle);
         const bool   t  = c.mode == dem::BondFailure::tension;
         (t ? nt : ns) += 1;
@@ -258,8 +270,10 @@ namespace cairn
           << "' y2='" << c.y + dy << "' stroke='" << (t ? "#d62728" : "#1f4fd6")
           << "' stroke-width='" << 2.0 / scale << "'/>\n";
       }
-    f << "</g>\n<text x='10' y='40'><tspan fill='#d62728'>tension: " << nt
-      << "</tspan>  <tspan fill='#1f4fd6'>shear: " << ns << "</tspan></text>\n</svg>\n";
+    f << overlay << "</g>\n<text x='10' y='40'><tspan fill='#d62728'>tension: " << nt
+      << "</tspan>  <tspan fill='#1f4fd6'>shear: " << ns << "</tspan>"
+      << (out > 0 ? "  (in view; " + std::to_string(out) + " more outside)" : std::string())
+      << "</text>\n</svg>\n";
     check_written(f, path);
   }
 

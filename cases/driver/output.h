@@ -70,12 +70,14 @@ namespace cairn
   /**
    * @brief A crack map as SVG: ball outlines in grey, each crack a segment perpendicular to the
    * line of centres, length the mean radius, red for tension and blue for shear (the seed's
-   * Fig. 4). `lo`, `hi` bound the drawing.
+   * Fig. 4). `lo`, `hi` bound the drawing: balls and cracks outside it are left out (a
+   * close-up's file holds only what it shows). `overlay`: SVG elements in the model's
+   * coordinates (m) drawn over the cracks, e.g. the measuring sectors of the tunnel.
    */
   void write_crack_map(const std::filesystem::path &path, const std::string &title,
                        const std::vector<dem::Balls::Record> &balls,
                        const std::vector<dem::Crack> &cracks, const dem::Vec2 &lo,
-                       const dem::Vec2 &hi);
+                       const dem::Vec2 &hi, const std::string &overlay = "");
 
   /**
    * @brief ParaView output of the balls: `balls_NNNNN.vtu` files and a `balls.pvd` series

@@ -672,6 +672,7 @@ namespace cairn
                                              const ZoneResults &z, double theta_max,
                                              double step) const;
       void write_sigma_theta_profile(const TunnelRun &tr, const WallStress &ws, double theta_max) const;
+      void write_wall_crack_map(const TunnelRun &tr, double theta_max, const ZoneResults &z) const;
       void report_results(const TunnelRun &tr, const dem::Simulation &sim, const Excavation &ex,
                           const TunnelState &state, const ZoneResults &z, Summary &summary) const;
 
@@ -1475,6 +1476,52 @@ namespace cairn
       return rf_side;
     }
 
+    void TunnelScene::write_wall_crack_map(const TunnelRun &tr, double theta_max,
+                                           const ZoneResults &z) const
+    {
+      // crack_map_wall.svg: the final cracks within 2 a of the axis (or the zone), with what
+      // the depth of failure measured drawn over them: the tunnel wall, the two +-15 degree
+      // sectors, each notch's depth r_f (solid) and Martin's depth (dashed, where in view).
+      const double        L = std::min(tr.g.r_in, 2 * a_), half = 15 * M_PI / 180;
+      std::ostringstream  o;
+      const double        px = 2 * L / 700; // one pixel (m)
+      const auto          at = [](double r, double t) { return Vec2(r * std::cos(t), r * std::sin(t)); };
+      const auto          arc = [&](double r, double t0, double t1, const char *style) {
+        const Vec2 p0 = at(r, t0), p1 = at(r, t1);
+        o << "<path d='M " << p0.x() << " " << p0.y() << " A " << r << " " << r << " 0 0 1 "
+          << p1.x() << " " << p1.y() << "' fill='none' " << style << "/>\n";
+      };
+      o << "<circle cx='0' cy='0' r='" << a_ << "' fill='none' stroke='black' stroke-width='"
+        << px << "'/>\n";
+      const double martin = z.martin * a_;
+      for (int side = 0; side < 2; ++side)
+        {
+          const double t = theta_max + side * M_PI;
+          for (const double e : {t - half, t + half})
+            {
+              const Vec2 p0 = at(a_, e), p1 = at(1.5 * L, e);
+              o << "<line x1='" << p0.x() << "' y1='" << p0.y() << "' x2='" << p1.x() << "' y2='"
+                << p1.y() << "' stroke='#555' stroke-width='" << px << "' stroke-dasharray='"
+                << 4 * px << "," << 4 * px << "'/>\n";
+            }
+          std::ostringstream st;
+          st << "stroke='black' stroke-width='" << 3 * px << "'";
+          arc(z.rf_side[side], t - half, t + half, st.str().c_str());
+          st.str("");
+          st << "stroke='#2ca02c' stroke-width='" << 2 * px << "' stroke-dasharray='" << 8 * px
+             << "," << 5 * px << "'";
+          if (martin < L)
+            arc(martin, t - half, t + half, st.str().c_str());
+        }
+      std::ostringstream title;
+      title.precision(3);
+      title << "r_f: crown " << z.rf_side[0] / a_ << " a, invert " << z.rf_side[1] / a_
+            << " a (black, +-15 degree sectors); Martin " << z.martin << " a ("
+            << (martin < L ? "green)" : "beyond the view)");
+      write_crack_map(tr.ctx.output_dir / "crack_map_wall.svg", title.str(), z.all, z.cracks,
+                      Vec2(-L, -L), Vec2(L, L), o.str());
+    }
+
     void TunnelScene::write_sigma_theta_profile(const TunnelRun &tr, const WallStress &ws,
                                                 double theta_max) const
     {
@@ -1569,6 +1616,7 @@ namespace cairn
                             std::to_string(d.cracks_shear) + " shear; r_f/a = " +
                             std::to_string(z.rf / a_).substr(0, 4),
                           z.all, z.cracks, Vec2(-tr.g.r_in, -tr.g.r_in), Vec2(tr.g.r_in, tr.g.r_in));
+          write_wall_crack_map(tr, ex.theta_max, z);
         }
       ctx.pcout << "tunnel: depth of failure r_f/a = " << z.rf / a_ << " (Martin et al. 1999: "
                 << z.martin << " +- 0.1), cracks " << d.cracks_tension << " tension + "
