@@ -45,7 +45,10 @@ def main():
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" '
              f'xmlns:xlink="http://www.w3.org/1999/xlink" width="{w * len(rows)}" height="{h}">']
     for k, (m, r, s) in enumerate(rows):
-        href = f"{m}/crack_map.svg"
+        # the close-up with the measured depths drawn in (older runs: the whole zone)
+        href = f"{m}/crack_map_wall.svg"
+        if not os.path.exists(os.path.join(top, href)):
+            href = f"{m}/crack_map.svg"
         parts.append(f'<image x="{k * w}" y="40" width="{w}" height="{h - 40}" '
                      f'href="{href}" xlink:href="{href}"/>')
         parts.append(f'<text x="{k * w + w / 2}" y="28" font-size="20" text-anchor="middle" '
@@ -57,7 +60,7 @@ def main():
         f.write("\n".join(parts) + "\n")
     with open(os.path.join(top, "report.json"), "w") as f:
         json.dump({m: r for m, r, _ in rows}, f, indent=1)
-    print(f"\npictures: {top}/crack_maps.svg (final crack maps side by side), "
+    print(f"\npictures: {top}/crack_maps.svg (final crack maps within 2 a side by side, r_f drawn in), "
           f"{top}/<model>/crack_map_stage_<k>.svg (after each stage), "
           f"{top}/<model>/balls.pvd and far_field.pvd (ParaView), cracks.csv, stages.csv")
     return 0
