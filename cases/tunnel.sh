@@ -8,6 +8,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}; ranks=${2:-2}; out=${3:-tunnel-run}
 [ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Open MPI binds a 1- or 2-rank job to the first cores: several jobs at once would share them
+export OMPI_MCA_hwloc_base_binding_policy=${OMPI_MCA_hwloc_base_binding_policy:-none}
 for model in linear kelvin; do
   echo "== tunnel, $model contacts, $ranks rank(s) -> $out/$model"
   mpirun --oversubscribe -np "$ranks" "$build/cairn" "$here/tunnel.prm" \

@@ -5,6 +5,8 @@ set -euo pipefail
 cairn=${1:-build/cairn}
 shift || true
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Open MPI binds a 1- or 2-rank job to the first cores: several jobs at once would share them
+export OMPI_MCA_hwloc_base_binding_policy=${OMPI_MCA_hwloc_base_binding_policy:-none}
 out=$(mktemp -d -t cairn-lattice.XXXXXX)
 echo "| balls | ranks | steps | contacts | ball-steps/s | per rank | bytes/ball |"
 echo "|---:|---:|---:|---:|---:|---:|---:|"

@@ -11,6 +11,8 @@ build=${1:-build}; ranks=${2:-2}; out=${3:-tunnel-cost}
 [ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift
 mkdir -p "$out"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Open MPI binds a 1- or 2-rank job to the first cores: several jobs at once would share them
+export OMPI_MCA_hwloc_base_binding_policy=${OMPI_MCA_hwloc_base_binding_policy:-none}
 run() {
   name=$1; shift
   if [ -f "$out/$name/summary.json" ] && grep -q '"depth_of_failure_ratio"' "$out/$name/summary.json"; then

@@ -12,6 +12,8 @@ build=${1:-build}; ranks=${2:-2}; out=${3:-tunnel-sweep}
 mkdir -p "$out"
 D=${D:-"0.5 0.75 1 1.25 1.5 2"}; MODELS=${MODELS:-"linear kelvin"}; SEEDS=${SEEDS:-1}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Open MPI binds a 1- or 2-rank job to the first cores: several jobs at once would share them
+export OMPI_MCA_hwloc_base_binding_policy=${OMPI_MCA_hwloc_base_binding_policy:-none}
 for model in $MODELS; do
   for d in $D; do
     for seed in $SEEDS; do
