@@ -1515,9 +1515,9 @@ namespace cairn
         }
       std::ostringstream title;
       title.precision(3);
-      title << "r_f: crown " << z.rf_side[0] / a_ << " a, invert " << z.rf_side[1] / a_
-            << " a (black, +-15 degree sectors); Martin " << z.martin << " a ("
-            << (martin < L ? "green)" : "beyond the view)");
+      title << "r_f/a: crown " << z.rf_side[0] / a_ << ", invert " << z.rf_side[1] / a_
+            << " (black; sectors +-15 deg); Martin " << z.martin
+            << (martin < L ? " (green)" : " (out of view)");
       write_crack_map(tr.ctx.output_dir / "crack_map_wall.svg", title.str(), z.all, z.cracks,
                       Vec2(-L, -L), Vec2(L, L), o.str());
     }
@@ -1627,6 +1627,20 @@ namespace cairn
                 << "); sigma_theta crown " << z.st_crown / 1e6 << " MPa (Kirsch " << z.st_crown_k / 1e6
                 << "), side wall " << z.st_side / 1e6 << " (Kirsch " << z.st_side_k / 1e6 << ")"
                 << std::endl;
+      // Cracks that reach the particle zone's last metres: the failure runs into the coupling
+      // band, where the far field's elastic response takes over; the zone was too small.
+      long near_edge = 0;
+      if (tr.root && !full_)
+        for (const auto &c : z.cracks)
+          near_edge += std::hypot(c.x, c.y) > tr.g.r_in - margin_;
+      MPI_Bcast(&near_edge, 1, MPI_LONG, 0, ctx.comm);
+      summary.set("cracks_near_zone_edge", near_edge);
+      if (near_edge > 0)
+        ctx.pcout << "tunnel: warning: " << near_edge << " cracks within Tunnel/margin = "
+                  << margin_ << " m of the particle zone's edge (r = " << tr.g.r_in
+                  << " m): the failure reaches the coupling band; a larger Tunnel/zone radius "
+                     "would model it"
+                  << std::endl;
       if (!state.last_stage_converged)
         ctx.pcout << "tunnel: warning: the last stage ended at Tunnel/maximum stage steps before "
                      "it settled (bonds still breaking or the unbalanced-force ratio above its "
