@@ -219,6 +219,9 @@ namespace cairn
       double st_crown = 0, st_crown_k = 0, st_side = 0, st_side_k = 0;
     };
 
+    /// Each notch's sector for the depth of failure: +-15 degrees of the sigma_max axis (rad).
+    constexpr double notch_half_angle = 15 * M_PI / 180;
+
     /// Mean stress of the particle zone over r_lo <= r < r_meas.
     Mat2 zone_stress(const dem::Simulation &sim, double r_meas, double r_lo)
     {
@@ -1414,7 +1417,7 @@ namespace cairn
       ZoneResults  z;
       z.cracks  = sim.gather_cracks();
       z.all     = sim.gather_balls();
-      // Windows slid in steps of R_mean / 4 (a tenth of their width); the fixed grid of
+      // Windows slid in steps of R_mean / 4 (an eighth of their width); the fixed grid of
       // sessions 1-9 (step = width: rings anchored at the wall) beside it.
       z.rf_side = depth_of_failure(tr, state, z, theta_max, 0.25 * tr.g.rmean);
       z.rf      = std::max(z.rf_side[0], z.rf_side[1]);
@@ -1469,7 +1472,7 @@ namespace cairn
             state.n_bonds / (full_ ? ff_width_ * ff_width_ : M_PI * tr.g.r_pack * tr.g.r_pack);
           const double w  = 2 * tr.g.rmean;
           const int    nb = static_cast<int>((tr.g.r_in - a_) / w);
-          rf_side = dem::notch_depths(z.cracks, {a_, a_ + nb * w, theta_max, 15 * M_PI / 180, w,
+          rf_side = dem::notch_depths(z.cracks, {a_, a_ + nb * w, theta_max, notch_half_angle, w,
                                                  step, fail_density_ * bonds_per_area});
         }
       MPI_Bcast(rf_side.data(), 2, MPI_DOUBLE, 0, tr.ctx.comm);
@@ -1482,7 +1485,7 @@ namespace cairn
       // crack_map_wall.svg: the final cracks within 2 a of the axis (or the zone), with what
       // the depth of failure measured drawn over them: the tunnel wall, the two +-15 degree
       // sectors, each notch's depth r_f (solid) and Martin's depth (dashed, where in view).
-      const double        L = std::min(tr.g.r_in, 2 * a_), half = 15 * M_PI / 180;
+      const double        L = std::min(tr.g.r_in, 2 * a_), half = notch_half_angle;
       std::ostringstream  o;
       const double        px = 2 * L / 700; // one pixel (m)
       const auto          at = [](double r, double t) { return Vec2(r * std::cos(t), r * std::sin(t)); };

@@ -1,6 +1,6 @@
 #pragma once
 
-#include <dem/bond/parallel_bond.h>
+#include "dem/bond/parallel_bond.h"
 
 #include <algorithm>
 #include <array>
