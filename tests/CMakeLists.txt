@@ -1,5 +1,9 @@
 # Unit tests (GoogleTest) and regression cases (the real executable on a .prm, its summary.json
 # checked against analytic references by check_summary.py).
+# The environment of every MPI test (here and in fem/): mpirun as root, more ranks than cores
+# allowed, and no binding (Open MPI binds a 1- or 2-rank job to the first cores, so two tests
+# side by side under ctest -j 2 would share one).
+set(CAIRN_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_hwloc_base_binding_policy=none")
 file(GLOB CAIRN_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cc)
 add_executable(cairn_unit_tests ${CAIRN_UNIT_TESTS})
 target_link_libraries(cairn_unit_tests PRIVATE cairn_dem GTest::gtest cairn_warnings)
@@ -10,7 +14,7 @@ add_test(NAME unit_tests_2ranks
   COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
           $<TARGET_FILE:cairn_unit_tests> ${MPIEXEC_POSTFLAGS})
 set_tests_properties(unit_tests_2ranks PROPERTIES PROCESSORS 2
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_hwloc_base_binding_policy=none")
+  ENVIRONMENT "${CAIRN_MPI_ENV}")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
   add_subdirectory(fem)
@@ -18,7 +22,6 @@ endif()
 
 # ------------------------------------------------------------------ regression cases
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-set(CAIRN_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_hwloc_base_binding_policy=none")
 set(CAIRN_CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_summary.py)
 set(CAIRN_EXPECT_ERROR ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/expect_error.py)
 

@@ -1489,7 +1489,7 @@ namespace cairn
       std::ostringstream  o;
       const double        px = 2 * L / 700; // one pixel (m)
       const auto          at = [](double r, double t) { return Vec2(r * std::cos(t), r * std::sin(t)); };
-      const auto          arc = [&](double r, double t0, double t1, const char *style) {
+      const auto          arc = [&](double r, double t0, double t1, const std::string &style) {
         const Vec2 p0 = at(r, t0), p1 = at(r, t1);
         o << "<path d='M " << p0.x() << " " << p0.y() << " A " << r << " " << r << " 0 0 1 "
           << p1.x() << " " << p1.y() << "' fill='none' " << style << "/>\n";
@@ -1507,14 +1507,12 @@ namespace cairn
                 << p1.y() << "' stroke='#555' stroke-width='" << px << "' stroke-dasharray='"
                 << 4 * px << "," << 4 * px << "'/>\n";
             }
-          std::ostringstream st;
-          st << "stroke='black' stroke-width='" << 3 * px << "'";
-          arc(z.rf_side[side], t - half, t + half, st.str().c_str());
-          st.str("");
-          st << "stroke='#2ca02c' stroke-width='" << 2 * px << "' stroke-dasharray='" << 8 * px
-             << "," << 5 * px << "'";
+          arc(z.rf_side[side], t - half, t + half,
+              "stroke='black' stroke-width='" + std::to_string(3 * px) + "'");
           if (martin < L)
-            arc(martin, t - half, t + half, st.str().c_str());
+            arc(martin, t - half, t + half,
+                "stroke='#2ca02c' stroke-width='" + std::to_string(2 * px) +
+                  "' stroke-dasharray='" + std::to_string(8 * px) + "," + std::to_string(5 * px) + "'");
         }
       std::ostringstream title;
       title.precision(3);

@@ -9,7 +9,7 @@ add_test(NAME fem.np2
           ${MPIEXEC_PREFLAGS} $<TARGET_FILE:test_fem> ${MPIEXEC_POSTFLAGS})
 set_tests_properties(fem.np1 fem.np2 PROPERTIES
   LABELS "fem;unit" TIMEOUT 300
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_hwloc_base_binding_policy=none")
+  ENVIRONMENT "${CAIRN_MPI_ENV}")
 
 # The Kirsch verification case through the real executable (1 and 2 ranks),
 # its summary.json checked by check_kirsch.cmake.
@@ -27,7 +27,7 @@ if(TARGET cairn)
               -P ${CMAKE_CURRENT_SOURCE_DIR}/check_kirsch.cmake)
     set_tests_properties(fem.kirsch_case.np${_np}.run PROPERTIES
       FIXTURES_SETUP kirsch_np${_np} LABELS "fem;regression" TIMEOUT 600
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_hwloc_base_binding_policy=none")
+      ENVIRONMENT "${CAIRN_MPI_ENV}")
     set_tests_properties(fem.kirsch_case.np${_np}.check PROPERTIES
       FIXTURES_REQUIRED kirsch_np${_np} LABELS "fem;regression")
   endforeach()
