@@ -1,0 +1,121 @@
+# Lab tests on a small bonded specimen made once by its genesis (uniaxial, Brazilian,
+# biaxial), against independent references: a static linear solve of the same network, the
+# Mohr-Coulomb bound, the calibrated set's targets.
+# A small specimen (10 x 20 mm, Lac du Bonnet micro-parameters, floaters kept and grown to
+# touch as the case does) made once and saved; the lab tests load it. Genesis checks: a packed,
+# bonded specimen whose interior (the central 80 %, away from the walls' looser layer) has the
+# porosity of jammed frictionless polydisperse discs, 0.16 (O'Hern et al. 2003; the case's
+# target), within 0.02 (the finite-size scatter of ~400 discs is about 0.01, unit test
+# PeriodicGenesis); with the floaters removed it is 0.19 on this seed.
+cairn_case(lab_specimen lab/uniaxial.prm
+  SET "Specimen/width=0.01" "Specimen/height=0.02" "Specimen/save to=specimen.csv"
+  CHECK "porosity < 0.3" "abs(interior_porosity - 0.16) < 0.02" "balls > 300" "ucs_MPa > 0"
+        "cracks_tension > 0")
+# A genesis the chunked radius servo cannot finish (one of the reproducers of the failure
+# "the mean stress is still 24.7 % off the isotropic stress after 660000 steps"): its
+# frictionless packing holds the stress only dynamically and unjams at rest. The fallback
+# (RadiusServo::settle, dem/lab/genesis.cc) jams it by growth and unloads it quasi-statically
+# to the target. Checks: a specimen made and bonded, and the mean wall stress it ends with
+# within 5 % of the isotropic stress set here (0.1 MPa, an input): 5 % is
+# Specimen/stress tolerance, the criterion the genesis itself must meet at rest (a mean stress
+# farther off is an error, not a specimen). The reproducer's floaters are removed (the
+# unjamming follows their removal).
+cairn_case(lab_genesis_at_rest lab/uniaxial.prm
+  SET "Specimen/width=0.01" "Specimen/height=0.02" "Specimen/seed=3" "Bonds/seed=13"
+      "Specimen/floaters=remove"
+      "Bonds/stiffness ratio=1.0" "Contact/shear stiffness=6.2e10"
+      "Specimen/isotropic stress=0.1e6" "Specimen/stress tolerance=0.05"
+  CHECK "balls > 300" "porosity < 0.3" "bonds_installed > 1.5*balls"
+        "abs(genesis_mean_stress_MPa / 0.1 - 1) < 0.05" "ucs_MPa > 0")
+cairn_case(lab_uniaxial_1rank lab/uniaxial.prm SET "Specimen/load from=${_spec}")
+cairn_case(lab_uniaxial_2ranks lab/uniaxial.prm NP 2 SET "Specimen/load from=${_spec}")
+cairn_case(lab_uniaxial_half_speed lab/uniaxial.prm
+  SET "Specimen/load from=${_spec}" "Test/platen speed=0.025")
+cairn_case(lab_brazilian lab/brazilian.prm SET "Specimen/load from=${_spec}"
+  CHECK "tensile_strength_MPa > 0" "cracks_tension > 0")
+# The same specimen with contact bonds instead of parallel bonds: it fails in both modes, and
+# 1 and 2 ranks break the same bonds (compared below).
+cairn_case(lab_contact_bonds_1rank lab/uniaxial.prm
+  SET "Specimen/load from=${_spec}" "Bonds/type=contact"
+  CHECK "bond_type == 'contact'" "cracks_tension > 0" "cracks_shear > 0" "ucs_MPa > 0")
+cairn_case(lab_contact_bonds_2ranks lab/uniaxial.prm NP 2
+  SET "Specimen/load from=${_spec}" "Bonds/type=contact")
+# The DEM's moduli against a static linear solve of the same bonded network (independent:
+# linear algebra instead of dynamic relaxation; tests/regression/bonded_network.py), on the same
+# specimen with contact friction 100 so that nothing slips (slip is not linear). Contacts that
+# the load opens lose their springs in both. Tolerances 3 % on E and 0.015 on nu: over three
+# specimens (seeds 1-3, floaters removed) the largest differences were 1.9 % and 0.008; on the
+# specimen with its floaters kept -0.25 % and -0.003 (the DEM fits 10-50 % of
+# the peak, over which a few per cent of the contacts still open or close; the solve takes
+# them at one strain). A kinematic error in the bonds or contacts shows far beyond that: with
+# every contact kept closed nu is 0.24 instead of 0.29.
+cairn_case(lab_uniaxial_no_slip lab/uniaxial.prm
+  SET "Specimen/load from=${_spec}" "Contact/friction=100")
+add_test(NAME lab_uniaxial.linear_network
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/bonded_network.py
+          ${_spec} ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_no_slip/summary.json
+          --e-rtol 0.03 --nu-atol 0.015)
+set_tests_properties(lab_uniaxial.linear_network PROPERTIES
+  FIXTURES_REQUIRED "lab_specimen;lab_uniaxial_no_slip")
+# Biaxial compression of the same specimen at 10 MPa confinement (set here: the bound below
+# uses it). Mohr-Coulomb with any friction angle phi >= 0 gives
+# sigma1 = sigma_c + sigma3 tan^2(45 + phi/2) >= sigma_c + sigma3: the peak must exceed the
+# uniaxial one by at least the confinement (a servo that let the side walls go, or a
+# confinement not applied, fails it: its peak is the uniaxial one); the wall-based measures
+# are written.
+cairn_case(lab_biaxial lab/biaxial.prm SET "Specimen/load from=${_spec}" "Test/confinement=10e6"
+  CHECK "peak_stress_MPa > 0" "poisson_ratio_walls > 0" "youngs_modulus_platens_GPa > 0")
+add_test(NAME lab_biaxial.mohr_coulomb_bound
+  COMMAND ${Python3_EXECUTABLE} -c
+    "import json,sys; u=json.load(open(sys.argv[1]))['ucs_MPa']; b=json.load(open(sys.argv[2]))['peak_stress_MPa']; print('uniaxial', u, 'biaxial', b, 'bound', u + 10); sys.exit(0 if b >= u + 10 else 1)"
+    ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_1rank/summary.json
+    ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_biaxial/summary.json)
+set_tests_properties(lab_biaxial.mohr_coulomb_bound PROPERTIES
+  FIXTURES_REQUIRED "lab_uniaxial_1rank;lab_biaxial")
+# The calibrated Lac du Bonnet set (cases/lab/ldb_calibrated.prm, calibrated on 31.7 x 63.4 mm
+# specimens of 4000 balls made by its own genesis, floaters removed) on a specimen ten times
+# smaller that its genesis makes here (a packing the calibration never saw): E, nu and UCS
+# within 15 % of the PFC2D and laboratory values 69 GPa, 0.26, 200 MPa (Potyondy &
+# Cundall 2004, REFERENCE.md 5). Seeds 1-3 of this size gave E 64-75 GPa, nu 0.241-0.280, UCS
+# 177-195 MPa, the worst -11 % (UCS, seed 1): packing scatter, inside the 15 % band. The
+# uncalibrated set of uniaxial.prm fails it (nu 0.33). On the packings of uniaxial.prm's genesis
+# (floaters kept: no holes) the calibrated bonds are too strong (UCS 231 MPa): a calibration
+# holds for the genesis it was made with.
+cairn_case(lab_ldb_calibrated lab/ldb_calibrated.prm
+  SET "Specimen/width=0.01" "Specimen/height=0.02"
+  CHECK "abs(youngs_modulus_GPa / 69 - 1) < 0.15" "abs(poisson_ratio / 0.26 - 1) < 0.15"
+        "abs(ucs_MPa / 200 - 1) < 0.15")
+foreach(t lab_uniaxial_1rank lab_uniaxial_2ranks lab_uniaxial_half_speed lab_brazilian
+          lab_contact_bonds_1rank lab_contact_bonds_2ranks lab_uniaxial_no_slip lab_biaxial)
+  set_property(TEST ${t}.run APPEND PROPERTY FIXTURES_REQUIRED lab_specimen)
+endforeach()
+# The seed material (Table 2, radii in [0.16, 0.24] m) on the periodic-cell genesis the tunnel
+# uses (8 x 16 m, two copies of an 8 m cell; the shipped case makes a 16 x 32 m specimen within
+# walls): a tiled, cut and seated specimen that is bonded and fails. The packing's porosity: the
+# frictionless jamming porosity of polydisperse discs is about 0.16 (O'Hern et al. 2003); the
+# floaters are kept, and removed they add up to 0.04 (unit test PeriodicGenesis):
+# below 0.21 either way.
+cairn_case(lab_seed_periodic lab/seed_uniaxial.prm
+  SET "Specimen/genesis=periodic" "Specimen/width=8" "Specimen/height=16" "Specimen/cell size=8"
+      "Test/platen speed=0.1"
+  CHECK "genesis == 'periodic'" "porosity < 0.21" "ucs_MPa > 0" "cracks_tension > 0"
+        "bonds_installed > 1.5*balls")
+# The same seed and specimen on 1 and 2 ranks: the same cracks (the run is bitwise identical).
+add_test(NAME lab_uniaxial.ranks_agree
+  COMMAND ${_cmp} ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_1rank/summary.json
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_2ranks/summary.json
+          cracks_tension cracks_shear ucs_MPa)
+set_tests_properties(lab_uniaxial.ranks_agree PROPERTIES
+  FIXTURES_REQUIRED "lab_uniaxial_1rank;lab_uniaxial_2ranks")
+add_test(NAME lab_contact_bonds.ranks_agree
+  COMMAND ${_cmp} ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_contact_bonds_1rank/summary.json
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_contact_bonds_2ranks/summary.json
+          cracks_tension cracks_shear ucs_MPa)
+set_tests_properties(lab_contact_bonds.ranks_agree PROPERTIES
+  FIXTURES_REQUIRED "lab_contact_bonds_1rank;lab_contact_bonds_2ranks")
+# Loading rate: halving the platen speed changes the peak by less than 2 %.
+add_test(NAME lab_uniaxial.loading_rate
+  COMMAND ${_cmp} ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_1rank/summary.json
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_half_speed/summary.json ucs_MPa:0.02)
+set_tests_properties(lab_uniaxial.loading_rate PROPERTIES
+  FIXTURES_REQUIRED "lab_uniaxial_1rank;lab_uniaxial_half_speed")
