@@ -3,8 +3,10 @@
 # seeds; then tunnel_sweep_report.py plots r_f/a against Martin et al. (1999) and the Kirsch +
 # brittle Hoek-Brown depth (REFERENCE.md 4.2) and prints the table.
 #   cases/bench/tunnel_sweep.sh [BUILD [RANKS [OUT]]] [--set "a/b=value"]...
-# Environment: D="0.5 0.75 1 1.25 1.5 2", MODELS="linear kelvin", SEEDS="1". Extra --set
-# options go to every run (e.g. --set "Bonds/install at=in-situ").
+# Environment: D="0.5 0.75 1 1.25 1.5 2", MODELS="linear kelvin", SEEDS="1 2 3 4 5" (a depth
+# of failure scatters between packings: the report gives each load's mean over the seeds with
+# its 95 % confidence interval). Extra --set options go to every run (e.g. --set
+# "Bonds/install at=in-situ").
 # BALL_SCALE=s (default 1): ball radii s x [0.16, 0.24] m and the bonding gap s x 1e-4 m; the
 # time step scales with the radius, so the stage step counts (minimum, quiet, maximum) are
 # divided by s to keep the physical times of the case file.
@@ -13,7 +15,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}; ranks=${2:-2}; out=${3:-tunnel-sweep}
 [ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift
 mkdir -p "$out"
-D=${D:-"0.5 0.75 1 1.25 1.5 2"}; MODELS=${MODELS:-"linear kelvin"}; SEEDS=${SEEDS:-1}
+D=${D:-"0.5 0.75 1 1.25 1.5 2"}; MODELS=${MODELS:-"linear kelvin"}; SEEDS=${SEEDS:-"1 2 3 4 5"}
 BALL_SCALE=${BALL_SCALE:-1}
 scaled() { awk -v s="$BALL_SCALE" -v v="$1" -v p="$2" 'BEGIN { printf "%.6g", v * s ^ p }'; }
 if [ "$BALL_SCALE" != 1 ]; then

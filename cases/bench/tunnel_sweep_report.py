@@ -2,16 +2,17 @@
 """Report of a tunnel sweep: tunnel_sweep_report.py DIR (runs DIR/<model>_D<d>_s<seed>).
 
 Prints r_f/a for every run with Martin et al. (1999) and the Kirsch + brittle Hoek-Brown depth
-(REFERENCE.md 4.2), the scatter over seeds (range; with more than 3 seeds the mean, the sample
-standard deviation and how many of the seed triples lie within 0.05 a, the issue's bound for 3
-seeds; and how much failed: the cracks in the notch sectors and the 80th percentile of their
-radii, a depth read from all of a notch's cracks), and writes DIR/depth_of_failure.svg (r_f/a against
-sigma_max/sigma_c: Martin's band, the Kirsch + HB curve, one marker series per contact model)
-and DIR/sweep.json.
+(REFERENCE.md 4.2); for every contact model and load with two or more packings (seeds) the
+ensemble: the mean r_f/a with its 95 % confidence half-width t_{0.975, n-1} s / sqrt(n)
+(REFERENCE.md 8), whether the half-width meets the 0.05 a bound and whether the mean lies in
+Martin's band; and how much failed (the cracks in the notch sectors and the 80th percentile of
+their radii, a depth read from all of a notch's cracks). Writes DIR/depth_of_failure.svg (r_f/a
+against sigma_max/sigma_c: Martin's band, the Kirsch + HB curve, each packing as a faint dot and
+each ensemble's mean with its confidence interval as an error bar) and DIR/sweep.json (the runs
+and the ensembles).
 """
 import csv
 import glob
-import itertools
 import json
 import math
 import os
@@ -49,13 +50,38 @@ def kirsch_hb_depth(D, k=2.0, s=0.11):
     return lo
 
 
-def seed_stats(v):
-    """Mean, sample standard deviation and the seed triples within 0.05 a of depths v."""
+def student_t_975(df):
+    """The 0.975 quantile of Student's t with df degrees of freedom: the t of a two-sided 95 %
+    confidence interval. The CDF is integrated with Simpson's rule from 0 (where it is 1/2)
+    and inverted by bisection; 1e-9 close to the tabulated values (REFERENCE.md 8 quotes 2.78,
+    2.26, 2.09 for df = 4, 9, 19)."""
+    c = math.exp(math.lgamma((df + 1) / 2) - math.lgamma(df / 2)) / math.sqrt(df * math.pi)
+    pdf = lambda x: c * (1 + x * x / df) ** (-(df + 1) / 2)
+
+    def cdf(x, n=2000):  # P(T <= x) for x >= 0
+        h = x / n
+        s = pdf(0) + pdf(x) + sum((4 if k % 2 else 2) * pdf(k * h) for k in range(1, n))
+        return 0.5 + s * h / 3
+
+    lo, hi = 0.0, 1.0
+    while cdf(hi) < 0.975:
+        lo, hi = hi, 2 * hi
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if cdf(mid) < 0.975 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def ensemble(v):
+    """Mean, sample standard deviation and 95 % confidence half-width of the values v (n >= 2)."""
+    n = len(v)
     mean, std = statistics.mean(v), statistics.stdev(v)
-    triples = [max(t) - min(t) for t in itertools.combinations(v, 3)]
-    within = sum(t < 0.05 for t in triples)
-    return (f"mean {mean:.3f}, std {std:.3f} a; {within} of {len(triples)} triples of "
-            f"seeds within 0.05 a ({100 * within / len(triples):.0f} %)")
+    return mean, std, student_t_975(n - 1) * std / math.sqrt(n)
+
+
+def martin_band(D):
+    """Martin et al. (1999): r_f/a = 0.49 +- 0.1 + 1.25 sigma_max/sigma_c (REFERENCE.md 4.2)."""
+    return 0.39 + 1.25 * D, 0.59 + 1.25 * D
 
 
 def notch_cracks(run_dir, s, half_angle=15.0, q=0.8):
@@ -100,7 +126,7 @@ def main():
         runs.append({"model": m.group(1), "D": float(m.group(2)), "seed": int(m.group(3)),
                      "notch_cracks": n_notch, "notch_crack_radius_q80": q80,
                      "r_f_over_a": r["depth_of_failure_ratio"],
-                     # the fixed ring grid of sessions 1-9 (absent from older runs)
+                     # the fixed ring grid (absent from runs that do not write it)
                      "r_f_over_a_rings": r.get("depth_of_failure_ratio_rings",
                                                r["depth_of_failure_ratio"]),
                      # the two notches (crown and invert for horizontal sigma_1)
@@ -129,27 +155,37 @@ def main():
     if not all(r["converged"] for r in runs):
         print("+: the last stage ended at Tunnel/maximum stage steps before it settled "
               "(r_f/a a lower bound; an open circle in the plot)")
-    # scatter over seeds
+    # the ensembles: a load's packings (seeds) together
     groups = {}
     for r in runs:
         groups.setdefault((r["model"], r["D"]), []).append(r)
+    ensembles = []
+    if any(len(g) > 1 for g in groups.values()):
+        print(f"\n{'model':8} {'D':>5} {'n':>3} {'mean r_f/a':>10} {'95 % CI':>8} {'std':>6} "
+              f"{'range':>13} {'Martin':>11} {'in band':>7} {'CI <= 0.05':>10} "
+              f"{'notch cracks':>13} {'q80 radius':>10}")
     for (m, D), g in sorted(groups.items()):
-        if len(g) > 1:
-            v = [r["r_f_over_a"] for r in g]
-            vr = [r["r_f_over_a_rings"] for r in g]
-            print(f"{m} D = {D}: r_f/a over {len(v)} seeds: {min(v):.3f} .. {max(v):.3f} "
-                  f"(spread {max(v) - min(v):.3f} a; on the fixed rings {max(vr) - min(vr):.3f} a)"
-                  + ("" if all(r["converged"] for r in g) else ", lower bounds"))
-        if len(g) > 3:
-            v = [r["r_f_over_a"] for r in g]
-            print(f"{m} D = {D}: {seed_stats(v)}, {sum(x == min(v) for x in v)} of {len(v)} seeds at "
-                  f"the minimum {min(v):.3f}; read as the mean of the two notches: "
-                  + seed_stats([sum(r["r_f_notches"]) / 2 for r in g]))
-            n = [r["notch_cracks"] for r in g]
-            n_mean, n_std = statistics.mean(n), statistics.stdev(n)
-            print(f"{m} D = {D}: cracks in the notch sectors (+-15 deg) {n_mean:.1f} +- {n_std:.1f} "
-                  f"(relative std {n_std / n_mean if n_mean else 0:.2f}); the 80th percentile of "
-                  f"their radii: " + seed_stats([r["notch_crack_radius_q80"] for r in g]))
+        if len(g) < 2:
+            continue
+        v = [r["r_f_over_a"] for r in g]
+        mean, std, half = ensemble(v)
+        lo, hi = martin_band(D)
+        n = [r["notch_cracks"] for r in g]
+        q80 = statistics.mean(r["notch_crack_radius_q80"] for r in g)
+        settled = all(r["converged"] for r in g)
+        e = {"model": m, "D": D, "n": len(v), "mean": mean, "std": std, "ci95_half_width": half,
+             "min": min(v), "max": max(v), "martin_low": lo, "martin_high": hi,
+             "in_martin_band": lo <= mean <= hi, "ci_within_0_05": half <= 0.05,
+             "settled": settled, "notch_cracks_mean": statistics.mean(n),
+             "notch_crack_radius_q80_mean": q80}
+        ensembles.append(e)
+        print(f"{m:8} {D:5.2f} {len(v):3d} {mean:10.3f} {'+-' + format(half, '.3f'):>8} "
+              f"{std:6.3f} {min(v):6.3f}-{max(v):6.3f} {lo:5.2f}-{hi:5.2f} "
+              f"{'yes' if e['in_martin_band'] else 'no':>7} {'yes' if e['ci_within_0_05'] else 'no':>10} "
+              f"{e['notch_cracks_mean']:13.1f} {q80:10.3f}" + ("" if settled else "  lower bound"))
+    if ensembles:
+        print("mean r_f/a +- the 95 % confidence half-width t_{0.975,n-1} s/sqrt(n) over n packings "
+              "(REFERENCE.md 8); a bound applies to the interval, not to single runs")
     # the plot
     W, H, L, B, T, R = 640, 480, 70, 60, 40, 20
     Dmax = max(2.0, max(r["D"] for r in runs) * 1.1)
@@ -183,18 +219,32 @@ def main():
     colours = {"linear": "#d62728", "kelvin": "#1f77b4", "burgers": "#2ca02c"}
     legend = [("Martin et al. 1999 (0.49 +- 0.1 + 1.25 D)", "band"),
               ("Kirsch + brittle Hoek-Brown (m = 0, s = 0.11)", "dash")]
-    for m in sorted({r["model"] for r in runs}):
+    models = sorted({r["model"] for r in runs})
+    for mi, m in enumerate(models):
         c = colours.get(m, "black")
+        xm = 10.0 * (mi - 0.5 * (len(models) - 1))  # the models of one load side by side
         for r in runs:
             if r["model"] == m:
-                # seeds of one load side by side, 2 px apart, so that equal depths stay visible
+                # each packing a faint dot, a load's seeds side by side 2 px apart
                 g = sorted(x["seed"] for x in groups[(m, r["D"])])
                 dx = 2.0 * (g.index(r["seed"]) - 0.5 * (len(g) - 1))
-                fill = f'fill="{c}" fill-opacity="0.7"' if r["converged"] else \
-                    f'fill="none" stroke="{c}" stroke-width="2"'
-                p.append(f'<circle cx="{X(r["D"]) + dx:.1f}" cy="{Y(r["r_f_over_a"]):.1f}" r="5" '
-                         f'{fill}/>')
-        legend.append((f"cairn, {m} contacts", c))
+                many = len(g) > 1
+                fill = (f'fill="{c}" fill-opacity="{0.25 if many else 0.7}"' if r["converged"] else
+                        f'fill="none" stroke="{c}" stroke-width="{1 if many else 2}"')
+                p.append(f'<circle cx="{X(r["D"]) + xm + dx:.1f}" cy="{Y(r["r_f_over_a"]):.1f}" '
+                         f'r="{3 if many else 5}" {fill}/>')
+        for e in ensembles:
+            if e["model"] == m:
+                x, y0, y1 = X(e["D"]) + xm, Y(e["mean"] - e["ci95_half_width"]), Y(e["mean"] + e["ci95_half_width"])
+                p.append(f'<line x1="{x:.1f}" y1="{y0:.1f}" x2="{x:.1f}" y2="{y1:.1f}" stroke="{c}" '
+                         f'stroke-width="2"/>')
+                for yy in (y0, y1):
+                    p.append(f'<line x1="{x - 6:.1f}" y1="{yy:.1f}" x2="{x + 6:.1f}" y2="{yy:.1f}" '
+                             f'stroke="{c}" stroke-width="2"/>')
+                p.append(f'<rect x="{x - 5:.1f}" y="{Y(e["mean"]) - 5:.1f}" width="10" height="10" '
+                         f'fill="{c}"/>')
+        legend.append((f"cairn, {m} contacts" + (": mean and 95 % CI over packings"
+                                                  if any(e["model"] == m for e in ensembles) else ""), c))
     for k, (text, kind) in enumerate(legend):
         yy = T + 8 + 18 * k
         if kind == "band":
@@ -209,7 +259,7 @@ def main():
     with open(os.path.join(top, "depth_of_failure.svg"), "w") as f:
         f.write("\n".join(p) + "\n")
     with open(os.path.join(top, "sweep.json"), "w") as f:
-        json.dump(runs, f, indent=1)
+        json.dump({"runs": runs, "ensembles": ensembles}, f, indent=1)
     print(f"plot: {top}/depth_of_failure.svg; table: {top}/sweep.json")
     return 0
 

@@ -94,3 +94,10 @@ set_tests_properties(tunnel_depth.resume_reads_new_threshold PROPERTIES FIXTURES
 # that it ended unsettled (r_f/a a lower bound) instead of reporting it as a result.
 cairn_case(tunnel_stage_limit tunnel.prm ${_tun} "Tunnel/maximum stage steps=4000"
   CHECK "excavation_converged == False" "stages_not_converged >= 1")
+# The sweep report's ensemble statistics (mean and 95 % confidence half-width over packings,
+# Student's t, Martin's band) against printed t tables and values worked by hand, and the
+# report on a synthetic sweep (tests/regression/sweep_statistics.py states each tolerance).
+add_test(NAME tunnel_sweep.ensemble_statistics
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/sweep_statistics.py)
+set_tests_properties(tunnel_sweep.ensemble_statistics PROPERTIES
+  PASS_REGULAR_EXPRESSION "all checks passed")
