@@ -207,7 +207,14 @@ namespace cairn
         const auto dir    = resume_from / "checkpoint";
         const auto latest = dir / "checkpoint.bin", previous = dir / "checkpoint.1.bin";
         std::string why = read_file(latest, c);
-        if (!why.empty())
+        std::error_code ec;
+        if (!std::filesystem::exists(latest, ec) && !std::filesystem::exists(previous, ec))
+          error = "--resume " + resume_from.string() + ": no checkpoint there (" +
+                  (std::filesystem::is_directory(dir, ec) ? dir.string() + " holds none" :
+                                                            "no folder " + dir.string()) +
+                  "): the run stopped before its first checkpoint; start it again without "
+                  "--resume";
+        else if (!why.empty())
           {
             const std::string why_previous = read_file(previous, c);
             if (why_previous.empty())

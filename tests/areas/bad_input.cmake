@@ -76,7 +76,7 @@ add_test(NAME bad_input.resume_other_parameters
           ${_lab} --set "Specimen/load from=${_spec}" --set "Test/platen speed=0.05"
           --resume ${_krun})
 add_test(NAME bad_input.resume_no_checkpoint
-  COMMAND ${CAIRN_EXPECT_ERROR} 2 "--resume" -- $<TARGET_FILE:cairn>
+  COMMAND ${CAIRN_EXPECT_ERROR} 2 "/checkpoint): the run stopped before its first checkpoint; start it again without --resume" -- $<TARGET_FILE:cairn>
           ${_lab} --set "Specimen/load from=${_spec}"
           --resume ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_specimen)
 add_test(NAME bad_input.resume_scene_not_resumable
