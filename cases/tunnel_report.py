@@ -38,7 +38,7 @@ def main():
               f"{r.get('dem_balls', 0):7d} {r.get('fem_dofs', 0):7d} "
               f"{s.get('wall_s', r.get('wall_s', 0)):7.0f}")
     print("r_f/a is one packing's: between seeds it scatters with a standard deviation of "
-          "0.04-0.06 a (README, the coupled tunnel, session 12); for the mean to 0.02 a run 5-10 "
+          "0.04-0.06 a (docs/tunnel.md); for the mean to 0.02 a run 5-10 "
           "seeds: D=... SEEDS=\"1 2 3 4 5\" cases/bench/tunnel_sweep.sh")
     for m, r, s in rows:
         if r.get("excavation_converged") is False:
@@ -48,7 +48,7 @@ def main():
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" '
              f'xmlns:xlink="http://www.w3.org/1999/xlink" width="{w * len(rows)}" height="{h}">']
     for k, (m, r, s) in enumerate(rows):
-        # the close-up with the measured depths drawn in (older runs: the whole zone)
+        # the close-up with the measured depths drawn in (if a run has none: the whole zone)
         href = f"{m}/crack_map_wall.svg"
         if not os.path.exists(os.path.join(top, href)):
             href = f"{m}/crack_map.svg"

@@ -1,7 +1,7 @@
 #!/bin/sh
 # tests/sanitize.sh [BUILD_DIR] [ctest arguments...]: builds cairn with AddressSanitizer and
 # UndefinedBehaviorSanitizer (-DCAIRN_SANITIZE=ON) and runs the whole ctest suite
-# under them (issue 7, item 5). Default BUILD_DIR: build-asan next to this tests/ folder.
+# under them. Default BUILD_DIR: build-asan next to this tests/ folder.
 # Environment: JOBS (build parallelism, default 1), CTEST_JOBS (default 1).
 #
 # Build type: Release with -g, i.e. RelWithDebInfo in effect. CMAKE_BUILD_TYPE=RelWithDebInfo

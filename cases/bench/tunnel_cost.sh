@@ -1,5 +1,5 @@
 #!/bin/sh
-# Speed against error of the tunnel (issue 6, item 6): (a) a full particle model of the seed's
+# Speed against error of the tunnel: (a) a full particle model of the seed's
 # 70 m box with boundary balls, (b) coupled with a 70 m far field, (c) coupled with a far field
 # of 20 a (the default); then the coupled result as the particle zone and the band grow.
 # Linear contacts, sigma_max/sigma_c = 1 (no failure: the wall convergence is compared with

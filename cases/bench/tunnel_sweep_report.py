@@ -3,7 +3,7 @@
 
 Prints r_f/a for every run with Martin et al. (1999) and the Kirsch + brittle Hoek-Brown depth
 (REFERENCE.md 4.2), the scatter over seeds (range; with more than 3 seeds the mean, the sample
-standard deviation and how many of the seed triples lie within 0.05 a, the issue's bound for 3
+standard deviation and how many of the seed triples lie within 0.05 a, the target for 3
 seeds; and how much failed: the cracks in the notch sectors and the 80th percentile of their
 radii, a depth read from all of a notch's cracks), and writes DIR/depth_of_failure.svg (r_f/a against
 sigma_max/sigma_c: Martin's band, the Kirsch + HB curve, one marker series per contact model)
@@ -100,7 +100,7 @@ def main():
         runs.append({"model": m.group(1), "D": float(m.group(2)), "seed": int(m.group(3)),
                      "notch_cracks": n_notch, "notch_crack_radius_q80": q80,
                      "r_f_over_a": r["depth_of_failure_ratio"],
-                     # the fixed ring grid of sessions 1-9 (absent from older runs)
+                     # the same rule on a fixed grid of rings (a run without it: the sliding windows' value)
                      "r_f_over_a_rings": r.get("depth_of_failure_ratio_rings",
                                                r["depth_of_failure_ratio"]),
                      # the two notches (crown and invert for horizontal sigma_1)

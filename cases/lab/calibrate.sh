@@ -1,5 +1,5 @@
 #!/bin/bash
-# Calibration study of the two bonded-particle materials (issue 4, item 5): for each material
+# Calibration study of the two bonded-particle materials: for each material
 # and each seed, specimen genesis + uniaxial compression (the specimen is saved), then the
 # Brazilian test on a disc cut from the same specimen. Writes OUT/table.md and OUT/table.csv:
 # mean and standard deviation over the seeds of E, nu, UCS, crack-initiation stress and
@@ -23,8 +23,7 @@ for mat in $materials; do
   extra=()
   case $mat in
     # ldb_remove, seed_remove: the same sets on packings with holes, the floaters left after
-    # the growth rounds removed (Specimen/floaters = remove, the case files' genesis before
-    # session 9).
+    # the growth rounds removed (Specimen/floaters = remove; the case files keep them).
     ldb|ldb_remove) uni=$here/uniaxial.prm; bra=(--set "Test/type=brazilian" --set "Wall contact/friction=0.5" --set "Wall contact/shear stiffness=2.48e10") ;;
     # The calibrated Lac du Bonnet set (its own genesis, as the case runs; SHARE_PACKINGS=1:
     # on the packings of "ldb" where they exist, so that only the micro-parameters differ).

@@ -1,5 +1,5 @@
 #!/bin/bash
-# What moves the Lac du Bonnet macro properties away from P&C's PFC2D values (issue 4, item 5):
+# What moves the Lac du Bonnet macro properties away from P&C's PFC2D values:
 # one small specimen per seed (10 x 20 mm, the ctest size, about 400 balls), made once and
 # loaded by every variant, so that only the bonding and the test change:
 #   base              the shipped micro-parameters (bond gap 1e-6 m)
@@ -10,8 +10,8 @@
 #   calibrated        ldb_calibrated.prm (k_n/k_s 1.6, E_c 52.2 GPa, bond strengths
 #                     182 +- 42 MPa) on the same specimens
 #   floaters kept     the one variant on other specimens: the same genesis (seed) with its
-#                     last floaters kept and grown to touch (uniaxial.prm's Specimen/floaters
-#                     since session 9) instead of removed (the specimens of all other rows)
+#                     last floaters kept and grown to touch (uniaxial.prm's Specimen/floaters)
+#                     instead of removed (the specimens of all other rows)
 # Writes OUT/table.md (mean over the seeds) and OUT/table.csv. About 2 min.
 #
 #   cases/lab/ldb_sensitivity.sh BUILD_DIR [OUT_DIR]        (SEEDS="1 2 3")

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """check_output_paths.py CAIRN CASE.prm: output folders that cannot be written stop the run
-before it starts, with exit code 2 and one stderr line naming --output (issue 7, item 4).
+before it starts, with exit code 2 and one stderr line naming --output.
 
   read-only   an existing folder on a read-only file system (root: a read-only 16 MiB tmpfs; other
               users: a folder with mode 0555, which root would ignore)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""fuzz_prm.py: seeded random mutation test of cairn's parameter readers (issue 7, item 4).
+"""fuzz_prm.py: seeded random mutation test of cairn's parameter readers.
 
 Takes the shipped case files (cases/**/*.prm), mutates them (lines, bytes, nesting, values,
 names, very long lines; sometimes rewritten as .json for the JSON reader; for the lab scene a

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """full_disk.py --cairn BIN --mpiexec MPIEXEC --workdir DIR -- CASE [--set a/b=c]...
 
-Writes that fail mid-run (a full disk) stop the run with a clear message, on 1 and 2 ranks
-(issue 7). A full disk is simulated per file with /dev/full (every write fails with ENOSPC),
+Writes that fail mid-run (a full disk) stop the run with a clear message, on 1 and 2 ranks.
+A full disk is simulated per file with /dev/full (every write fails with ENOSPC),
 which needs no privileges:
 1. history.csv -> /dev/full, 1 rank: exit 1, one stderr line naming history.csv and
    "No space left on device".

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """guard_keeps_checkpoint.py CAIRN CASE DIR [--history=FILE] [a/b=c]...: a run stopped by a
-guard leaves its last good checkpoint and all its output readable (issue 7).
+guard leaves its last good checkpoint and all its output readable.
 
 The run (with Checkpoint/interval steps=1000 and the given --set, chosen so that a guard fires
 mid-run) must exit with code 1 and one stderr line naming the step; then

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """kill_and_resume.py: a run killed at a random moment and resumed ends bitwise identical to an
-uninterrupted one (issue 7).
+uninterrupted one.
 
     kill_and_resume.py --cairn BIN --case PRM --workdir DIR [--np N] [--seed S]
                        [--interval-steps K] [--signal KILL|TERM] [--set a/b=c]...
