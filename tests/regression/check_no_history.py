@@ -5,7 +5,8 @@ Fails (exit 1) when a tracked text file of the git work tree at ROOT (default: t
 this script) dates a result by a numbered round of work or points to a numbered issue: it prints
 file:line: text for every such line. History belongs in `git log`; a file states the current
 result and the command that makes it. Skipped: binary files (a NUL byte in the first 8 kB) and
-SVG pictures (data, not prose). Exit 0 when no line matches.
+SVG pictures (data, not prose). Exit 0 when no line matches; 77 (a skip for ctest) when ROOT
+is not a git work tree (a source tarball), as the tracked files are then unknown.
 """
 import os
 import re
@@ -23,8 +24,11 @@ PATTERNS = [
 
 
 def tracked_files(root):
-    out = subprocess.run(["git", "-C", root, "ls-files", "-z"], check=True,
-                         stdout=subprocess.PIPE).stdout
+    try:
+        out = subprocess.run(["git", "-C", root, "ls-files", "-z"], check=True,
+                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return None
     return [p for p in out.decode("utf-8", "replace").split("\0") if p]
 
 
@@ -36,8 +40,12 @@ def is_binary(path):
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "..")
+    files = tracked_files(root)
+    if files is None:
+        print(f"check_no_history: {root} is not a git work tree; skipped")
+        return 77
     hits = 0
-    for rel in tracked_files(root):
+    for rel in files:
         path = os.path.join(root, rel)
         if rel.lower().endswith(".svg") or not os.path.isfile(path) or is_binary(path):
             continue
