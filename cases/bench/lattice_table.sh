@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the lattice benchmark at 1e4, 1e5 and 1e6 balls on 1 and 2 ranks and prints the
-# README's table (markdown). Usage: cases/bench/lattice_table.sh [build/cairn] [extra --set ...]
+# table of docs/benchmarks.md (markdown). Usage: cases/bench/lattice_table.sh [build/cairn] [extra --set ...]
 set -euo pipefail
 cairn=${1:-build/cairn}
 shift || true

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Crack maps of several runs side by side in one self-contained SVG (the README's figures).
+"""Crack maps of several runs side by side in one self-contained SVG (the figures of docs/tunnel.md).
 
     compose_crack_maps.py OUT.svg HALF_WIDTH_M "label=RUN/crack_map_wall.svg" ...   (split at the last "=")
 

@@ -77,7 +77,7 @@ for m in materials:
             if os.path.exists(f):
                 d = json.load(open(f))
                 # The plane-strain reading of the 2D moduli (REFERENCE.md 3.4), also for
-                # summaries written before the lab scene wrote it.
+                # summaries that do not hold it.
                 if "poisson_ratio" in d and "poisson_ratio_plane_strain" not in d:
                     E, nu = d["youngs_modulus_GPa"], d["poisson_ratio"]
                     d["youngs_modulus_plane_strain_GPa"] = E * (1 + 2 * nu) / (1 + nu) ** 2
