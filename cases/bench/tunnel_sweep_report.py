@@ -126,7 +126,7 @@ def main():
         runs.append({"model": m.group(1), "D": float(m.group(2)), "seed": int(m.group(3)),
                      "notch_cracks": n_notch, "notch_crack_radius_q80": q80,
                      "r_f_over_a": r["depth_of_failure_ratio"],
-                     # the fixed ring grid (absent from runs that do not write it)
+                     # the same rule on a fixed grid of rings (a run without it: the sliding windows' value)
                      "r_f_over_a_rings": r.get("depth_of_failure_ratio_rings",
                                                r["depth_of_failure_ratio"]),
                      # the two notches (crown and invert for horizontal sigma_1)

@@ -1,5 +1,5 @@
 #!/bin/bash
-# Calibration study of the two bonded-particle materials (issue 4, item 5): for each material
+# Calibration study of the two bonded-particle materials: for each material
 # and each seed, specimen genesis + uniaxial compression (the specimen is saved), then the
 # Brazilian test on a disc cut from the same specimen. Writes OUT/table.md and OUT/table.csv:
 # mean and standard deviation over the seeds of E, nu, UCS, crack-initiation stress and
@@ -23,8 +23,7 @@ for mat in $materials; do
   extra=()
   case $mat in
     # ldb_remove, seed_remove: the same sets on packings with holes, the floaters left after
-    # the growth rounds removed (Specimen/floaters = remove, the case files' genesis before
-    # session 9).
+    # the growth rounds removed (Specimen/floaters = remove; the case files keep them).
     ldb|ldb_remove) uni=$here/uniaxial.prm; bra=(--set "Test/type=brazilian" --set "Wall contact/friction=0.5" --set "Wall contact/shear stiffness=2.48e10") ;;
     # The calibrated Lac du Bonnet set (its own genesis, as the case runs; SHARE_PACKINGS=1:
     # on the packings of "ldb" where they exist, so that only the micro-parameters differ).
@@ -78,7 +77,7 @@ for m in materials:
             if os.path.exists(f):
                 d = json.load(open(f))
                 # The plane-strain reading of the 2D moduli (REFERENCE.md 3.4), also for
-                # summaries written before the lab scene wrote it.
+                # summaries that do not hold it.
                 if "poisson_ratio" in d and "poisson_ratio_plane_strain" not in d:
                     E, nu = d["youngs_modulus_GPa"], d["poisson_ratio"]
                     d["youngs_modulus_plane_strain_GPa"] = E * (1 + 2 * nu) / (1 + nu) ** 2
