@@ -21,3 +21,13 @@ add_executable(cairn driver/main.cc)
 target_link_libraries(cairn cairn_cases cairn_warnings)
 DEAL_II_SETUP_TARGET(cairn)
 set_target_properties(cairn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The same driver on the sanitized engine (dem/CMakeLists.txt), for the ctests labelled
+# `sanitize`: the engine's objects are linked in whole, so cairn_dem's are never pulled in.
+if(TARGET cairn_dem_sanitized)
+  add_executable(cairn_sanitized driver/main.cc)
+  target_link_libraries(cairn_sanitized "$<LINK_LIBRARY:WHOLE_ARCHIVE,cairn_dem_sanitized>"
+                        cairn_cases cairn_warnings)
+  DEAL_II_SETUP_TARGET(cairn_sanitized)
+  set_target_properties(cairn_sanitized PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()

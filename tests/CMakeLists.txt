@@ -7,9 +7,18 @@
 # side by side under ctest -j 2 would share one).
 set(CAIRN_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_hwloc_base_binding_policy=none")
 file(GLOB CAIRN_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cc)
-add_executable(cairn_unit_tests ${CAIRN_UNIT_TESTS})
-target_link_libraries(cairn_unit_tests PRIVATE cairn_dem GTest::gtest cairn_warnings)
-target_include_directories(cairn_unit_tests PRIVATE ${CMAKE_SOURCE_DIR})
+# Compiled once, linked twice: with the engine (cairn_unit_tests) and with the sanitized engine
+# (cairn_unit_tests_sanitized, tests/areas/sanitize.cmake).
+add_library(cairn_unit_test_objects OBJECT ${CAIRN_UNIT_TESTS})
+target_link_libraries(cairn_unit_test_objects PRIVATE cairn_dem GTest::gtest cairn_warnings)
+target_include_directories(cairn_unit_test_objects PRIVATE ${CMAKE_SOURCE_DIR})
+add_executable(cairn_unit_tests $<TARGET_OBJECTS:cairn_unit_test_objects>)
+target_link_libraries(cairn_unit_tests PRIVATE cairn_dem GTest::gtest)
+if(TARGET cairn_dem_sanitized)
+  add_executable(cairn_unit_tests_sanitized $<TARGET_OBJECTS:cairn_unit_test_objects>)
+  target_link_libraries(cairn_unit_tests_sanitized PRIVATE
+                        "$<LINK_LIBRARY:WHOLE_ARCHIVE,cairn_dem_sanitized>" GTest::gtest)
+endif()
 add_test(NAME unit_tests COMMAND cairn_unit_tests)
 # The same tests on 2 ranks (the engine tests run on MPI_COMM_WORLD).
 add_test(NAME unit_tests_2ranks
@@ -79,6 +88,6 @@ set(_tunnel_prm ${CMAKE_SOURCE_DIR}/cases/tunnel.prm)
 # checkpoint and bad-input tests.
 set(_spec ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_specimen/specimen.csv)
 
-foreach(area dem bonds lab far_field coupling tunnel hard_cases reliability bad_input)
+foreach(area dem bonds lab far_field coupling tunnel hard_cases reliability bad_input sanitize docs)
   include(${CMAKE_CURRENT_SOURCE_DIR}/areas/${area}.cmake)
 endforeach()
