@@ -1,4 +1,4 @@
-// Checkpoint and resume of the DEM engine (issue 7): Simulation::write_checkpoint and
+// Checkpoint and resume of the DEM engine: Simulation::write_checkpoint and
 // Simulation::read_checkpoint. Kept apart from simulation.cc so that the engine's step stays
 // readable; what is stored and why is documented in simulation.h.
 //
@@ -21,7 +21,7 @@ namespace cairn::dem
   namespace
   {
     constexpr char          magic[8] = {'C', 'A', 'I', 'R', 'N', 'D', 'E', 'M'};
-    constexpr std::uint32_t version  = 2; // 2: contact bonds (law, flags) after the bond law
+    constexpr std::uint32_t version  = 3; // 3: the bond model's index and law, any model
 
     struct Header
     {
@@ -61,9 +61,9 @@ namespace cairn::dem
     w.put(domain_);
     w.put(decomp_->cuts());
     w.put(walls_);
-    w.put(bond_law_);
-    w.put(cbond_law_);
-    w.put(static_cast<std::uint8_t>(contact_bonds_));
+    // The bond model (its index in BondModel) and its law; its bonds' states at the end.
+    w.put(static_cast<std::uint32_t>(bond_stores_.index()));
+    std::visit([&](const auto &bs) { w.put(bs.law); }, bond_stores_);
     w.put(static_cast<std::uint8_t>(contact_released_));
     w.put(std::vector<long>(cracks_local_, cracks_local_ + 3));
     w.put(cracks_);
@@ -97,12 +97,17 @@ namespace cairn::dem
         w.put(walls);
       },
       stores_);
-    w.put(bond_keys_);
-    std::vector<ParallelBondLaw::State> bond_states;
-    bond_states.reserve(bonds_.size());
-    for (const auto &b : bonds_)
-      bond_states.push_back(b.s);
-    w.put(bond_states);
+    std::visit(
+      [&](const auto &bs) {
+        using State = typename std::decay_t<decltype(bs)>::State;
+        w.put(bs.keys);
+        std::vector<State> bond_states;
+        bond_states.reserve(bs.bonds.size());
+        for (const auto &b : bs.bonds)
+          bond_states.push_back(b.s);
+        w.put(bond_states);
+      },
+      bond_stores_);
 
     // Gather the ranks' blocks on rank 0.
     int rank, size;
@@ -240,12 +245,15 @@ namespace cairn::dem
     r.get(domain_);
     r.get(cuts);
     r.get(walls);
-    r.get(bond_law_);
-    r.get(cbond_law_);
-    std::uint8_t contact_bonds = 0, contact_released = 0;
-    r.get(contact_bonds);
+    const auto bond_model = r.get<std::uint32_t>();
+    if (!emplace_alternative(bond_stores_, bond_model))
+      throw std::runtime_error("checkpoint: corrupt data (bond model " +
+                               std::to_string(bond_model) + ")");
+    std::visit([&](auto &bs) { r.get(bs.law); }, bond_stores_);
+    const bool   pairs_held = std::visit([](const auto &bs) { return bs.holds_pair; },
+                                         bond_stores_);
+    std::uint8_t contact_released = 0;
     r.get(contact_released);
-    contact_bonds_    = contact_bonds != 0;
     contact_released_ = contact_released != 0; // rank-local; rebuild_due() reduces it
     r.get(cracks_local);
     r.get(cracks_);
@@ -310,7 +318,7 @@ namespace cairn::dem
         bad = states.size() != keys.size();
         store.pairs.clear();
         store.keys.clear();
-        if (!contact_bonds_)
+        if (!pairs_held)
           {
             bad = bad || keys.size() != cand.size();
             for (std::size_t k = 0; k < cand.size() && !bad; ++k)
@@ -322,9 +330,9 @@ namespace cairn::dem
               }
           }
         else
-          // With contact bonds the list is the candidates less the bonded pairs, plus the
-          // pairs released since the build at its end: each saved pair found among the
-          // candidates, in the saved order.
+          // With bonds that hold their pairs the list is the candidates less the bonded
+          // pairs, plus the pairs released since the build at its end: each saved pair found
+          // among the candidates, in the saved order.
           for (std::size_t k = 0; k < keys.size() && !bad; ++k)
             {
               const auto c = std::lower_bound(
@@ -357,22 +365,26 @@ namespace cairn::dem
           }
       },
       stores_);
-    std::vector<PairKey>                bond_keys;
-    std::vector<ParallelBondLaw::State> bond_states;
-    r.get(bond_keys);
-    r.get(bond_states);
-    bad = bad || bond_keys.size() != bond_states.size() || !r.at_end();
-    int any_bad = bad;
-    MPI_Allreduce(&bad, &any_bad, 1, MPI_INT, MPI_MAX, comm_);
-    if (any_bad)
-      throw std::runtime_error("checkpoint: the contact list of the checkpoint could not be "
-                               "rebuilt (corrupt file, or another build of cairn)");
-    std::vector<std::pair<PairKey, ParallelBondLaw::State>> keyed;
-    keyed.reserve(bond_keys.size());
-    for (std::size_t k = 0; k < bond_keys.size(); ++k)
-      keyed.emplace_back(bond_keys[k], bond_states[k]);
-    new_bonds_.clear();
-    relink_bonds(keyed);
+    std::visit(
+      [&](auto &bs) {
+        using Store = std::decay_t<decltype(bs)>;
+        std::vector<PairKey>                bond_keys;
+        std::vector<typename Store::State> bond_states;
+        r.get(bond_keys);
+        r.get(bond_states);
+        bad = bad || bond_keys.size() != bond_states.size() || !r.at_end();
+        int any_bad = bad;
+        MPI_Allreduce(&bad, &any_bad, 1, MPI_INT, MPI_MAX, comm_);
+        if (any_bad)
+          throw std::runtime_error("checkpoint: the contact list of the checkpoint could not be "
+                                   "rebuilt (corrupt file, or another build of cairn)");
+        bs.pending.clear();
+        bs.pending.reserve(bond_keys.size());
+        for (std::size_t k = 0; k < bond_keys.size(); ++k)
+          bs.pending.emplace_back(bond_keys[k], bond_states[k]);
+      },
+      bond_stores_);
+    link_pending_bonds();
 
     wall_sums_.reset(walls_.size());
     sums_         = ForceSums();

@@ -10,7 +10,7 @@
 namespace cairn::dem
 {
   /**
-   * @brief Appends plain values to a byte buffer (checkpoints, issue 7).
+   * @brief Appends plain values to a byte buffer (checkpoints).
    *
    * Values are copied byte by byte (native endianness and layout): a checkpoint is read back by
    * the same build on the same machine type. Only plain data (no pointers, no std::string

@@ -191,13 +191,14 @@ namespace cairn::dem
   {
     if (!rebuild_due())
       return;
-    std::visit([this](auto &store) { rebuild(store); }, stores_);
+    std::visit([this](auto &store, auto &bonds) { rebuild(store, bonds); }, stores_,
+               bond_stores_);
     need_rebuild_     = false;
     contact_released_ = false;
   }
 
-  template <typename Law>
-  void Simulation::rebuild(ContactStore<Law> &store)
+  template <typename Law, typename Model>
+  void Simulation::rebuild(ContactStore<Law> &store, BondStore<Model> &bs)
   {
     using KeyedState = typename ContactStore<Law>::KeyedState;
     // 1. Keep the history of every current contact, named by its global ids.
@@ -221,13 +222,13 @@ namespace cairn::dem
         dir[i]      = static_cast<std::int8_t>(decomp_->migration_direction(balls_.x[i]));
         any_leaving = any_leaving || dir[i] >= 0;
       }
-    using KeyedBond = std::pair<PairKey, ParallelBondLaw::State>;
+    using KeyedBond = typename BondStore<Model>::Keyed;
     std::vector<KeyedBond> keyed_bonds;
-    keyed_bonds.reserve(bonds_.size() + new_bonds_.size());
-    for (std::size_t k = 0; k < bonds_.size(); ++k)
-      keyed_bonds.emplace_back(bond_keys_[k], bonds_[k].s);
-    keyed_bonds.insert(keyed_bonds.end(), new_bonds_.begin(), new_bonds_.end());
-    new_bonds_.clear();
+    keyed_bonds.reserve(bs.bonds.size() + bs.pending.size());
+    for (std::size_t k = 0; k < bs.bonds.size(); ++k)
+      keyed_bonds.emplace_back(bs.keys[k], bs.bonds[k].s);
+    keyed_bonds.insert(keyed_bonds.end(), bs.pending.begin(), bs.pending.end());
+    bs.pending.clear();
     std::vector<char> payload[2];
     if (any_leaving)
       {
@@ -245,9 +246,9 @@ namespace cairn::dem
         for (std::size_t k = 0; k < store.wall_pairs.size(); ++k)
           if (const int di = direction_of(store.wall_pairs[k].i); di >= 0)
             states[di].push_back(old[n_ball_states + k]);
-        for (std::size_t k = 0; k < bonds_.size(); ++k)
+        for (std::size_t k = 0; k < bs.bonds.size(); ++k)
           {
-            const int di = direction_of(bonds_[k].i), dj = direction_of(bonds_[k].j);
+            const int di = direction_of(bs.bonds[k].i), dj = direction_of(bs.bonds[k].j);
             if (di >= 0)
               bonds[di].push_back(keyed_bonds[k]);
             if (dj >= 0 && dj != di)
@@ -304,17 +305,17 @@ namespace cairn::dem
     auto it = old.begin();
     while (it != old.end() && it->key.a < 0)
       ++it; // wall states sort first
-    // Pairs held by an intact contact bond stay out of the contact list (the bond loop
-    // carries them; a broken one is back at the rebuild that its break asks for). The bonds
-    // sorted by key here are merged against the sorted candidates (relink_bonds needs them
-    // sorted too).
-    if (contact_bonds_)
+    // Pairs held by a bond (a model with holds_pair, e.g. an intact contact bond) stay out
+    // of the contact list (the bond loop carries them; a freed one is back at the rebuild that
+    // its release asks for). The bonds sorted by key here are merged against the sorted
+    // candidates (relink_bonds needs them sorted too).
+    if constexpr (Model::holds_pair)
       std::sort(keyed_bonds.begin(), keyed_bonds.end(),
                 [](const KeyedBond &l, const KeyedBond &r) { return l.first < r.first; });
     auto bt = keyed_bonds.cbegin();
     for (const auto &c : cand)
       {
-        if (contact_bonds_)
+        if constexpr (Model::holds_pair)
           {
             while (bt != keyed_bonds.cend() && bt->first < c.key)
               ++bt;
@@ -350,15 +351,15 @@ namespace cairn::dem
             }
         }
 
-    relink_bonds(keyed_bonds);
+    relink_bonds(bs, keyed_bonds);
 
     x_at_build_.assign(balls_.x.begin(), balls_.x.begin() + balls_.n_owned);
     ++rebuilds_;
-    estimate_time_step(store);
+    estimate_time_step(store, bs);
   }
 
-  template <typename Law>
-  void Simulation::estimate_time_step(ContactStore<Law> &store)
+  template <typename Law, typename Model>
+  void Simulation::estimate_time_step(ContactStore<Law> &store, const BondStore<Model> &bs)
   {
     // PFC's estimate (REFERENCE.md 3): per ball sqrt(m / sum k) and sqrt(I / sum k_rot), summed
     // over the ball's potential contacts (pairs within the skin), at least one contact.
@@ -382,27 +383,17 @@ namespace cairn::dem
         kt[p.i] += kw;
         kr[p.i] += store.wall_law.shear_stiffness() * balls_.radius[p.i] * balls_.radius[p.i];
       }
-    // Bonds add k_n A + k_s A (translation) and k_n I + k_s A R^2 (rotation); a contact
-    // bond the contact springs it holds (its pair is not in the contact list).
-    for (const auto &b : bonds_)
+    // Bonds add their model's stiffnesses (a parallel bond k_n A + k_s A and
+    // k_n I + k_s A R^2; a contact bond the contact springs it holds).
+    for (const auto &b : bs.bonds)
       {
-        if (contact_bonds_)
-          {
-            for (const std::uint32_t e : {b.i, b.j})
-              if (e < n)
-                {
-                  kt[e] += cbond_law_.kn + cbond_law_.ks;
-                  kr[e] += cbond_law_.ks * balls_.radius[e] * balls_.radius[e];
-                }
-            continue;
-          }
-        const auto   sec = bond_law_.section(balls_.radius[b.i], balls_.radius[b.j]);
-        const double k_t = (sec.kn + sec.ks) * sec.area;
+        const auto   sec = bs.law.section(balls_.radius[b.i], balls_.radius[b.j]);
+        const double k_t = bs.law.translational_stiffness(sec);
         for (const std::uint32_t e : {b.i, b.j})
           if (e < n)
             {
               kt[e] += k_t;
-              kr[e] += sec.kn * sec.inertia + sec.ks * sec.area * balls_.radius[e] * balls_.radius[e];
+              kr[e] += bs.law.rotational_stiffness(sec, balls_.radius[e]);
             }
       }
     for (std::size_t i = 0; i < n; ++i)
@@ -488,7 +479,7 @@ namespace cairn::dem
           }
       },
       stores_);
-    compute_bond_forces(diagnose);
+    std::visit([&](auto &bonds) { compute_bond_forces(bonds, diagnose); }, bond_stores_);
     if (sums_.overlap_i != ForceSums::none && guard_failure_.empty())
       report_overlap();
 
@@ -659,8 +650,12 @@ namespace cairn::dem
         double glob[5];
         MPI_Allreduce(loc, glob, 5, MPI_DOUBLE, MPI_SUM, comm_);
         long owned_bonds = 0;
-        for (const auto &b : bonds_)
-          owned_bonds += b.i < balls_.n_owned;
+        std::visit(
+          [&](const auto &bs) {
+            for (const auto &b : bs.bonds)
+              owned_bonds += b.i < balls_.n_owned;
+          },
+          bond_stores_);
         long lc[6] = {sums_.contacts, static_cast<long>(balls_.n_owned), owned_bonds,
                       cracks_local_[1], cracks_local_[2], sums_.bonds_apart},
              gc[6];
@@ -778,10 +773,12 @@ namespace cairn::dem
     return d;
   }
 
-  void Simulation::relink_bonds(std::vector<std::pair<PairKey, ParallelBondLaw::State>> &keyed)
+  template <typename Model>
+  void Simulation::relink_bonds(BondStore<Model>                          &bs,
+                                std::vector<typename BondStore<Model>::Keyed> &keyed)
   {
-    bonds_.clear();
-    bond_keys_.clear();
+    bs.bonds.clear();
+    bs.keys.clear();
     if (keyed.empty())
       return;
     std::sort(keyed.begin(), keyed.end(),
@@ -805,24 +802,37 @@ namespace cairn::dem
                                    std::to_string(key.a) + " and " + std::to_string(key.b) +
                                    " spans more than the ghost layer (" + fmt(reach_) +
                                    " m): a ball moved too far in one step");
-        bonds_.push_back({a->second, b->second, keyed[k].second,
-                          bond_law_.section(balls_.radius[a->second], balls_.radius[b->second])});
-        bond_keys_.push_back(key);
+        bs.bonds.push_back({a->second, b->second, keyed[k].second,
+                            bs.law.section(balls_.radius[a->second], balls_.radius[b->second])});
+        bs.keys.push_back(key);
       }
   }
 
-  void Simulation::compute_bond_forces(const bool diagnose)
+  void Simulation::link_pending_bonds()
+  {
+    std::visit(
+      [this](auto &bs) {
+        auto keyed = std::move(bs.pending);
+        bs.pending.clear();
+        relink_bonds(bs, keyed);
+      },
+      bond_stores_);
+  }
+
+  template <typename Model>
+  void Simulation::compute_bond_forces(BondStore<Model> &bs, const bool diagnose)
   {
     bond_energy_ = 0;
-    if (bonds_.empty())
+    auto &bonds = bs.bonds;
+    if (bonds.empty())
       return;
-    const double dt = dt_;
-    const bool   contact = contact_bonds_; // one model for all bonds (a local: loop-invariant)
+    const Model  law = bs.law; // a local: loop-invariant
+    const double dt  = dt_;
     bool         any_broken = false;
     std::vector<std::uint8_t> broken;
-    for (std::size_t k = 0; k < bonds_.size(); ++k)
+    for (std::size_t k = 0; k < bonds.size(); ++k)
       {
-        Bond               &bd = bonds_[k];
+        auto               &bd = bonds[k];
         const std::uint32_t i = bd.i, j = bd.j;
         const Vec2          d = minimum_image(balls_.x[j] - balls_.x[i]);
         const double ri = balls_.radius[i], rj = balls_.radius[j];
@@ -838,46 +848,45 @@ namespace cairn::dem
         const double du_n = -dv.dot(nh) * dt;
         const double du_s = (dv.dot(perp(nh)) - (balls_.omega[i] * da + balls_.omega[j] * db)) * dt;
         const double dth  = (balls_.omega[j] - balls_.omega[i]) * dt;
-        const BondFailure f = contact ? cbond_law_.update(bd.sec, du_n, du_s, bd.s)
-                                             : bond_law_.update(bd.sec, du_n, du_s, dth, bd.s);
-        if (f != BondFailure::none)
+        const BondMotion motion{ri, rj, overlap, du_n, du_s, dth};
+        // A crack is recorded once, by the owner of the ball with the smaller id (slot i);
+        // its strain energy (this step's state) vanishes with it.
+        const bool gone = law.step(bd.sec, motion, bd.s, [&](const BondBreak &c) {
+          if (i < balls_.n_owned)
+            {
+              Vec2 xc = balls_.x[i] + (ri - 0.5 * overlap) * n;
+              if (c.offset != 0)
+                xc += c.offset * t;
+              cracks_.push_back({step_, time_, xc.x(), xc.y(), std::atan2(t.y(), t.x()),
+                                 c.length, c.mode, balls_.id[i], balls_.id[j]});
+              ++cracks_local_[static_cast<int>(c.mode)];
+              bond_break_local_ += c.energy;
+            }
+        });
+        if (gone)
           {
             if (broken.empty())
-              broken.assign(bonds_.size(), 0);
+              broken.assign(bonds.size(), 0);
             broken[k]  = 1;
             any_broken = true;
-            // Recorded once, by the owner of the ball with the smaller id (slot i).
-            if (i < balls_.n_owned)
+            if constexpr (Model::holds_pair)
               {
-                const Vec2 xc = balls_.x[i] + (ri - 0.5 * overlap) * n;
-                cracks_.push_back({step_, time_, xc.x(), xc.y(), std::atan2(t.y(), t.x()),
-                                   0.5 * (ri + rj), f, balls_.id[i], balls_.id[j]});
-                ++cracks_local_[static_cast<int>(f)];
-                // the bond's strain energy (this step's state) vanishes with it; a contact
-                // bond's pair keeps the energy of its contact spring (the overlap)
-                if (!contact)
-                  bond_break_local_ += bond_law_.stored_energy(ri, rj, bd.s);
-                else
-                  bond_break_local_ += cbond_law_.stored_energy(bd.s) -
-                                       (overlap > 0 ? 0.5 * cbond_law_.kn * overlap * overlap : 0);
-              }
-            if (contact)
-              {
-                // A broken contact bond's pair goes back to the contact law at the next step's
-                // rebuild, as a fresh contact (PFC keeps the shear force after a shear break,
-                // up to the friction limit; here it starts from zero). In this step it already
-                // has the contact's normal force: a step without it in a compressed pair
-                // made energy (measured: 1 % of the platen work in the avalanche case).
+                // The pair goes back to the contact law at the next step's rebuild, as a
+                // fresh contact (PFC keeps a broken contact bond's shear force, up to the
+                // friction limit; here it starts from zero). In this step it already has the
+                // contact's normal force: a step without it in a compressed pair made energy
+                // (measured: 1 % of the platen work in the avalanche case).
                 contact_released_ = true;
                 if (overlap > 0)
                   {
+                    const double kc = law.released_normal_stiffness();
                     const double w = blend_active_ ? blend_.weight(balls_.x[i], balls_.x[j]) : 1.0;
-                    const Vec2   F = (w * cbond_law_.kn * overlap) * n;
+                    const Vec2   F = (w * kc * overlap) * n;
                     balls_.f[j] += F;
                     balls_.f[i] -= F;
                     // and its spring's energy (the pair is in no contact list until then)
                     if (diagnose && i < balls_.n_owned)
-                      bond_energy_ += w * 0.5 * cbond_law_.kn * overlap * overlap;
+                      bond_energy_ += w * 0.5 * kc * overlap * overlap;
                   }
               }
             continue;
@@ -892,12 +901,12 @@ namespace cairn::dem
         balls_.moment[j] += m - db * fs;
         if (diagnose && i < balls_.n_owned)
           {
-            if (contact)
+            if constexpr (Model::holds_pair)
               {
-                // a contact bond is a contact (PFC counts it in the unbalanced-force ratio)
+                // a bond that holds its pair is a contact (PFC counts a contact bond in the
+                // unbalanced-force ratio)
                 sums_.contact_force += std::abs(w) * std::hypot(bd.s.fn, bd.s.fs);
                 ++sums_.contacts;
-                bond_energy_ += w * cbond_law_.stored_energy(bd.s);
               }
             else
               {
@@ -906,22 +915,22 @@ namespace cairn::dem
                 // takes both (|F_c| + |F_b|, the bond's alone for balls apart).
                 sums_.bond_force += std::abs(w) * std::hypot(bd.s.fn, bd.s.fs);
                 sums_.bonds_apart += !(overlap > 0);
-                bond_energy_ += w * bond_law_.stored_energy(ri, rj, bd.s);
               }
+            bond_energy_ += w * law.stored_energy(ri, rj, bd.s);
           }
       }
     if (any_broken)
       {
         std::size_t keep = 0;
-        for (std::size_t k = 0; k < bonds_.size(); ++k)
+        for (std::size_t k = 0; k < bonds.size(); ++k)
           if (!broken[k])
             {
-              bonds_[keep]     = bonds_[k];
-              bond_keys_[keep] = bond_keys_[k];
+              bonds[keep]   = bonds[k];
+              bs.keys[keep] = bs.keys[k];
               ++keep;
             }
-        bonds_.resize(keep);
-        bond_keys_.resize(keep);
+        bonds.resize(keep);
+        bs.keys.resize(keep);
       }
   }
 
@@ -941,17 +950,6 @@ namespace cairn::dem
     require_non_negative("Bonds/gap", gap);
   }
 
-  long Simulation::install_bonds(const ParallelBondLaw &law, const BondStrengths &strengths,
-                                 const double gap)
-  {
-    check_bond_settings(law, strengths, gap);
-    if (contact_bonds_ && !bonds_.empty())
-      throw InputError("Bonds/type = parallel: the scene already has contact bonds");
-    bond_law_      = law;
-    contact_bonds_ = false;
-    return install_bond_states(strengths, gap, false);
-  }
-
   long Simulation::install_contact_bonds(const double radius_multiplier,
                                          const BondStrengths &strengths, const double gap)
   {
@@ -962,18 +960,32 @@ namespace cairn::dem
     if (store == nullptr)
       throw InputError("Bonds/type = contact: contact bonds need the linear contact law "
                        "(Contact/model = linear)");
-    if (!bonds_.empty() && !contact_bonds_)
-      throw InputError("Bonds/type = contact: the scene already has parallel bonds");
-    // The strength section only: a parallel-bond law of zero modulus.
-    bond_law_                   = ParallelBondLaw();
-    bond_law_.radius_multiplier = radius_multiplier;
-    cbond_law_                  = {store->ball_law.kn, store->ball_law.ks};
-    contact_bonds_              = true;
-    return install_bond_states(strengths, gap, true);
+    return install_bonds(ContactBondLaw{store->ball_law.kn, store->ball_law.ks, radius_multiplier},
+                         strengths, gap);
   }
 
-  long Simulation::install_bond_states(const BondStrengths &strengths, const double gap,
-                                       const bool contact)
+  long Simulation::install_bonds(const BondModel &model, const BondStrengths &strengths,
+                                 const double gap)
+  {
+    if (model.index() != bond_stores_.index())
+      {
+        if (!std::visit([](const auto &bs) { return bs.empty(); }, bond_stores_))
+          throw InputError("Bonds/type = " + dem::bond_model_name(model) + ": the scene already has " +
+                           bond_model_name() + " bonds");
+        emplace_alternative(bond_stores_, model.index());
+      }
+    return std::visit(
+      [&](auto &bs) {
+        using Model = std::decay_t<decltype(bs.law)>;
+        bs.law      = std::get<Model>(model);
+        return install_bond_states(bs, strengths, gap);
+      },
+      bond_stores_);
+  }
+
+  template <typename Model>
+  long Simulation::install_bond_states(BondStore<Model> &bs, const BondStrengths &strengths,
+                                       const double gap)
   {
     if (gap > skin_)
       throw InputError("Bonds/gap: must not exceed the Verlet skin " + fmt(skin_) + " m");
@@ -993,31 +1005,26 @@ namespace cairn::dem
             Random rng(strengths.seed * 0x9e3779b97f4a7c15ULL ^
                        (static_cast<std::uint64_t>(key.a) * 0xbf58476d1ce4e5b9ULL) ^
                        static_cast<std::uint64_t>(key.b));
-            ParallelBondLaw::State st;
-            st.sigma_c = rng.normal_non_negative(strengths.tensile_mean, strengths.tensile_std);
-            st.tau_c   = rng.normal_non_negative(strengths.shear_mean, strengths.shear_std);
-            if (contact)
+            // The pair as the bond finds it (a model that takes over the contact starts from
+            // its forces; fn and fs do not change sign when the pair's order is swapped).
+            BondedPair pair;
+            pair.overlap = balls_.radius[p.i] + balls_.radius[p.j] - d.norm();
+            if (pair.overlap > 0)
               {
-                // A contact bond takes over the contact's forces (none across a gap).
-                const double dist = d.norm();
-                const double u    = balls_.radius[p.i] + balls_.radius[p.j] - dist;
-                if (u > 0)
-                  {
-                    // fn and fs do not change sign when the pair's order is swapped
-                    st.fn = contact_normal_force(store.ball_law, p.s, u);
-                    st.fs = contact_shear_force(store.ball_law, p.s);
-                  }
+                pair.fn = contact_normal_force(store.ball_law, p.s, pair.overlap);
+                pair.fs = contact_shear_force(store.ball_law, p.s);
               }
-            new_bonds_.emplace_back(key, st);
+            bs.pending.emplace_back(key, bs.law.install(rng, strengths, pair));
           }
       },
       stores_);
     // Installed bonds are exchanged like the history of migrating balls: both ranks that
     // share a bond must hold it. Simplest: send every new bond to both neighbours.
+    using KeyedBond = typename BondStore<Model>::Keyed;
     if (decomp_->n_ranks() > 1)
       {
         std::vector<char> out;
-        for (const auto &kb : new_bonds_)
+        for (const auto &kb : bs.pending)
           append_bytes(out, kb);
         int size;
         MPI_Comm_size(comm_, &size);
@@ -1033,20 +1040,16 @@ namespace cairn::dem
         std::vector<char> all(total);
         MPI_Allgatherv(out.data(), n, MPI_BYTE, all.data(), counts.data(), displs.data(),
                        MPI_BYTE, comm_);
-        new_bonds_.clear();
-        using KeyedBond = std::pair<PairKey, ParallelBondLaw::State>;
+        bs.pending.clear();
         for (std::size_t pos = 0; pos + sizeof(KeyedBond) <= all.size(); pos += sizeof(KeyedBond))
           {
             KeyedBond kb;
             std::memcpy(static_cast<void *>(&kb), all.data() + pos, sizeof kb);
-            new_bonds_.push_back(kb);
+            bs.pending.push_back(kb);
           }
       }
-    long local = static_cast<long>(new_bonds_.size()), total = local;
-    if (decomp_->n_ranks() == 1)
-      total = local;
-    else
-      total = local; // every rank holds the full list of new bonds now
+    // every rank holds the full list of new bonds now
+    const long total = static_cast<long>(bs.pending.size());
     need_rebuild_ = true;
     detect_contacts(); // relinks the bonds and updates the critical step
     return total;
@@ -1084,10 +1087,14 @@ namespace cairn::dem
   {
     // A bond shared by two ranks is held by both; the owner of its smaller id (slot i) sends it.
     std::vector<BondRecord> mine;
-    for (std::size_t k = 0; k < bonds_.size(); ++k)
-      if (bonds_[k].i < balls_.n_owned)
-        mine.push_back({bond_keys_[k].a, bond_keys_[k].b, bonds_[k].s.fn, bonds_[k].s.fs,
-                        bonds_[k].s.m});
+    std::visit(
+      [&](const auto &bs) {
+        for (std::size_t k = 0; k < bs.bonds.size(); ++k)
+          if (bs.bonds[k].i < balls_.n_owned)
+            mine.push_back({bs.keys[k].a, bs.keys[k].b, bs.bonds[k].s.fn, bs.bonds[k].s.fs,
+                            bs.bonds[k].s.m});
+      },
+      bond_stores_);
     int rank, size;
     MPI_Comm_rank(comm_, &rank);
     MPI_Comm_size(comm_, &size);
@@ -1164,18 +1171,22 @@ namespace cairn::dem
           }
       },
       stores_);
-    // An intact contact bond is a contact (in tension too); its pair is not in the list.
-    if (contact_bonds_)
-      for (const auto &b : bonds_)
-        for (const std::uint32_t e : {b.i, b.j})
-          if (e < balls_.n_owned)
-            ++n[e];
+    // A bond that holds its pair (an intact contact bond) is a contact (in tension too); its
+    // pair is not in the list.
+    std::visit(
+      [&](const auto &bs) {
+        if constexpr (std::decay_t<decltype(bs)>::holds_pair)
+          for (const auto &b : bs.bonds)
+            for (const std::uint32_t e : {b.i, b.j})
+              if (e < balls_.n_owned)
+                ++n[e];
+      },
+      bond_stores_);
     return n;
   }
 
   void Simulation::remove_owned(const std::vector<char> &remove, const bool keep_history)
   {
-    std::vector<std::pair<PairKey, ParallelBondLaw::State>> kept_bonds;
     if (keep_history)
       {
         // remove_balls rebuilt before it flagged the slots (a rebuild migrates balls and
@@ -1208,9 +1219,13 @@ namespace cairn::dem
                   {PairKey{-1 - static_cast<BallId>(w.wall), balls_.id[w.i]}, w.s});
           },
           stores_);
-        for (std::size_t k = 0; k < bonds_.size(); ++k)
-          if (!is_gone(bond_keys_[k].a) && !is_gone(bond_keys_[k].b))
-            kept_bonds.emplace_back(bond_keys_[k], bonds_[k].s);
+        std::visit(
+          [&](auto &bs) {
+            for (std::size_t k = 0; k < bs.bonds.size(); ++k)
+              if (!is_gone(bs.keys[k].a) && !is_gone(bs.keys[k].b))
+                bs.pending.emplace_back(bs.keys[k], bs.bonds[k].s);
+          },
+          bond_stores_);
       }
     balls_.clear_ghosts();
     std::size_t keep = 0;
@@ -1233,9 +1248,12 @@ namespace cairn::dem
         store.wall_pairs.clear();
       },
       stores_);
-    bonds_.clear();
-    bond_keys_.clear();
-    new_bonds_.insert(new_bonds_.end(), kept_bonds.begin(), kept_bonds.end());
+    std::visit(
+      [](auto &bs) {
+        bs.bonds.clear();
+        bs.keys.clear();
+      },
+      bond_stores_);
     x_at_build_.assign(balls_.x.begin(), balls_.x.begin() + balls_.n_owned);
     need_rebuild_ = true;
     detect_contacts();
@@ -1390,14 +1408,18 @@ namespace cairn::dem
           }
       },
       stores_);
-    for (const auto &b : bonds_)
-      {
-        if (!(b.i < balls_.n_owned))
-          continue; // a bond is owned once
-        const Vec2 d = minimum_image(balls_.x[b.j] - balls_.x[b.i]);
-        const Vec2 n = d.normalized();
-        visit(b.i, b.j, d, Vec2(b.s.fn * n + b.s.fs * perp(n)));
-      }
+    std::visit(
+      [&](const auto &bs) {
+        for (const auto &b : bs.bonds)
+          {
+            if (!(b.i < balls_.n_owned))
+              continue; // a bond is owned once
+            const Vec2 d = minimum_image(balls_.x[b.j] - balls_.x[b.i]);
+            const Vec2 n = d.normalized();
+            visit(b.i, b.j, d, Vec2(b.s.fn * n + b.s.fs * perp(n)));
+          }
+      },
+      bond_stores_);
   }
 
   Eigen::Matrix2d Simulation::average_stress(const std::function<bool(const Vec2 &)> &inside,

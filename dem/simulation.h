@@ -12,8 +12,7 @@
 #include <vector>
 
 #include "balls.h"
-#include "bond/contact_bond.h"
-#include "bond/parallel_bond.h"
+#include "bond/models.h"
 #include "contact/models.h"
 #include "decomposition.h"
 #include "domain.h"
@@ -40,15 +39,6 @@ namespace cairn::dem
     /// Stop if a ball moves more than this x R in one step: a contact it meets would gain that
     /// much overlap in a single step (an impact too fast for the step). 0 = off.
     double impact_fraction = 0.1;
-  };
-
-  /// Strengths of the bonds: normal distributions truncated at zero, drawn per bond from a
-  /// stream seeded by (seed, ids of the two balls), so every rank draws the same numbers.
-  struct BondStrengths
-  {
-    double        tensile_mean = 0, tensile_std = 0; ///< Pa
-    double        shear_mean = 0, shear_std = 0;     ///< Pa
-    std::uint64_t seed = 1;
   };
 
   /**
@@ -169,7 +159,17 @@ namespace cairn::dem
      * zero force in the current geometry (call after setup(), e.g. once the specimen is at its
      * initial stress). Returns the number of bonds (all ranks).
      */
-    long install_bonds(const ParallelBondLaw &law, const BondStrengths &strengths, double gap);
+    long install_bonds(const ParallelBondLaw &law, const BondStrengths &strengths, double gap)
+    {
+      check_bond_settings(law, strengths, gap);
+      return install_bonds(BondModel(law), strengths, gap);
+    }
+    /**
+     * Installs bonds of any model (BondModel) between those pairs, with strengths drawn by
+     * the model. A scene uses one bond model: installing another model's bonds while bonds
+     * exist is an InputError.
+     */
+    long install_bonds(const BondModel &model, const BondStrengths &strengths, double gap);
     /**
      * Installs contact bonds (PFC's contact-bond model, ContactBondLaw) instead, between the
      * same pairs; needs the linear contact law, whose stiffnesses the bonds take. Strengths
@@ -186,10 +186,18 @@ namespace cairn::dem
                      : install_bonds(law, strengths, gap);
     }
     /// True once contact bonds (rather than parallel bonds) are installed.
-    bool contact_bonds() const { return contact_bonds_; }
+    bool contact_bonds() const
+    {
+      return std::holds_alternative<BondStore<ContactBondLaw>>(bond_stores_);
+    }
+    /// The model of the installed bonds (ParallelBondLaw's name before any installation).
+    std::string bond_model_name() const
+    {
+      return std::visit([](const auto &store) { return std::string(store.law.name); },
+                        bond_stores_);
+    }
     /// All cracks so far, on rank 0 (sorted by step, then ball ids); empty elsewhere.
     std::vector<Crack> gather_cracks() const;
-    const ParallelBondLaw &bond_law() const { return bond_law_; }
     /// All intact bonds, on rank 0 (sorted by ball ids); empty elsewhere.
     std::vector<BondRecord> gather_bonds() const;
 
@@ -268,14 +276,16 @@ namespace cairn::dem
     void prescribe_velocity(BallId id, std::uint8_t dofs, const Vec2 &v, double omega = 0);
 
     /**
-     * @brief Checkpoint (issue 7, dem/checkpoint.cc): every piece of state the following steps
+     * @brief Checkpoint (dem/checkpoint.cc): every piece of state the following steps
      * read. Collective; rank 0 writes to `out` (the other ranks' `out` is not used).
      *
      * Contents, per rank: the owned balls as Balls::Record in local order (adding a field to
      * Record, record() and push_back() checkpoints it too: nothing to change here) with their
      * last forces and moments, the positions at the last Verlet build, the contact states in
      * list order (keyed by PairKey; every law's State, Kelvin and Burgers internal variables
-     * included), the ball-wall states, the bonds with their forces and strengths, the cracks,
+     * included), the ball-wall states, the bond model (its index in BondModel and its law)
+     * and its bonds' states (every model's State: forces, strengths, a flat joint's elements),
+     * the cracks,
      * the walls (servo state included), step, time, dt, the energy accumulators and the slab
      * cuts. Resuming rebuilds the ghosts and the pair list at the build positions, so the list
      * and the rebuild schedule are those of an uninterrupted run: the resumed run is bitwise
@@ -288,8 +298,8 @@ namespace cairn::dem
     void read_checkpoint(std::istream &in);
 
   private:
-    template <typename Law>
-    void rebuild(ContactStore<Law> &store);
+    template <typename Law, typename Model>
+    void rebuild(ContactStore<Law> &store, BondStore<Model> &bonds);
     void remove_owned(const std::vector<char> &remove, bool keep_history = false);
     /// d with the minimum-image convention on the periodic axes (same operations as the
     /// contact kernel of forces.h, so results do not depend on which copy of a ball is used).
@@ -299,16 +309,22 @@ namespace cairn::dem
     /// its law's state, a bond's without its moment). The stress measures' walk.
     template <typename Visit>
     void visit_pair_forces(Visit &&visit) const;
-    template <typename Law>
-    void estimate_time_step(ContactStore<Law> &store);
+    template <typename Law, typename Model>
+    void estimate_time_step(ContactStore<Law> &store, const BondStore<Model> &bonds);
     void update_walls();
-    void compute_bond_forces(bool diagnose);
+    /// The bond loop, one for every model.
+    template <typename Model>
+    void compute_bond_forces(BondStore<Model> &store, bool diagnose);
     /// Sets guard_failure_ for the contact in sums_ beyond the overlap guard.
     void report_overlap();
     /// Re-forms the bond list after migration and ghosts (from keyed states).
-    void relink_bonds(std::vector<std::pair<PairKey, ParallelBondLaw::State>> &keyed);
-    /// The new bonds' strengths, exchanged between ranks; both install_* share it.
-    long install_bond_states(const BondStrengths &strengths, double gap, bool contact);
+    template <typename Model>
+    void relink_bonds(BondStore<Model> &store, std::vector<typename BondStore<Model>::Keyed> &keyed);
+    /// Links the pending bonds (a resumed checkpoint's) to the current slots, no rebuild.
+    void link_pending_bonds();
+    /// The new bonds' states, exchanged between ranks.
+    template <typename Model>
+    long install_bond_states(BondStore<Model> &store, const BondStrengths &strengths, double gap);
 
     MPI_Comm              comm_;
     Domain                domain_;
@@ -352,24 +368,11 @@ namespace cairn::dem
     ForceSums sums_;
     WallSums wall_sums_;
 
-    struct Bond
-    {
-      std::uint32_t            i, j; ///< local slots of the smaller and the larger id
-      ParallelBondLaw::State   s;
-      /// The section's constants, computed when the bond is linked to its slots (every
-      /// rebuild; radii and the bond law change only before one): three divisions per bond
-      /// and step saved (the bond loop was division bound).
-      ParallelBondLaw::Section sec;
-    };
-    ParallelBondLaw        bond_law_;
-    /// Contact bonds (contact_bonds_): their pairs are left out of the contact lists while
-    /// intact, the bond loop carries the whole interaction.
-    ContactBondLaw         cbond_law_;
-    bool                   contact_bonds_ = false;
-    bool                   contact_released_ = false; ///< a contact bond broke: rebuild
-    std::vector<Bond>      bonds_;
-    std::vector<PairKey>   bond_keys_;
-    std::vector<std::pair<PairKey, ParallelBondLaw::State>> new_bonds_;
+    /// The bonds, in the store of their model (one model per scene; parallel bonds, none
+    /// installed, before the first installation). A model that holds its pair (holds_pair)
+    /// keeps the pair out of the contact lists while the bond exists.
+    BondStores             bond_stores_;
+    bool                   contact_released_ = false; ///< a pair held by a bond is free: rebuild
     std::vector<Crack>     cracks_; ///< cracks recorded by this rank
     long                   cracks_local_[3] = {0, 0, 0};
     double                 bond_energy_ = 0;

@@ -4,16 +4,11 @@
 #include <cmath>
 #include <cstdint>
 
+#include "../random.h"
+#include "bond.h"
+
 namespace cairn::dem
 {
-  /// How a bond failed.
-  enum class BondFailure : std::uint8_t
-  {
-    none    = 0,
-    tension = 1,
-    shear   = 2
-  };
-
   /**
    * @brief Potyondy-Cundall (2004) parallel bond in 2D, unit thickness (REFERENCE.md 3.1).
    *
@@ -27,10 +22,14 @@ namespace cairn::dem
    * The forces start at zero when the bond is installed and grow incrementally with the
    * relative motion since then; sigma_c and tau_c are drawn per bond at installation.
    * The constants that depend on the radii (section()) are computed when the engine links a
-   * bond to its balls and kept with it (dem::Simulation::Bond::sec).
+   * bond to its balls and kept with it (BondStore::Bond::sec, dem/bond/models.h).
    */
   struct ParallelBondLaw
   {
+    static constexpr const char *name = "parallel";
+    /// The pair stays in the contact lists: the bond acts in parallel with the contact law.
+    static constexpr bool holds_pair = false;
+
     double modulus           = 0.0; ///< Ebar_c (Pa)
     double stiffness_ratio   = 1.0; ///< kbar_n / kbar_s
     double radius_multiplier = 1.0; ///< lambda
@@ -74,6 +73,38 @@ namespace cairn::dem
       return s.kn * s.area;
     }
 
+    /// For the critical time step: k_n A + k_s A (translation) and k_n I + k_s A r^2
+    /// (rotation of the ball of radius r).
+    double translational_stiffness(const Section &s) const { return (s.kn + s.ks) * s.area; }
+    double rotational_stiffness(const Section &s, double r) const
+    {
+      return s.kn * s.inertia + s.ks * s.area * r * r;
+    }
+
+    /// A new bond: zero force, strengths drawn tensile first, then shear.
+    State install(Random &rng, const BondStrengths &strengths, const BondedPair &) const
+    {
+      State st;
+      st.sigma_c = rng.normal_non_negative(strengths.tensile_mean, strengths.tensile_std);
+      st.tau_c   = rng.normal_non_negative(strengths.shear_mean, strengths.shear_std);
+      return st;
+    }
+
+    /**
+     * The bond loop's kernel: advances the bond by one step; on failure reports the crack
+     * (at the contact point, as long as the mean radius, with the bond's strain energy) and
+     * returns true: the bond is gone.
+     */
+    template <typename Report>
+    bool step(const Section &s, const BondMotion &m, State &st, Report &&report) const
+    {
+      const BondFailure f = update(s, m.du_n, m.du_s, m.dtheta, st);
+      if (f == BondFailure::none)
+        return false;
+      report(BondBreak{f, 0.0, 0.5 * (m.ra + m.rb), stored_energy(m.ra, m.rb, st)});
+      return true;
+    }
+
     /// Advances the bond by one step; returns how it failed (its forces are then meaningless).
     BondFailure update(double ra, double rb, double du_n, double du_s, double dtheta,
                        State &st) const
@@ -109,16 +140,4 @@ namespace cairn::dem
     }
   };
 
-  /// One broken bond: where, when and how (the crack of the seed's Fig. 4).
-  struct Crack
-  {
-    std::uint64_t step;
-    double        time;
-    double        x, y;        ///< the contact point (m)
-    double        angle;       ///< orientation of the crack segment: perpendicular to the
-                               ///< line of centres (rad, from the x axis)
-    double        length;      ///< mean of the two radii (m)
-    BondFailure   mode;
-    std::int64_t  ball_a, ball_b;
-  };
 } // namespace cairn::dem

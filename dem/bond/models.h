@@ -1,0 +1,105 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "../neighbor_search.h"
+#include "contact_bond.h"
+#include "parallel_bond.h"
+
+namespace cairn::dem
+{
+  /**
+   * @brief The bond models a scene can install; the one extension point for a new model.
+   *
+   * A new model: one header shaped like ParallelBondLaw, one alternative here (and, for the
+   * parameter file, one line in the parameter factory, cases/driver/dem_parameters.cc). The
+   * bond loop (Simulation::compute_bond_forces), the rebuild, the installation and the
+   * checkpoints are instantiated once per alternative; std::visit happens once per step,
+   * outside the loop. A model provides:
+   *   name, holds_pair                 its name; whether its pair leaves the contact lists
+   *                                    while the bond exists (the bond is then the whole
+   *                                    interaction; the pair comes back as a fresh contact at
+   *                                    the rebuild after the bond is gone)
+   *   State                            per-bond state: trivially copyable (sent between ranks
+   *                                    and checkpointed byte by byte), with the force fn
+   *                                    (compression positive), fs (on b along t) and the
+   *                                    moment m on b that the loop applies
+   *   Section section(ra, rb)          per-bond constants of the radii, computed when the
+   *                                    bond is linked to its balls (at every rebuild)
+   *   State install(rng, strengths, pair)      a new bond's state
+   *   bool step(section, motion, state, report) the kernel: one step; report(BondBreak)
+   *                                    for each crack; true when the bond is gone
+   *   translational_stiffness(section), rotational_stiffness(section, r)   critical step
+   *   stored_energy(ra, rb, state)     elastic energy (J)
+   *   released_normal_stiffness()      (holds_pair only) the normal stiffness of the contact
+   *                                    that a pair is again in the step its bond is gone
+   */
+  using BondModel = std::variant<ParallelBondLaw, ContactBondLaw>;
+
+  /// The bonds of one model: the law, the bonds linked to their balls' slots, their keys.
+  template <typename Model>
+  struct BondStore
+  {
+    using State   = typename Model::State;
+    using Section = typename Model::Section;
+    static_assert(std::is_trivially_copyable_v<State>,
+                  "a bond's state is sent between ranks and checkpointed byte by byte");
+    static constexpr bool holds_pair = Model::holds_pair;
+
+    struct Bond
+    {
+      std::uint32_t i, j; ///< local slots of the smaller and the larger id
+      State         s;
+      /// The section's constants, computed when the bond is linked to its slots (every
+      /// rebuild; radii and the bond law change only before one): the divisions they need
+      /// are saved in every step (the bond loop is division bound).
+      Section sec;
+    };
+    using Keyed = std::pair<PairKey, State>;
+
+    Model                 law;
+    std::vector<Bond>     bonds;
+    std::vector<PairKey>  keys; ///< keys[k] names bonds[k]
+    /// Bonds to link at the next rebuild (new ones, or kept across a removal of balls).
+    std::vector<Keyed>    pending;
+
+    bool empty() const { return bonds.empty() && pending.empty(); }
+  };
+
+  /// One BondStore per alternative of BondModel.
+  template <typename Model>
+  struct BondStoresOf;
+  template <typename... Models>
+  struct BondStoresOf<std::variant<Models...>>
+  {
+    using type = std::variant<BondStore<Models>...>;
+  };
+  using BondStores = typename BondStoresOf<BondModel>::type;
+
+  inline std::string bond_model_name(const BondModel &m)
+  {
+    return std::visit([](const auto &law) { return std::string(law.name); }, m);
+  }
+
+  namespace detail
+  {
+    template <typename Variant, std::size_t... I>
+    bool emplace_alternative(Variant &v, std::size_t index, std::index_sequence<I...>)
+    {
+      return ((index == I ? (v.template emplace<I>(), true) : false) || ...);
+    }
+  } // namespace detail
+
+  /// Makes alternative `index` of v (default-constructed) current; false if there is none.
+  template <typename... T>
+  bool emplace_alternative(std::variant<T...> &v, std::size_t index)
+  {
+    return detail::emplace_alternative(v, index, std::index_sequence_for<T...>{});
+  }
+} // namespace cairn::dem
