@@ -950,6 +950,27 @@ namespace cairn::dem
     require_non_negative("Bonds/gap", gap);
   }
 
+  void check_bond_settings(const FlatJointLaw &law, const BondStrengths &strengths,
+                           const double gap)
+  {
+    require_positive("Bonds/modulus", law.modulus);
+    require_positive("Bonds/stiffness ratio", law.stiffness_ratio);
+    if (law.elements < 1 || law.elements > FlatJointLaw::max_elements)
+      throw InputError("Bonds/elements: must be between 1 and " +
+                       std::to_string(FlatJointLaw::max_elements) + ", got " +
+                       std::to_string(law.elements));
+    require_positive("Bonds/radius multiplier", law.radius_multiplier);
+    if (!(law.friction_angle >= 0 && law.friction_angle < 0.5 * M_PI))
+      throw InputError("Bonds/friction angle: must be in [0, 90) degrees, got " +
+                       fmt(law.friction_angle * 180 / M_PI));
+    require_non_negative("Bonds/residual friction", law.friction);
+    if (!(law.slit_fraction >= 0 && law.slit_fraction <= 1))
+      throw InputError("Bonds/slit fraction: must be in [0, 1], got " + fmt(law.slit_fraction));
+    ParallelBondLaw strength_only;
+    strength_only.radius_multiplier = law.radius_multiplier;
+    check_bond_settings(strength_only, strengths, gap, true);
+  }
+
   long Simulation::install_contact_bonds(const double radius_multiplier,
                                          const BondStrengths &strengths, const double gap)
   {

@@ -50,6 +50,9 @@ namespace cairn::dem
    */
   void check_bond_settings(const ParallelBondLaw &law, const BondStrengths &strengths,
                            double gap, bool contact = false);
+  /// The same for flat joints (their own parameters included: elements, friction angle,
+  /// residual friction, slit fraction).
+  void check_bond_settings(const FlatJointLaw &law, const BondStrengths &strengths, double gap);
 
   /// An intact bond as output sees it: the ids of its balls (a < b) and its forces.
   struct BondRecord
@@ -84,8 +87,9 @@ namespace cairn::dem
     double damping_work = 0;        ///< J dissipated by local damping since the start
     double max_speed = 0;           ///< m/s
     long   bonds = 0;               ///< intact bonds
-    long   cracks_tension = 0;      ///< bonds broken in tension so far
-    long   cracks_shear = 0;        ///< bonds broken in shear so far
+    long   cracks_tension = 0;      ///< cracks in tension so far (a broken bond; a flat
+                                    ///< joint's broken element)
+    long   cracks_shear = 0;        ///< cracks in shear so far
     // Energy accounting, only with SimulationParameters::track_energy (J since the start):
     double boundary_work = 0;       ///< work done by the walls on the balls, sum F . v_wall dt
     double slip_work = 0;           ///< dissipated by Coulomb slip, plus the energy left in
@@ -178,6 +182,14 @@ namespace cairn::dem
      */
     long install_contact_bonds(double radius_multiplier, const BondStrengths &strengths,
                                double gap);
+    /// Installs flat joints (FlatJointLaw) between the same pairs: each pair's interface
+    /// replaces its contact (its pair leaves the contact lists while the interface exists).
+    /// Strengths: tensile mean/std = sigma_b, shear mean/std = the cohesion c_b, per element.
+    long install_bonds(const FlatJointLaw &law, const BondStrengths &strengths, double gap)
+    {
+      check_bond_settings(law, strengths, gap);
+      return install_bonds(BondModel(law), strengths, gap);
+    }
     /// One or the other: contact bonds take law.radius_multiplier only.
     long install_bonds(const ParallelBondLaw &law, const BondStrengths &strengths, double gap,
                        bool contact)

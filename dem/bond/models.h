@@ -10,6 +10,7 @@
 
 #include "../neighbor_search.h"
 #include "contact_bond.h"
+#include "flat_joint.h"
 #include "parallel_bond.h"
 
 namespace cairn::dem
@@ -40,7 +41,7 @@ namespace cairn::dem
    *   released_normal_stiffness()      (holds_pair only) the normal stiffness of the contact
    *                                    that a pair is again in the step its bond is gone
    */
-  using BondModel = std::variant<ParallelBondLaw, ContactBondLaw>;
+  using BondModel = std::variant<ParallelBondLaw, ContactBondLaw, FlatJointLaw>;
 
   /// The bonds of one model: the law, the bonds linked to their balls' slots, their keys.
   template <typename Model>

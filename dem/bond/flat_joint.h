@@ -1,0 +1,278 @@
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "../random.h"
+#include "bond.h"
+
+namespace cairn::dem
+{
+  /**
+   * @brief Flat-jointed contact in 2D, unit thickness (Potyondy 2012; REFERENCE.md 7.2).
+   *
+   * Between two grains a flat interface of length 2 Rbar, Rbar = lambda min(R_a, R_b),
+   * centred at the contact point and normal to the line of centres; its faces are attached
+   * to the grains and turn with them. It is split into N elements of length l = 2 Rbar / N;
+   * element e spans x in [x_e - l/2, x_e + l/2], x_e = -Rbar + (e + 1/2) l, x along t.
+   *
+   * The closing of the interface at x (compression positive) is
+   *   g(x) = delta + theta x,   delta = u - u_0,   theta = sum of (omega_b - omega_a) dt,
+   * with u = R_a + R_b - |x_b - x_a| the pair's overlap and u_0 = min(u at installation, 0):
+   * a pair installed across a gap is stress-free at that gap, a pair installed in contact
+   * starts compressed by its overlap. The normal stress is sigma(x) = k_n g(x), k_n = E* / (R_a
+   * + R_b) per unit area; an element's normal force and its moment (on b, about the
+   * interface's centre) are the integrals over its length
+   *   F_e = k_n int g dx,   M_e = -k_n int x g dx
+   * (the sign of M as for the parallel bond: a rotation theta alone gives M = -k_n I theta
+   * over the whole interface, I = (2/3) Rbar^3). Its shear force grows incrementally,
+   * dF_s,e = -k_s l du_s, k_s = k_n / k*.
+   *
+   * A bonded element carries tension and shear. It breaks in tension when the largest
+   * tensile stress along it, -k_n min(g at its two ends), reaches sigma_b; otherwise in shear
+   * when |F_s,e| / l reaches c_b + sigma_n tan(phi_b), sigma_n = F_e / l (compression
+   * positive). A broken (or slit: installed unbonded) element carries compression only,
+   * k_n max(g, 0) integrated over its closed part, and Coulomb friction |F_s,e| <= mu F_e.
+   * An element that breaks in a step is an unbonded one in that step already. A broken
+   * interface under compression thus still resists relative rotation and shear through its
+   * closed elements (interlocking).
+   *
+   * The interface exists as long as it has a bonded element or a closed end; once every
+   * element is broken and both ends are open (no force) the bond is gone and the pair is a
+   * plain contact again (at that point the balls are apart: u <= u_0 <= 0).
+   * Each element breakage is one crack at the element's centre, as long as the element.
+   */
+  struct FlatJointLaw
+  {
+    static constexpr const char *name = "flat joint";
+    /// The interface replaces the contact: its pair is out of the contact lists.
+    static constexpr bool holds_pair = true;
+    /// Elements an interface can have (the state's fixed size: it is copied byte by byte).
+    static constexpr int max_elements = 8;
+
+    double modulus           = 0.0; ///< E* (Pa): k_n = E* / (R_a + R_b)
+    double stiffness_ratio   = 1.0; ///< k* = k_n / k_s
+    int    elements          = 2;   ///< N, 1 to max_elements
+    double radius_multiplier = 1.0; ///< lambda
+    double friction_angle    = 0.0; ///< phi_b of the bonded elements' shear strength (rad)
+    double friction          = 0.0; ///< mu, residual friction of broken elements
+    double slit_fraction     = 0.0; ///< probability that an element is installed unbonded
+
+    struct Element
+    {
+      double       fs      = 0.0; ///< shear force on b along t (N)
+      double       sigma_b = 0.0; ///< tensile strength (Pa)
+      double       c_b     = 0.0; ///< cohesion (Pa)
+      std::uint8_t bonded  = 0;
+    };
+
+    struct State
+    {
+      double fn = 0.0, fs = 0.0, m = 0.0; ///< the interface's force and moment on b (N, N m)
+      double overlap_0 = 0.0;             ///< u_0 (m)
+      double delta     = 0.0;             ///< closing at the centre, this step (m)
+      double theta     = 0.0;             ///< relative rotation since installation (rad)
+      std::array<Element, max_elements> element{};
+
+      int bonded_elements(int n) const
+      {
+        int k = 0;
+        for (int e = 0; e < n; ++e)
+          k += element[e].bonded != 0;
+        return k;
+      }
+    };
+
+    struct Section
+    {
+      double rbar;   ///< half length of the interface (m)
+      double length; ///< of an element (m)
+      double kn, ks; ///< per unit area (Pa/m)
+      double tan_phi; ///< tan(phi_b)
+    };
+
+    Section section(double ra, double rb) const
+    {
+      Section s;
+      s.rbar   = radius_multiplier * std::min(ra, rb);
+      s.length = 2 * s.rbar / elements;
+      s.kn     = modulus / (ra + rb);
+      s.ks     = s.kn / stiffness_ratio;
+      s.tan_phi = std::tan(friction_angle);
+      return s;
+    }
+
+    /// For the critical time step, as a parallel bond of the interface's size: k_n A + k_s A
+    /// and k_n I + k_s A r^2, A = 2 Rbar, I = (2/3) Rbar^3.
+    double translational_stiffness(const Section &s) const { return (s.kn + s.ks) * 2 * s.rbar; }
+    double rotational_stiffness(const Section &s, double r) const
+    {
+      return s.kn * 2.0 / 3.0 * s.rbar * s.rbar * s.rbar + s.ks * 2 * s.rbar * r * r;
+    }
+
+    /// A new interface: each element's tensile strength and cohesion drawn in turn, then
+    /// whether it is slit; stress-free at a gap, compressed by an overlap.
+    State install(Random &rng, const BondStrengths &strengths, const BondedPair &pair) const
+    {
+      State st;
+      st.overlap_0 = std::min(pair.overlap, 0.0);
+      st.delta     = pair.overlap - st.overlap_0;
+      for (int e = 0; e < elements; ++e)
+        {
+          Element &el = st.element[e];
+          el.sigma_b  = rng.normal_non_negative(strengths.tensile_mean, strengths.tensile_std);
+          el.c_b      = rng.normal_non_negative(strengths.shear_mean, strengths.shear_std);
+          el.bonded   = !(slit_fraction > 0 && rng.uniform() < slit_fraction);
+        }
+      return st;
+    }
+
+    /// The normal force and moment of element [x0, x0 + l] at closing g(x) = delta + theta x,
+    /// bonded (the whole linear stress) or not (its compressed part only).
+    struct ElementLoad
+    {
+      double fn, m;
+    };
+    static ElementLoad element_load(const Section &s, double x0, double delta, double theta,
+                                    bool bonded)
+    {
+      const double l = s.length, x1 = x0 + l;
+      const double g0 = delta + theta * x0, g1 = delta + theta * x1;
+      double       i0, i1; // int g dx and int x g dx over the loaded part
+      if (bonded || (g0 >= 0 && g1 >= 0))
+        {
+          const double xc = x0 + 0.5 * l;
+          i0              = 0.5 * (g0 + g1) * l;
+          i1              = xc * i0 + theta * l * l * l / 12;
+        }
+      else if (g0 <= 0 && g1 <= 0)
+        i0 = i1 = 0;
+      else if (g0 > 0)
+        {
+          // closed from x0 to the zero of g: a triangle of height g0
+          const double c = l * g0 / (g0 - g1);
+          i0             = 0.5 * g0 * c;
+          i1             = i0 * (x0 + c / 3);
+        }
+      else
+        {
+          const double c = l * g1 / (g1 - g0);
+          i0             = 0.5 * g1 * c;
+          i1             = i0 * (x1 - c / 3);
+        }
+      return {s.kn * i0, -s.kn * i1};
+    }
+
+    /// Elastic energy of element [x0, x0 + l] with shear force fs (J).
+    static double element_energy(const Section &s, double x0, double delta, double theta,
+                                 bool bonded, double fs)
+    {
+      const double l = s.length, x1 = x0 + l;
+      double       g0 = delta + theta * x0, g1 = delta + theta * x1;
+      double       len = l;
+      if (!bonded)
+        {
+          if (g0 <= 0 && g1 <= 0)
+            len = 0;
+          else if (g0 < 0)
+            {
+              len *= g1 / (g1 - g0);
+              g0 = 0;
+            }
+          else if (g1 < 0)
+            {
+              len *= g0 / (g0 - g1);
+              g1 = 0;
+            }
+        }
+      // 1/2 k_n int g^2 dx of a linear g, plus the shear spring's
+      const double normal = 0.5 * s.kn * len * (g0 * g0 + g0 * g1 + g1 * g1) / 3;
+      return normal + (s.ks > 0 ? 0.5 * fs * fs / (s.ks * l) : 0.0);
+    }
+
+    /**
+     * The bond loop's kernel: advances the interface by one step; reports a crack for each
+     * element that breaks (at its centre, as long as the element, with the energy its
+     * breakage releases); returns true when the interface is gone (every element broken,
+     * both ends open).
+     */
+    template <typename Report>
+    bool step(const Section &s, const BondMotion &mo, State &st, Report &&report) const
+    {
+      st.theta += mo.dtheta;
+      st.delta               = mo.overlap - st.overlap_0;
+      double       fn = 0, fs = 0, m = 0;
+      bool         any_bonded = false;
+      for (int e = 0; e < elements; ++e)
+        {
+          Element     &el = st.element[e];
+          const double x0 = -s.rbar + e * s.length;
+          const double trial = el.fs - s.ks * s.length * mo.du_s;
+          if (el.bonded)
+            {
+              const ElementLoad load = element_load(s, x0, st.delta, st.theta, true);
+              const double      g_min =
+                std::min(st.delta + st.theta * x0, st.delta + st.theta * (x0 + s.length));
+              BondFailure f = BondFailure::none;
+              if (-s.kn * g_min >= el.sigma_b)
+                f = BondFailure::tension;
+              else if (std::abs(trial) / s.length >=
+                       el.c_b + load.fn / s.length * s.tan_phi)
+                f = BondFailure::shear;
+              if (f == BondFailure::none)
+                {
+                  el.fs = trial;
+                  fn += load.fn;
+                  fs += trial;
+                  m += load.m;
+                  any_bonded = true;
+                  continue;
+                }
+              const double before = element_energy(s, x0, st.delta, st.theta, true, trial);
+              el.bonded           = 0;
+              const double after  = unbonded(s, x0, st, el, trial, fn, fs, m);
+              report(BondBreak{f, x0 + 0.5 * s.length, s.length, before - after});
+              continue;
+            }
+          unbonded(s, x0, st, el, trial, fn, fs, m);
+        }
+      st.fn = fn;
+      st.fs = fs;
+      st.m  = m;
+      const bool open = st.delta - st.theta * s.rbar <= 0 && st.delta + st.theta * s.rbar <= 0;
+      return !any_bonded && open;
+    }
+
+    /// Normal stiffness of the contact the pair is again in the step the interface is gone:
+    /// none (it goes only when open, the balls apart).
+    double released_normal_stiffness() const { return 0.0; }
+
+    /// Elastic energy stored in the interface (J).
+    double stored_energy(double ra, double rb, const State &st) const
+    {
+      const Section s = section(ra, rb);
+      double        energy = 0;
+      for (int e = 0; e < elements; ++e)
+        energy += element_energy(s, -s.rbar + e * s.length, st.delta, st.theta,
+                                 st.element[e].bonded != 0, st.element[e].fs);
+      return energy;
+    }
+
+  private:
+    /// An unbonded element: compression only, Coulomb friction; adds its load to the sums
+    /// and returns its energy.
+    double unbonded(const Section &s, double x0, const State &st, Element &el, double trial,
+                    double &fn, double &fs, double &m) const
+    {
+      const ElementLoad load = element_load(s, x0, st.delta, st.theta, false);
+      const double      cap  = friction * load.fn;
+      el.fs                  = std::abs(trial) > cap ? std::copysign(cap, trial) : trial;
+      fn += load.fn;
+      fs += el.fs;
+      m += load.m;
+      return element_energy(s, x0, st.delta, st.theta, false, el.fs);
+    }
+  };
+} // namespace cairn::dem
