@@ -1,5 +1,5 @@
 # GoogleTest unit tests of cairn_fem, with a main that starts MPI (and PETSc).
-add_executable(test_fem test_main.cc test_elastic_far_field.cc)
+add_executable(test_fem test_main.cc test_elastic_far_field.cc test_far_field_repeat.cc)
 DEAL_II_SETUP_TARGET(test_fem)
 target_link_libraries(test_fem cairn_fem GTest::gtest)
 
@@ -32,6 +32,3 @@ if(TARGET cairn)
       FIXTURES_REQUIRED kirsch_np${_np} LABELS "fem;regression")
   endforeach()
 endif()
-add_executable(far_field_repeat far_field_repeat.cc)
-DEAL_II_SETUP_TARGET(far_field_repeat)
-target_link_libraries(far_field_repeat cairn_fem)
