@@ -1,11 +1,15 @@
 # cairn_cases: the driver (parameters, summary, output helpers) and the scenes; the executable
-# `cairn` is main.cc on top of it. Scenes are found by glob; each registers in scenes/registry.cc.
+# `cairn` is main.cc on top of it. Scenes are found by glob and each registers itself (a
+# SceneRegistration object in its file, cases/driver/scene.h). An OBJECT library: every object
+# file is linked into `cairn`, where a static library would drop the scenes nothing references.
 file(GLOB CAIRN_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.cc)
-add_library(cairn_cases
+add_library(cairn_cases OBJECT
   driver/checkpoint.cc
   driver/dem_parameters.cc
   driver/driver.cc
   driver/output.cc
+  driver/parameter_block.cc
+  driver/scene.cc
   driver/summary.cc
   ${CAIRN_SCENE_SOURCES})
 target_include_directories(cairn_cases PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)

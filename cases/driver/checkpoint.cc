@@ -18,6 +18,19 @@
 
 namespace cairn
 {
+  ParameterBlock checkpoint_block(CheckpointSettings &s)
+  {
+    ParameterBlock b("Checkpoint");
+    b.add("interval steps", s.interval_steps, "0", dealii::Patterns::Integer(0),
+          "Write DIR/checkpoint/checkpoint.bin at the first safe point of "
+          "the scene at least this many steps after the last one; 0 = "
+          "not by steps. Resume with --resume DIR.");
+    b.add("interval minutes", s.interval_minutes, "0", dealii::Patterns::Double(0),
+          "... or this many minutes of wall time after it; 0 = not by "
+          "time. SIGTERM and SIGINT always write a final checkpoint.");
+    return b;
+  }
+
   namespace
   {
     constexpr char          file_magic[8] = {'C', 'A', 'I', 'R', 'N', 'C', 'K', 'P'};

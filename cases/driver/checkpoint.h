@@ -13,6 +13,7 @@
 
 #include "dem/serialize.h"
 #include "dem/simulation.h"
+#include "parameter_block.h"
 
 namespace cairn
 {
@@ -33,8 +34,12 @@ namespace cairn
     double        interval_minutes = 0; ///< 0 = not by wall time
   };
 
+  /// The Checkpoint entries, read into `s` (the block keeps a reference to it); the driver
+  /// declares them for every resumable scene.
+  ParameterBlock checkpoint_block(CheckpointSettings &s);
+
   /**
-   * @brief Checkpoints of a resumable scene (issue 7): `DIR/checkpoint/checkpoint.bin`, the one
+   * @brief Checkpoints of a resumable scene: `DIR/checkpoint/checkpoint.bin`, the one
    * before it `checkpoint.1.bin`.
    *
    * A file holds a header (magic "CAIRNCKP", version, rank count, step, scene, the parameters

@@ -19,75 +19,77 @@ namespace cairn
 
   namespace
   {
-    void declare_law(dealii::ParameterHandler &prm, const DemDefaults &d, bool with_model)
+    /// The entries of a contact law (Contact, Wall contact) as read.
+    struct LawSettings
     {
+      std::string            model;
+      double                 kn = 0, ks = 0, mu = 0;
+      std::string            integrator;
+      dem::BurgersParameters direction[2] = {}; ///< normal, shear
+    };
+
+    /// The blocks of a contact law in the subsection `where`; `with_model`: it has the entry
+    /// `model` (Contact; Wall contact takes the same model).
+    std::vector<ParameterBlock> law_blocks(const std::string &where, LawSettings &s,
+                                           const DemDefaults &d, bool with_model)
+    {
+      ParameterBlock law(where);
       if (with_model)
-        prm.declare_entry("model", d.model, Selection("linear|kelvin|burgers"),
-                          "Contact law (for ball-ball and ball-wall contacts): linear (k_n, k_s, "
-                          "Coulomb friction, no tension); kelvin (generalized Kelvin: K_m in series "
-                          "with K_k || C_k, normal and shear, REFERENCE.md 2); burgers (kelvin plus "
-                          "a dashpot C_m in series). The viscoelastic constants are in the "
-                          "subsection Viscoelastic.");
-      prm.declare_entry("normal stiffness", format_default(d.normal_stiffness), Double(),
-                        "k_n of a contact (N/m, per metre of thickness). PFC's ball modulus "
-                        "E_c gives k_n = t E_c for equal balls (REFERENCE.md 3).");
-      prm.declare_entry("shear stiffness", format_default(d.shear_stiffness), Double(),
-                        "k_s of a contact (N/m).");
-      prm.declare_entry("friction", format_default(d.friction), Double(),
-                        "Coulomb friction coefficient mu: |F_s| <= mu F_n.");
-      prm.enter_subsection("Viscoelastic");
-      prm.declare_entry("integrator", "exponential", Selection("exponential|trapezoidal"),
+        law.add("model", s.model, d.model, Selection("linear|kelvin|burgers"),
+                "Contact law (for ball-ball and ball-wall contacts): linear (k_n, k_s, "
+                "Coulomb friction, no tension); kelvin (generalized Kelvin: K_m in series "
+                "with K_k || C_k, normal and shear, REFERENCE.md 2); burgers (kelvin plus "
+                "a dashpot C_m in series). The viscoelastic constants are in the "
+                "subsection Viscoelastic.");
+      law.add("normal stiffness", s.kn, format_default(d.normal_stiffness), Double(),
+              "k_n of a contact (N/m, per metre of thickness). PFC's ball modulus "
+              "E_c gives k_n = t E_c for equal balls (REFERENCE.md 3).");
+      law.add("shear stiffness", s.ks, format_default(d.shear_stiffness), Double(),
+              "k_s of a contact (N/m).");
+      law.add("friction", s.mu, format_default(d.friction), Double(),
+              "Coulomb friction coefficient mu: |F_s| <= mu F_n.");
+      std::vector<ParameterBlock> blocks = {law, ParameterBlock(where + "/Viscoelastic")};
+      blocks.back().add("integrator", s.integrator, "exponential",
+                        Selection("exponential|trapezoidal"),
                         "Update of the Kelvin unit: exponential (exact for a linear displacement "
                         "over the step, any dt, REFERENCE.md 2.3) or trapezoidal (Crank-Nicolson, "
                         "the seed paper's scheme with its errata corrected, REFERENCE.md 2.1).");
-      for (const char *direction : {"Normal", "Shear"})
-        {
-          prm.enter_subsection(direction);
-          prm.declare_entry("K_m", format_default(d.kelvin_km), Double(),
-                            "Series (instantaneous) spring K_m (N/m).");
-          prm.declare_entry("K_k", format_default(d.kelvin_kk), Double(),
-                            "Kelvin spring K_k (N/m), in parallel with C_k.");
-          prm.declare_entry("C_k", format_default(d.kelvin_ck), Double(),
-                            "Kelvin dashpot C_k (N s/m).");
-          prm.declare_entry("C_m", "1e12", Double(),
-                            "Series dashpot C_m of the Burgers model (N s/m).");
-          prm.leave_subsection();
-        }
-      prm.leave_subsection();
-    }
-
-    dem::ContactModel parse_law(dealii::ParameterHandler &prm, const std::string &where,
-                                const std::string &model)
-    {
-      const double kn = prm.get_double("normal stiffness");
-      const double ks = prm.get_double("shear stiffness");
-      const double mu = prm.get_double("friction");
-      require_non_negative(where + "/friction", mu);
-      if (model == "linear")
-        {
-          require_positive(where + "/normal stiffness", kn);
-          require_non_negative(where + "/shear stiffness", ks);
-          dem::LinearLaw law;
-          law.kn = kn;
-          law.ks = ks;
-          law.mu = mu;
-          return law;
-        }
-      prm.enter_subsection("Viscoelastic");
-      const auto integrator = prm.get("integrator") == "trapezoidal" ?
-                                dem::ViscoelasticIntegrator::trapezoidal :
-                                dem::ViscoelasticIntegrator::exponential;
-      dem::BurgersParameters dir[2];
-      const char            *names[2] = {"Normal", "Shear"};
+      const char *names[2] = {"Normal", "Shear"};
       for (int k = 0; k < 2; ++k)
         {
-          prm.enter_subsection(names[k]);
-          dir[k] = {prm.get_double("K_m"), prm.get_double("K_k"), prm.get_double("C_k"),
-                    prm.get_double("C_m")};
-          prm.leave_subsection();
+          dem::BurgersParameters &p = s.direction[k];
+          ParameterBlock          b(where + "/Viscoelastic/" + names[k]);
+          b.add("K_m", p.km, format_default(d.kelvin_km), Double(),
+                "Series (instantaneous) spring K_m (N/m).");
+          b.add("K_k", p.kk, format_default(d.kelvin_kk), Double(),
+                "Kelvin spring K_k (N/m), in parallel with C_k.");
+          b.add("C_k", p.ck, format_default(d.kelvin_ck), Double(), "Kelvin dashpot C_k (N s/m).");
+          b.add("C_m", p.cm, "1e12", Double(), "Series dashpot C_m of the Burgers model (N s/m).");
+          blocks.push_back(b);
         }
-      prm.leave_subsection();
-      // The laws check their constants and name them by this path.
+      return blocks;
+    }
+
+    /// The law `model` of the constants `s` read in the subsection `where`; the constants the
+    /// law uses are checked (InputError naming them by their path).
+    dem::ContactModel make_law(const LawSettings &s, const std::string &where,
+                               const std::string &model)
+    {
+      require_non_negative(where + "/friction", s.mu);
+      if (model == "linear")
+        {
+          require_positive(where + "/normal stiffness", s.kn);
+          require_non_negative(where + "/shear stiffness", s.ks);
+          dem::LinearLaw law;
+          law.kn = s.kn;
+          law.ks = s.ks;
+          law.mu = s.mu;
+          return law;
+        }
+      const auto integrator = s.integrator == "trapezoidal" ?
+                                dem::ViscoelasticIntegrator::trapezoidal :
+                                dem::ViscoelasticIntegrator::exponential;
+      const dem::BurgersParameters *dir = s.direction;
       const std::string pn = where + "/Viscoelastic/Normal", ps = where + "/Viscoelastic/Shear";
       for (int k = 0; k < 2; ++k)
         {
@@ -100,10 +102,74 @@ namespace cairn
         }
       if (model == "kelvin")
         return dem::KelvinLaw({dir[0].km, dir[0].kk, dir[0].ck}, {dir[1].km, dir[1].kk, dir[1].ck},
-                              mu, integrator);
+                              s.mu, integrator);
       if (model == "burgers")
-        return dem::BurgersLaw(dir[0], dir[1], mu, integrator);
+        return dem::BurgersLaw(dir[0], dir[1], s.mu, integrator);
       throw InputError(where + "/model: unknown contact law " + model);
+    }
+
+    /// Every entry declare_dem_parameters() declares, read into `c`, the two laws and the
+    /// gravity's text (checked after the laws, in parse_dem_parameters()).
+    std::vector<ParameterBlock> dem_blocks(DemConfig &c, LawSettings (&laws)[2],
+                                           std::string &gravity, const DemDefaults &d)
+    {
+      std::vector<ParameterBlock> blocks = law_blocks("Contact", laws[0], d, true);
+      for (auto &b : law_blocks("Wall contact", laws[1], d, false))
+        blocks.push_back(b);
+
+      ParameterBlock damping("Damping");
+      damping.add("local damping", c.sim.local_damping, format_default(d.local_damping), Double(),
+                  "PFC local (non-viscous) damping alpha in [0, 1): F_d = -alpha |F| sign(v) "
+                  "per degree of freedom. 0.7 for quasi-static loading; 0 for dynamics.");
+      damping.add("viscous normal ratio", c.sim.viscous_normal, "0", Double(),
+                  "Critical damping ratio beta_n of a normal dashpot in parallel with each "
+                  "contact: c_n = 2 beta_n sqrt(m* k_n), m* the reduced mass.");
+      damping.add("viscous shear ratio", c.sim.viscous_shear, "0", Double(),
+                  "Critical damping ratio beta_s of the shear dashpot.");
+      blocks.push_back(damping);
+
+      ParameterBlock body("Body force");
+      body.add("gravity", gravity, d.gravity, dealii::Patterns::Anything(),
+               "Gravitational acceleration \"g_x, g_y\" (m/s^2).");
+      blocks.push_back(body);
+
+      ParameterBlock step("Time stepping");
+      step.add("time step", c.sim.time_step, format_default(d.time_step), Double(),
+               "Time step (s); 0 = automatic: safety factor x the critical step "
+               "min(sqrt(m/k), sqrt(I/k_rot)). A step above the critical one is refused.");
+      step.add("safety factor", c.sim.safety_factor, format_default(d.safety_factor), Double(),
+               "Fraction of the critical step used by the automatic step, in (0, 1].");
+      step.add("allow above critical", c.sim.allow_above_critical, "false", Bool(),
+               "Accept a time step above the critical-step estimate (stability studies "
+               "only: the blow-up guard then stops an unstable run).");
+      step.add("guard fraction", c.sim.guard_fraction, "0.5", Double(),
+               "Stop the run if a ball moves more than this fraction of its radius in "
+               "one step (a blow-up).");
+      step.add("impact fraction", c.sim.impact_fraction, "0.1", Double(),
+               "Stop the run if a ball moves more than this fraction of its radius in "
+               "one step: a contact it meets would gain that much overlap in a single "
+               "step (an impact too fast for the time step). 0 = off.");
+      step.add("overlap guard", c.sim.overlap_guard, "0.5", Double(),
+               "Stop the run if two balls (or a ball and a wall) overlap by more than "
+               "this fraction of the smaller radius (a step too large, a stiffness too "
+               "low for the load, an impact too fast).");
+      blocks.push_back(step);
+
+      ParameterBlock detection("Contact detection");
+      detection.add("skin", c.sim.skin, "0", Double(),
+                    "Verlet skin (m): pairs closer than R_a + R_b + skin are listed; the list "
+                    "is rebuilt when a ball has moved skin/2. 0 = 0.2 x the mean radius.");
+      blocks.push_back(detection);
+
+      ParameterBlock output("Output");
+      output.add("progress interval", c.progress_interval_s, "2", Double(),
+                 "Wall-clock seconds between progress lines on rank 0 (0 = none).");
+      output.add("vtk interval", c.vtk_interval, "0", Integer(0),
+                 "Steps between ParaView snapshots of the balls (0 = first and last only).");
+      output.add("history interval", c.history_interval, "100", Integer(1),
+                 "Steps between rows of the CSV history.");
+      blocks.push_back(output);
+      return blocks;
     }
   } // namespace
 
@@ -120,16 +186,84 @@ namespace cairn
     throw InputError(name + ": expected two numbers \"x, y\", got \"" + text + "\"");
   }
 
-  void declare_bond_type(dealii::ParameterHandler &prm)
+  ParameterBlock specimen_block(SpecimenSettings &s, const SpecimenDefaults &d)
   {
-    prm.declare_entry("type", "parallel", dealii::Patterns::Selection("parallel|contact"),
-                      "parallel: Potyondy-Cundall parallel bonds (force and moment); contact: "
-                      "PFC's contact bonds (force only: the linear contact spring held in "
-                      "tension and kept from slipping; modulus and stiffness ratio unused, "
-                      "strengths over the section 2 lambda min(R) t).");
+    dem::SpecimenParameters &g = s.genesis;
+    ParameterBlock           b("Specimen");
+    b.add("width", g.width, d.width, Double(), "m");
+    b.add("height", g.height, d.height, Double(), "m");
+    b.add("minimum radius", g.rmin, d.minimum_radius, Double(), "m");
+    b.add("maximum radius", g.rmax, d.maximum_radius, Double(), "m (R_max/R_min = 1.66)");
+    b.add("density", g.density, d.density, Double(), "kg/m^3");
+    b.add("porosity", g.porosity, d.porosity, Double(), "2D target porosity");
+    b.add("isotropic stress", g.isotropic_stress, d.isotropic_stress, Double(),
+          "Mean stress installed by scaling the radii before bonding (Pa).");
+    b.add("seed", g.seed, d.seed, Integer(0), "");
+    b.add("stress tolerance", g.stress_tolerance, "0.05", Double(),
+          "Genesis ends when the mean stress is within this fraction of the isotropic "
+          "stress ...");
+    b.add("ratio tolerance", g.ratio_tolerance, "5e-3", Double(),
+          "... and the unbalanced-force ratio is below this.");
+    b.add("maximum steps", g.max_steps, d.maximum_steps, Integer(1), "Limit of the genesis steps.");
+    b.add_flag("floaters", g.keep_floaters, d.floaters, Selection("remove|keep"),
+               "balls with fewer than 3 contacts after the growth rounds: removed, or "
+               "kept and grown at the end until each touches its cage (then bonded)",
+               "keep");
+    b.add("genesis", s.container, "walls", Selection("walls|periodic"),
+          "walls: the PFC container with servo walls; periodic: a doubly "
+          "periodic cell (no walls) copied side by side to cover the specimen, "
+          "which is then cut out (balls wholly inside), the way large "
+          "assemblies such as the tunnel's are made.");
+    b.add("cell size", s.cell_size, "0", Double(0),
+          "Side of the square periodic cell (m); 0 = the specimen width.");
+    b.add("load from", s.load_from, "", dealii::Patterns::Anything(),
+          "A specimen file written by `save to`; empty = make one.");
+    b.add("save to", s.save_to, "", dealii::Patterns::Anything(),
+          "Write the specimen here (relative paths: in the output directory).");
+    return b;
   }
 
-  bool parse_bond_type(dealii::ParameterHandler &prm) { return prm.get("type") == "contact"; }
+  ParameterBlock bond_block(BondSettings &s, const BondDefaults &d)
+  {
+    using Entries = BondDefaults::Entries;
+    ParameterBlock b("Bonds");
+    b.add_flag("type", s.contact, "parallel", Selection("parallel|contact"),
+               "parallel: Potyondy-Cundall parallel bonds (force and moment); contact: "
+               "PFC's contact bonds (force only: the linear contact spring held in "
+               "tension and kept from slipping; modulus and stiffness ratio unused, "
+               "strengths over the section 2 lambda min(R) t).",
+               "contact");
+    b.add("modulus", s.law.modulus, d.modulus, Double(),
+          d.entries == Entries::one_strength ? "Ebar (Pa): kbar_n A = Ebar for equal balls (N/m)." :
+                                               "Ebar_c (Pa)");
+    b.add("stiffness ratio", s.law.stiffness_ratio, d.stiffness_ratio, Double(), "kbar_n/kbar_s");
+    if (d.entries == Entries::one_strength)
+      {
+        // One strength for tension and shear: read as the tensile one, copied to the shear.
+        b.add("strength mean", s.strengths.tensile_mean, d.strength_mean, Double(),
+              "Tensile and shear strength, mean (Pa).");
+        b.add("strength std", s.strengths.tensile_std, d.strength_std, Double(), "Pa");
+        b.after_parse([&s] {
+          s.strengths.shear_mean = s.strengths.tensile_mean;
+          s.strengths.shear_std  = s.strengths.tensile_std;
+        });
+        b.add("seed", s.strengths.seed, d.seed, Integer(0), "");
+      }
+    if (d.entries == Entries::all)
+      {
+        b.add("radius multiplier", s.law.radius_multiplier, "1", Double(), "lambda");
+        b.add("tensile strength mean", s.strengths.tensile_mean, d.tensile_strength_mean, Double(),
+              "Pa");
+        b.add("tensile strength std", s.strengths.tensile_std, d.tensile_strength_std, Double(),
+              "Pa");
+        b.add("shear strength mean", s.strengths.shear_mean, d.shear_strength_mean, Double(),
+              "Pa");
+        b.add("shear strength std", s.strengths.shear_std, d.shear_strength_std, Double(), "Pa");
+        b.add("gap", s.gap, d.gap, Double(), "Bonds join balls closer than R_a + R_b + gap (m).");
+        b.add("seed", s.strengths.seed, d.seed, Integer(0), "");
+      }
+    return b;
+  }
 
   std::string format_default(double v)
   {
@@ -140,112 +274,30 @@ namespace cairn
 
   void declare_dem_parameters(dealii::ParameterHandler &prm, const DemDefaults &d)
   {
-    prm.enter_subsection("Contact");
-    declare_law(prm, d, true);
-    prm.leave_subsection();
-
-    prm.enter_subsection("Wall contact");
-    declare_law(prm, d, false);
-    prm.leave_subsection();
-
-    prm.enter_subsection("Damping");
-    prm.declare_entry("local damping", format_default(d.local_damping), Double(),
-                      "PFC local (non-viscous) damping alpha in [0, 1): F_d = -alpha |F| sign(v) "
-                      "per degree of freedom. 0.7 for quasi-static loading; 0 for dynamics.");
-    prm.declare_entry("viscous normal ratio", "0", Double(),
-                      "Critical damping ratio beta_n of a normal dashpot in parallel with each "
-                      "contact: c_n = 2 beta_n sqrt(m* k_n), m* the reduced mass.");
-    prm.declare_entry("viscous shear ratio", "0", Double(),
-                      "Critical damping ratio beta_s of the shear dashpot.");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Body force");
-    prm.declare_entry("gravity", d.gravity, dealii::Patterns::Anything(),
-                      "Gravitational acceleration \"g_x, g_y\" (m/s^2).");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Time stepping");
-    prm.declare_entry("time step", format_default(d.time_step), Double(),
-                      "Time step (s); 0 = automatic: safety factor x the critical step "
-                      "min(sqrt(m/k), sqrt(I/k_rot)). A step above the critical one is refused.");
-    prm.declare_entry("safety factor", format_default(d.safety_factor), Double(),
-                      "Fraction of the critical step used by the automatic step, in (0, 1].");
-    prm.declare_entry("allow above critical", "false", Bool(),
-                      "Accept a time step above the critical-step estimate (stability studies "
-                      "only: the blow-up guard then stops an unstable run).");
-    prm.declare_entry("guard fraction", "0.5", Double(),
-                      "Stop the run if a ball moves more than this fraction of its radius in "
-                      "one step (a blow-up).");
-    prm.declare_entry("impact fraction", "0.1", Double(),
-                      "Stop the run if a ball moves more than this fraction of its radius in "
-                      "one step: a contact it meets would gain that much overlap in a single "
-                      "step (an impact too fast for the time step). 0 = off.");
-    prm.declare_entry("overlap guard", "0.5", Double(),
-                      "Stop the run if two balls (or a ball and a wall) overlap by more than "
-                      "this fraction of the smaller radius (a step too large, a stiffness too "
-                      "low for the load, an impact too fast).");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Contact detection");
-    prm.declare_entry("skin", "0", Double(),
-                      "Verlet skin (m): pairs closer than R_a + R_b + skin are listed; the list "
-                      "is rebuilt when a ball has moved skin/2. 0 = 0.2 x the mean radius.");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Output");
-    prm.declare_entry("progress interval", "2", Double(),
-                      "Wall-clock seconds between progress lines on rank 0 (0 = none).");
-    prm.declare_entry("vtk interval", "0", Integer(0),
-                      "Steps between ParaView snapshots of the balls (0 = first and last only).");
-    prm.declare_entry("history interval", "100", Integer(1),
-                      "Steps between rows of the CSV history.");
-    prm.leave_subsection();
+    DemConfig   c;
+    LawSettings laws[2];
+    std::string gravity;
+    for (const auto &b : dem_blocks(c, laws, gravity, d))
+      b.declare(prm);
   }
 
   DemConfig parse_dem_parameters(dealii::ParameterHandler &prm)
   {
-    DemConfig c;
-    prm.enter_subsection("Contact");
-    const std::string model = prm.get("model");
-    c.ball_law              = parse_law(prm, "Contact", model);
-    c.genesis_law           = parse_law(prm, "Contact", "linear");
-    prm.leave_subsection();
-    prm.enter_subsection("Wall contact");
-    c.wall_law         = parse_law(prm, "Wall contact", model);
-    c.genesis_wall_law = parse_law(prm, "Wall contact", "linear");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Damping");
-    c.sim.local_damping  = prm.get_double("local damping");
-    c.sim.viscous_normal = prm.get_double("viscous normal ratio");
-    c.sim.viscous_shear  = prm.get_double("viscous shear ratio");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Body force");
-    c.sim.gravity = parse_vec2("Body force/gravity", prm.get("gravity"));
-    prm.leave_subsection();
-
-    prm.enter_subsection("Time stepping");
-    c.sim.time_step     = prm.get_double("time step");
-    c.sim.safety_factor = prm.get_double("safety factor");
-    c.sim.allow_above_critical = prm.get_bool("allow above critical");
-    c.sim.guard_fraction       = prm.get_double("guard fraction");
+    DemConfig   c;
+    LawSettings laws[2];
+    std::string gravity;
+    for (const auto &b : dem_blocks(c, laws, gravity, {}))
+      b.parse(prm);
+    // Wall contact takes the model of Contact.
+    const std::string &model = laws[0].model;
+    c.ball_law               = make_law(laws[0], "Contact", model);
+    c.genesis_law            = make_law(laws[0], "Contact", "linear");
+    c.wall_law               = make_law(laws[1], "Wall contact", model);
+    c.genesis_wall_law       = make_law(laws[1], "Wall contact", "linear");
+    c.sim.gravity            = parse_vec2("Body force/gravity", gravity);
     require_positive("Time stepping/guard fraction", c.sim.guard_fraction);
-    c.sim.impact_fraction = prm.get_double("impact fraction");
     require_non_negative("Time stepping/impact fraction", c.sim.impact_fraction);
-    c.sim.overlap_guard = prm.get_double("overlap guard");
     require_positive("Time stepping/overlap guard", c.sim.overlap_guard);
-    prm.leave_subsection();
-
-    prm.enter_subsection("Contact detection");
-    c.sim.skin = prm.get_double("skin");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Output");
-    c.progress_interval_s = prm.get_double("progress interval");
-    c.vtk_interval        = prm.get_integer("vtk interval");
-    c.history_interval    = prm.get_integer("history interval");
-    prm.leave_subsection();
     require_non_negative("Output/progress interval", c.progress_interval_s);
     return c;
   }

@@ -5,8 +5,11 @@
 #include <ostream>
 #include <string>
 
+#include "dem/bond/parallel_bond.h"
 #include "dem/contact/models.h"
+#include "dem/lab/genesis.h"
 #include "dem/simulation.h"
+#include "parameter_block.h"
 
 namespace cairn
 {
@@ -69,12 +72,6 @@ namespace cairn
   /// Reads them back and checks every value (InputError naming the parameter).
   DemConfig parse_dem_parameters(dealii::ParameterHandler &prm);
 
-  /// `type = parallel | contact` in the current subsection (a scene's Bonds): which bond model
-  /// Simulation::install_bonds(law, strengths, gap, contact) installs.
-  void declare_bond_type(dealii::ParameterHandler &prm);
-  /// True for contact bonds.
-  bool parse_bond_type(dealii::ParameterHandler &prm);
-
   /**
    * @brief Flags a viscoelastic law updated by the trapezoidal integrator at a step much
    * longer than its relaxation time: one line "warning: Contact/Viscoelastic: dt/tau = ... > 1
@@ -83,6 +80,61 @@ namespace cairn
    */
   double warn_stiff_viscoelastic(const dem::Simulation &sim, const DemConfig &config,
                                  std::ostream &err);
+
+  /// The subsection Specimen: a bonded-particle specimen made by genesis or loaded from a file.
+  struct SpecimenSettings
+  {
+    dem::SpecimenParameters genesis;             ///< the box, the balls, the genesis' criteria
+    std::string             container = "walls"; ///< Specimen/genesis: walls | periodic
+    double                  cell_size = 0;       ///< of the periodic cell; 0 = the width
+    std::string             load_from, save_to;  ///< specimen files; empty = none
+  };
+
+  /// A scene's defaults for the Specimen entries; these are the lab's, the Lac du Bonnet
+  /// granite specimen of Potyondy & Cundall (2004), REFERENCE.md 5.
+  struct SpecimenDefaults
+  {
+    std::string width = "0.0317", height = "0.0634";
+    std::string minimum_radius = "0.27e-3", maximum_radius = "0.4482e-3";
+    std::string density = "2630", porosity = "0.16", isotropic_stress = "0.1e6";
+    std::string seed = "1", maximum_steps = "400000", floaters = "remove";
+  };
+
+  /// The Specimen entries, read into `s` (the block keeps a reference to it). A scene builds
+  /// the block with the same defaults to declare and to parse.
+  ParameterBlock specimen_block(SpecimenSettings &s, const SpecimenDefaults &d = {});
+
+  /// The subsection Bonds: the bond model, its stiffness and its strengths.
+  struct BondSettings
+  {
+    bool                 contact = false; ///< Bonds/type: contact bonds, else parallel bonds
+    dem::ParallelBondLaw law;
+    dem::BondStrengths   strengths;
+    double               gap = 0; ///< bonds join balls closer than R_a + R_b + gap (m)
+  };
+
+  /// A scene's defaults for the Bonds entries, and which of them it has; these are the lab's
+  /// (Lac du Bonnet, REFERENCE.md 5).
+  struct BondDefaults
+  {
+    enum class Entries
+    {
+      stiffness,    ///< type, modulus, stiffness ratio (elastic lattices)
+      one_strength, ///< those, one strength for tension and shear (mean, std) and its seed
+      all           ///< those, radius multiplier, tensile and shear strengths, gap, seed
+    };
+    Entries     entries         = Entries::all;
+    std::string modulus         = "62e9";
+    std::string stiffness_ratio = "2.5";
+    std::string tensile_strength_mean = "157e6", tensile_strength_std = "36e6";
+    std::string shear_strength_mean = "157e6", shear_strength_std = "36e6";
+    std::string strength_mean = "157e6", strength_std = "36e6"; ///< Entries::one_strength
+    std::string gap = "1e-6", seed = "11";
+  };
+
+  /// The Bonds entries, read into `s` (the block keeps a reference to it). A scene builds the
+  /// block with the same defaults to declare and to parse: `d.entries` says which exist.
+  ParameterBlock bond_block(BondSettings &s, const BondDefaults &d = {});
 
   /// Reads "a, b" into a 2-vector; InputError naming `name` otherwise.
   dem::Vec2 parse_vec2(const std::string &name, const std::string &text);

@@ -66,8 +66,8 @@ namespace cairn
             }
         }
       // Strip deal.II's separator lines (runs of 8 to 100 '-'; longer runs are the user's
-      // text). By hand: std::regex recurses once per character and overflowed the stack on
-      // a 10^6-character run (issue 7, fuzzing).
+      // text). By hand: std::regex recurses once per character and would overflow the stack
+      // on a 10^6-character run.
       {
         std::string kept;
         for (std::size_t i = 0; i < out.size();)
@@ -216,8 +216,8 @@ namespace cairn
 
     /// Deepest nesting of {} and [] outside strings in a JSON text. The JSON reader behind
     /// ParameterHandler::parse_input_from_json (boost::property_tree) recurses once per level
-    /// and overflowed the stack on 10^5 nested brackets (issue 7, fuzzing); deeper input is
-    /// refused before it is parsed.
+    /// and overflows the stack on 10^5 nested brackets; deeper input is refused before it is
+    /// parsed.
     constexpr std::size_t max_json_depth = 64;
     std::size_t           json_depth(const std::string &t)
     {
@@ -244,8 +244,8 @@ namespace cairn
     }
 
     /// The scene named in a case file: `set scene = NAME` (prm) or "scene": "NAME" (json).
-    /// Scanned by hand: std::regex recurses once per character and overflowed the stack on a
-    /// case file with a 10^6-character scene name (issue 7, fuzzing).
+    /// Scanned by hand: std::regex recurses once per character and would overflow the stack on
+    /// a case file with a 10^6-character scene name.
     std::string scene_of_file(const std::string &file)
     {
       std::ifstream in(file);
@@ -494,18 +494,9 @@ namespace cairn
         prm.declare_entry("scene", scene_name, dealii::Patterns::Anything(),
                           "The scene this case runs (fixed by the case file).");
         scene->declare_parameters(prm);
+        CheckpointSettings checkpoint_settings;
         if (scene->resumable())
-          {
-            prm.enter_subsection("Checkpoint");
-            prm.declare_entry("interval steps", "0", dealii::Patterns::Integer(0),
-                              "Write DIR/checkpoint/checkpoint.bin at the first safe point of "
-                              "the scene at least this many steps after the last one; 0 = "
-                              "not by steps. Resume with --resume DIR.");
-            prm.declare_entry("interval minutes", "0", dealii::Patterns::Double(0),
-                              "... or this many minutes of wall time after it; 0 = not by "
-                              "time. SIGTERM and SIGINT always write a final checkpoint.");
-            prm.leave_subsection();
-          }
+          checkpoint_block(checkpoint_settings).declare(prm);
 
         if (!case_file.empty())
           {
@@ -551,14 +542,8 @@ namespace cairn
           }
 
         scene->parse_parameters(prm);
-        CheckpointSettings checkpoint_settings;
         if (scene->resumable())
-          {
-            prm.enter_subsection("Checkpoint");
-            checkpoint_settings.interval_steps   = prm.get_integer("interval steps");
-            checkpoint_settings.interval_minutes = prm.get_double("interval minutes");
-            prm.leave_subsection();
-          }
+          checkpoint_block(checkpoint_settings).parse(prm);
         else if (!resume.empty())
           throw InputError("--resume: scene " + scene_name +
                            " cannot be resumed (resumable scenes: lab, deposition)");

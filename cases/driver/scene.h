@@ -61,6 +61,29 @@ namespace cairn
     std::unique_ptr<Scene> (*make)();
   };
 
-  /// All scenes the driver knows; one line per scene in scenes.cc.
+  /// All scenes linked into the program, sorted by name. Each scene's file registers itself
+  /// with a SceneRegistration; there is no list to edit.
   const std::vector<SceneInfo> &scene_registry();
+
+  /**
+   * @brief Adds a scene to scene_registry() when the program starts: one object per scene
+   * file, at namespace scope,
+   *
+   *     const SceneRegistration registration("lab", "bonded specimen: ...", make_scene<LabScene>);
+   *
+   * The scenes are linked as object files (cases/CMakeLists.txt), so that no registration is
+   * dropped for being unreferenced.
+   */
+  class SceneRegistration
+  {
+  public:
+    SceneRegistration(std::string name, std::string description, std::unique_ptr<Scene> (*make)());
+  };
+
+  /// The factory of a SceneRegistration.
+  template <typename SceneType>
+  std::unique_ptr<Scene> make_scene()
+  {
+    return std::make_unique<SceneType>();
+  }
 } // namespace cairn

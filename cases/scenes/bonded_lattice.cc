@@ -1,4 +1,4 @@
-// Elastic bonded hexagonal lattice against its closed form (issue 4; REFERENCE.md 3.3).
+// Elastic bonded hexagonal lattice against its closed form (REFERENCE.md 3.3).
 // Equal discs on a hexagonal lattice at spacing 2R (touching), joined by parallel bonds that
 // cannot break, in parallel with the linear contacts. The outer layers of balls are driven
 // affinely to a small uniaxial strain eps_xx (eps_yy = 0), the inside relaxes (local damping)
@@ -18,7 +18,7 @@
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -45,11 +45,7 @@ namespace cairn
         prm.declare_entry("ratio tolerance", "1e-7", dealii::Patterns::Double(), "");
         prm.declare_entry("maximum steps", "200000", dealii::Patterns::Integer(1), "");
         prm.leave_subsection();
-        prm.enter_subsection("Bonds");
-        declare_bond_type(prm);
-        prm.declare_entry("modulus", "20e9", dealii::Patterns::Double(), "Ebar_c (Pa)");
-        prm.declare_entry("stiffness ratio", "1", dealii::Patterns::Double(), "kbar_n/kbar_s");
-        prm.leave_subsection();
+        bonds_block().declare(prm);
       }
 
       void parse_parameters(dealii::ParameterHandler &prm) override
@@ -67,16 +63,12 @@ namespace cairn
         tol_     = prm.get_double("ratio tolerance");
         max_     = prm.get_integer("maximum steps");
         prm.leave_subsection();
-        prm.enter_subsection("Bonds");
-        contact_bonds_        = parse_bond_type(prm);
-        bond_.modulus         = prm.get_double("modulus");
-        bond_.stiffness_ratio = prm.get_double("stiffness ratio");
-        prm.leave_subsection();
+        bonds_block().parse(prm);
         require_positive("Lattice/radius", R_);
         require_positive("Lattice/density", rho_);
-        if (contact_bonds_ ? !(strain_ != 0 && std::abs(strain_) < 1e-2)
+        if (bonds_.contact ? !(strain_ != 0 && std::abs(strain_) < 1e-2)
                            : !(strain_ < 0 && strain_ > -1e-2))
-          throw InputError(contact_bonds_
+          throw InputError(bonds_.contact
                              ? "Lattice/strain: must be small and nonzero, in (-1e-2, 1e-2)"
                              : "Lattice/strain: must be a small compression in (-1e-2, 0) "
                                "(the contacts carry no tension; contact bonds do)");
@@ -109,7 +101,7 @@ namespace cairn
         sim.setup();
         dem::BondStrengths unbreakable;
         unbreakable.tensile_mean = unbreakable.shear_mean = 1e300;
-        const long bonds = sim.install_bonds(bond_, unbreakable, 1e-9 * R_, contact_bonds_);
+        const long bonds = sim.install_bonds(bonds_.law, unbreakable, 1e-9 * R_, bonds_.contact);
 
         // Ramp: the driven balls move with v_x = (eps/T)(x - x_c), then stop.
         const double T = ramp_ * sim.time_step();
@@ -158,9 +150,9 @@ namespace cairn
         const double mu  = 0.5 * (l2m - lam);
         const double E   = 4 * mu * (lam + mu) / (lam + 2 * mu), nu = lam / (lam + 2 * mu);
         // Closed form.
-        const auto   sec = bond_.section(R_, R_);
-        const double kn  = law.kn + (contact_bonds_ ? 0.0 : sec.kn * sec.area);
-        const double ks  = law.ks + (contact_bonds_ ? 0.0 : sec.ks * sec.area);
+        const auto   sec = bonds_.law.section(R_, R_);
+        const double kn  = law.kn + (bonds_.contact ? 0.0 : sec.kn * sec.area);
+        const double ks  = law.ks + (bonds_.contact ? 0.0 : sec.ks * sec.area);
         const double lam_ref = std::sqrt(3.0) / 4 * (kn - ks), mu_ref = std::sqrt(3.0) / 4 * (kn + ks);
         const double E_ref  = 4 * mu_ref * (lam_ref + mu_ref) / (lam_ref + 2 * mu_ref);
         const double nu_ref = lam_ref / (lam_ref + 2 * mu_ref);
@@ -183,14 +175,28 @@ namespace cairn
       }
 
     private:
+      /// The bonds' stiffness only (the lattice is elastic): seed Table 2's bond modulus.
+      ParameterBlock bonds_block()
+      {
+        BondDefaults d;
+        d.entries         = BondDefaults::Entries::stiffness;
+        d.modulus         = "20e9";
+        d.stiffness_ratio = "1";
+        return bond_block(bonds_, d);
+      }
+
       DemConfig            dem_;
-      dem::ParallelBondLaw bond_;
-      bool                 contact_bonds_ = false;
+      BondSettings         bonds_;
       long                 nx_ = 0, ny_ = 0;
       double               R_ = 0, rho_ = 0, strain_ = 0, tol_ = 0;
       std::uint64_t        ramp_ = 0, max_ = 0;
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_bonded_lattice_scene() { return std::make_unique<BondedLatticeScene>(); }
+  namespace
+  {
+    const SceneRegistration registration(
+      "bonded_lattice", "elastic bonded hexagonal lattice against its closed-form E and nu",
+      make_scene<BondedLatticeScene>);
+  } // namespace
 } // namespace cairn

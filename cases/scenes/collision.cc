@@ -1,4 +1,4 @@
-// Two balls colliding head-on (issue 2, item 6). Reference: the linear spring (and dashpot)
+// Two balls colliding head-on. Reference: the linear spring (and dashpot)
 // oscillator of the reduced mass m* = m1 m2 / (m1 + m2):
 //   omega_0 = sqrt(k_n / m*), beta = critical damping ratio of the normal dashpot,
 //   contact duration T = pi / (omega_0 sqrt(1 - beta^2)),
@@ -13,7 +13,7 @@
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -174,5 +174,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_collision_scene() { return std::make_unique<CollisionScene>(); }
+  namespace
+  {
+    const SceneRegistration registration(
+      "collision", "two balls colliding head-on: contact duration and restitution",
+      make_scene<CollisionScene>);
+  } // namespace
 } // namespace cairn

@@ -1,4 +1,4 @@
-// Rigid motion through the overlap coupling (issue 6, item 2; REFERENCE.md 6, test 3): a
+// Rigid motion through the overlap coupling (REFERENCE.md 6, test 3): a
 // rigid translation and a rigid rotation of the whole coupled model must give zero coupling
 // force. An unstressed bonded hexagonal lattice fills a disc; its outer ring is the overlap
 // band, tied to the elastic far field (traction-free box, the lattice's closed-form constants).
@@ -19,7 +19,7 @@
 #include "cases/driver/dem_parameters.h"
 #include "coupling/overlap_coupling.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 #include "fem/elastic_far_field.h"
 
 namespace cairn
@@ -231,5 +231,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_coupling_rigid_scene() { return std::make_unique<CouplingRigidScene>(); }
+  namespace
+  {
+    const SceneRegistration registration(
+      "coupling_rigid", "rigid translation and rotation through the overlap coupling: zero coupling force",
+      make_scene<CouplingRigidScene>);
+  } // namespace
 } // namespace cairn

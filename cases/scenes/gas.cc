@@ -1,4 +1,4 @@
-// A dense, colliding assembly in a periodic box (issue 2, item 5): polydisperse balls on a
+// A dense, colliding assembly in a periodic box: polydisperse balls on a
 // jittered grid at a high packing fraction with random velocities, frictional, undamped, so that
 // contacts open, close and slide all the time and balls cross rank boundaries. Written to
 // balls.csv with full precision: the 1- and 2-rank runs are compared ball by ball.
@@ -11,7 +11,7 @@
 #include "cases/driver/output.h"
 #include "common.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -130,5 +130,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_gas_scene() { return std::make_unique<GasScene>(); }
+  namespace
+  {
+    const SceneRegistration registration(
+      "gas", "dense colliding assembly in a periodic box (rank-count independence)",
+      make_scene<GasScene>);
+  } // namespace
 } // namespace cairn

@@ -1,6 +1,6 @@
-// Two hard cases on a bonded hexagonal block between platens (issue 8, items 2 and 5).
+// Two hard cases on a bonded hexagonal block between platens.
 //
-// hard_stiffness_contrast (item 2): a block periodic in x, its lower rows equal balls touching
+// hard_stiffness_contrast: a block periodic in x, its lower rows equal balls touching
 // on a hexagonal lattice and joined by parallel bonds (kbar_n A = Ebar for equal balls, so
 // Ebar = 1e11 Pa gives 1e11 N/m normal and, with kbar_n/kbar_s = 10, 1e10 N/m shear), its
 // upper rows the same lattice of slightly smaller, unbonded balls (linear contacts of
@@ -12,7 +12,7 @@
 //  - the result does not depend on the step: the same scene at a 10 times smaller step gives
 //    the same platen forces and ball positions (quasi-static loading, local damping).
 //
-// hard_avalanche (item 5): a fully bonded block, free at its sides, compressed by two platens
+// hard_avalanche: a fully bonded block, free at its sides, compressed by two platens
 // past its peak: the brittle lattice fails in an avalanche of bond breaks within a few steps.
 // Energy balance with SimulationParameters::track_energy, every record in energy.csv:
 //   work of the platens = strain energy (contacts + bonds) + kinetic + local damping
@@ -28,7 +28,7 @@
 #include "cases/driver/output.h"
 #include "common.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -111,32 +111,17 @@ namespace cairn
       return b;
     }
 
-    void declare_bonds(dealii::ParameterHandler &prm, const char *modulus, const char *ratio,
-                       const char *strength, const char *std)
+    /// The Bonds entries of a block: one strength for tension and shear.
+    BondDefaults block_bonds(const char *modulus, const char *ratio, const char *strength,
+                             const char *std)
     {
-      prm.enter_subsection("Bonds");
-      declare_bond_type(prm);
-      prm.declare_entry("modulus", modulus, dealii::Patterns::Double(),
-                        "Ebar (Pa): kbar_n A = Ebar for equal balls (N/m).");
-      prm.declare_entry("stiffness ratio", ratio, dealii::Patterns::Double(), "kbar_n/kbar_s");
-      prm.declare_entry("strength mean", strength, dealii::Patterns::Double(),
-                        "Tensile and shear strength, mean (Pa).");
-      prm.declare_entry("strength std", std, dealii::Patterns::Double(), "Pa");
-      prm.declare_entry("seed", "11", dealii::Patterns::Integer(0), "");
-      prm.leave_subsection();
-    }
-
-    void parse_bonds(dealii::ParameterHandler &prm, dem::ParallelBondLaw &law,
-                     dem::BondStrengths &s, bool &contact)
-    {
-      prm.enter_subsection("Bonds");
-      contact             = parse_bond_type(prm);
-      law.modulus         = prm.get_double("modulus");
-      law.stiffness_ratio = prm.get_double("stiffness ratio");
-      s.tensile_mean = s.shear_mean = prm.get_double("strength mean");
-      s.tensile_std = s.shear_std = prm.get_double("strength std");
-      s.seed                      = prm.get_integer("seed");
-      prm.leave_subsection();
+      BondDefaults d;
+      d.entries         = BondDefaults::Entries::one_strength;
+      d.modulus         = modulus;
+      d.stiffness_ratio = ratio;
+      d.strength_mean   = strength;
+      d.strength_std    = std;
+      return d;
     }
 
     /// The platens: a floor at the block's bottom and a top wall at its top (both longer than
@@ -173,7 +158,7 @@ namespace cairn
       return d;
     }
 
-    // ------------------------------------------------------------------ item 2
+    // ------------------------------------------------------------ hard_stiffness_contrast
     class StiffnessContrastScene : public Scene
     {
     public:
@@ -186,7 +171,7 @@ namespace cairn
         d.local_damping    = 0.7;
         declare_dem_parameters(prm, d);
         declare_block(prm, Block());
-        declare_bonds(prm, "1e11", "10", "1e300", "0");
+        bonds_block().declare(prm);
         prm.enter_subsection("Loading");
         prm.declare_entry("platen speed", "0.02", dealii::Patterns::Double(),
                           "Top platen speed, downward (m/s).");
@@ -205,7 +190,7 @@ namespace cairn
         if (!std::holds_alternative<dem::LinearLaw>(dem_.ball_law))
           throw InputError("Contact/model: this scene uses the linear law");
         block_ = parse_block(prm, true);
-        parse_bonds(prm, bond_, strength_, contact_bonds_);
+        bonds_block().parse(prm);
         prm.enter_subsection("Loading");
         speed_   = prm.get_double("platen speed");
         disp_    = prm.get_double("platen displacement");
@@ -248,7 +233,8 @@ namespace cairn
         sim.setup();
         out.dt_before_bonds = sim.critical_time_step();
         // bonds only between the touching balls of the lower rows (the others have gaps)
-        out.bonds   = sim.install_bonds(bond_, strength_, 1e-9 * block_.radius, contact_bonds_);
+        out.bonds =
+          sim.install_bonds(bonds_.law, bonds_.strengths, 1e-9 * block_.radius, bonds_.contact);
         out.dt0     = sim.time_step();
         out.dt_crit = sim.critical_time_step();
         if (check_estimate)
@@ -313,7 +299,7 @@ namespace cairn
                   }
                 if (gap < 1e-9 * block_.radius)
                   {
-                    const auto s = bond_.section(a.radius, balls[j].radius);
+                    const auto s = bonds_.law.section(a.radius, balls[j].radius);
                     kt += (s.kn + s.ks) * s.area;
                     kr += s.kn * s.inertia + s.ks * s.area * a.radius * a.radius;
                   }
@@ -383,7 +369,7 @@ namespace cairn
           }
         const auto  &cl  = std::get<dem::LinearLaw>(dem_.ball_law);
         const auto  &wl  = std::get<dem::LinearLaw>(dem_.wall_law);
-        const auto   sec = bond_.section(block_.radius, block_.radius);
+        const auto   sec = bonds_.law.section(block_.radius, block_.radius);
         summary.set("balls", static_cast<long>(a.final_balls.size()));
         summary.set("bonds", a.bonds);
         summary.set("contact_normal_stiffness", cl.kn);
@@ -417,16 +403,20 @@ namespace cairn
       }
 
     private:
+      /// Bonds of 1e11 N/m between balls of 1e8 N/m contacts, unbreakable.
+      ParameterBlock bonds_block()
+      {
+        return bond_block(bonds_, block_bonds("1e11", "10", "1e300", "0"));
+      }
+
       DemConfig            dem_;
       Block                block_;
-      dem::ParallelBondLaw bond_;
-      bool                 contact_bonds_ = false;
-      dem::BondStrengths   strength_;
+      BondSettings         bonds_;
       double               speed_ = 0, disp_ = 0, ratio_ = 10;
       long                 records_ = 5;
     };
 
-    // ------------------------------------------------------------------ item 5
+    // ------------------------------------------------------------ hard_avalanche
     class AvalancheScene : public Scene
     {
     public:
@@ -442,7 +432,7 @@ namespace cairn
         Block b;
         b.columns = 40, b.rows = 46, b.bonded_rows = 46, b.radius = 5e-4, b.density = 2630;
         declare_block(prm, b);
-        declare_bonds(prm, "62e9", "2.5", "100e6", "10e6");
+        bonds_block().declare(prm);
         prm.enter_subsection("Loading");
         prm.declare_entry("platen speed", "0.05", dealii::Patterns::Double(),
                           "Speed of each platen toward the other (m/s).");
@@ -474,7 +464,7 @@ namespace cairn
         const bool periodic = prm.get_bool("periodic sides");
         prm.leave_subsection();
         block_ = parse_block(prm, periodic);
-        parse_bonds(prm, bond_, strength_, contact_bonds_);
+        bonds_block().parse(prm);
         prm.enter_subsection("Loading");
         speed_      = prm.get_double("platen speed");
         post_peak_  = prm.get_double("post-peak fraction");
@@ -498,30 +488,53 @@ namespace cairn
         add_platens(sim, block_, speed_, speed_);
         sim.setup();
         const long bonds0 =
-          sim.install_bonds(bond_, strength_, 1e-9 * block_.radius, contact_bonds_);
-        const double H0   = block_.top() + block_.radius;
+          sim.install_bonds(bonds_.law, bonds_.strengths, 1e-9 * block_.radius, bonds_.contact);
         ctx.pcout << "hard_avalanche: " << sim.total_balls() << " balls, " << bonds0
                   << " bonds, dt = " << sim.time_step() << " s" << std::endl;
         sim.cycle(1);
         // the balance starts from the state after the first step (strain energy of any
         // initial overlap included)
         const dem::Diagnostics d0 = sim.diagnostics();
-        auto rhs_of = [&](const dem::Diagnostics &d) {
-          return (d.strain_energy - d0.strain_energy) + (d.kinetic_energy - d0.kinetic_energy) +
-                 (d.damping_work - d0.damping_work) + (d.slip_work - d0.slip_work) +
-                 (d.viscous_work - d0.viscous_work) +
-                 (d.bond_break_energy - d0.bond_break_energy);
-        };
+        const Records          r  = crush(ctx, sim, d0);
+        report(ctx, sim, d0, r, bonds0, summary);
+      }
+
+    private:
+      /// What the loading records: the series of energy.csv's balance and the peak.
+      struct Records
+      {
+        std::vector<double> strain, force, resid, works;
+        double              peak = 0, w_peak = 0, ke_max = 0;
+        std::uint64_t       peak_step = 0;
+      };
+
+      /// The right-hand side of the energy balance since the state d0: strain, kinetic,
+      /// local damping, slip, viscous and broken-bond energies.
+      static double balance_rhs(const dem::Diagnostics &d, const dem::Diagnostics &d0)
+      {
+        return (d.strain_energy - d0.strain_energy) + (d.kinetic_energy - d0.kinetic_energy) +
+               (d.damping_work - d0.damping_work) + (d.slip_work - d0.slip_work) +
+               (d.viscous_work - d0.viscous_work) + (d.bond_break_energy - d0.bond_break_energy);
+      }
+
+      /// Phase 1: the platens crush the block past its peak (and Loading/extra records more
+      /// records); a row of energy.csv every Loading/record interval steps. A balance off by
+      /// more than Loading/energy guard stops the run.
+      Records crush(const RunContext &ctx, dem::Simulation &sim, const dem::Diagnostics &d0) const
+      {
+        const double H0     = block_.top() + block_.radius;
+        auto         rhs_of = [&](const dem::Diagnostics &d) { return balance_rhs(d, d0); };
         CsvWriter csv(ctx.output_dir / "energy.csv",
                       {"step", "t", "axial_strain", "platen_force_N", "bonds", "boundary_work_J",
                        "strain_J", "kinetic_J", "local_damping_J", "slip_J", "viscous_J",
                        "broken_bonds_J", "residual_J", "residual_relative"},
                       ctx.comm);
         Progress progress(ctx.comm, dem_.progress_interval_s);
-        double   peak = 0, max_rel = 0, w_peak = 0, ke_max = 0;
-        std::vector<double> strain, force, resid, works;
-        std::uint64_t       peak_step = 0;
-        long                after_peak = -1;
+        Records  r;
+        double  &peak = r.peak, &w_peak = r.w_peak, &ke_max = r.ke_max;
+        auto    &strain = r.strain, &force = r.force, &resid = r.resid, &works = r.works;
+        auto    &peak_step  = r.peak_step;
+        long     after_peak = -1;
         while (true)
           {
             sim.cycle(every_);
@@ -566,18 +579,15 @@ namespace cairn
             if (after_peak >= 0 && after_peak++ >= extra_records_)
               break;
           }
-        const auto  &d   = sim.diagnostics();
-        const double W   = d.boundary_work - d0.boundary_work;
-        const double res = W - rhs_of(d);
-        // largest |residual| / W over the records once the platens have done 1 % of the work
-        // at the peak (before that W is small and its relative residual meaningless)
-        for (std::size_t k = 0; k < resid.size(); ++k)
-          if (works[k] >= 0.01 * w_peak)
-            max_rel = std::max(max_rel, std::abs(resid[k]));
-        const auto cracks = sim.gather_cracks();
-        // the avalanche: most bonds broken within a window of `window` steps
-        long       burst = 0, burst_step = 0;
-        const long window = 10;
+        return r;
+      }
+
+      /// The largest number of bonds broken within `window` steps, and the step that window
+      /// starts at.
+      static std::pair<long, long> largest_burst(const std::vector<dem::Crack> &cracks,
+                                                 long window)
+      {
+        long burst = 0, burst_step = 0;
         if (!cracks.empty())
           for (std::size_t i = 0, j = 0; j < cracks.size(); ++j)
             {
@@ -589,14 +599,32 @@ namespace cairn
                   burst_step = static_cast<long>(cracks[i].step);
                 }
             }
-        long burst_100 = 0;
-        if (!cracks.empty())
-          for (std::size_t i = 0, j = 0; j < cracks.size(); ++j)
-            {
-              while (cracks[j].step - cracks[i].step >= 100)
-                ++i;
-              burst_100 = std::max(burst_100, static_cast<long>(j - i + 1));
-            }
+        return {burst, burst_step};
+      }
+
+      /// Phase 2: the energy balance, the peak and the avalanche (most bonds broken within 10
+      /// and 100 steps) in the summary; the residual's plot.
+      void report(const RunContext &ctx, dem::Simulation &sim, const dem::Diagnostics &d0,
+                  const Records &r, long bonds0, Summary &summary) const
+      {
+        auto rhs_of = [&](const dem::Diagnostics &d) { return balance_rhs(d, d0); };
+        const auto  &strain = r.strain, &resid = r.resid, &works = r.works;
+        const double peak = r.peak, w_peak = r.w_peak, ke_max = r.ke_max;
+        const auto   peak_step = r.peak_step;
+        double       max_rel   = 0;
+        const auto  &d   = sim.diagnostics();
+        const double W   = d.boundary_work - d0.boundary_work;
+        const double res = W - rhs_of(d);
+        // largest |residual| / W over the records once the platens have done 1 % of the work
+        // at the peak (before that W is small and its relative residual meaningless)
+        for (std::size_t k = 0; k < resid.size(); ++k)
+          if (works[k] >= 0.01 * w_peak)
+            max_rel = std::max(max_rel, std::abs(resid[k]));
+        const auto cracks = sim.gather_cracks();
+        // the avalanche: most bonds broken within a window of `window` steps
+        const long window              = 10;
+        const auto [burst, burst_step] = largest_burst(cracks, window);
+        const long burst_100           = largest_burst(cracks, 100).first;
         summary.set("balls", sim.total_balls());
         summary.set("bonds_installed", bonds0);
         summary.set("bonds_broken", static_cast<long>(cracks.size()));
@@ -631,12 +659,15 @@ namespace cairn
                          {{"(W - sum) / W", strain, resid}});
       }
 
-    private:
+      /// Lac du Bonnet-like bonds, strengths 100 +- 10 MPa.
+      ParameterBlock bonds_block()
+      {
+        return bond_block(bonds_, block_bonds("62e9", "2.5", "100e6", "10e6"));
+      }
+
       DemConfig            dem_;
       Block                block_;
-      dem::ParallelBondLaw bond_;
-      bool                 contact_bonds_ = false;
-      dem::BondStrengths   strength_;
+      BondSettings         bonds_;
       double               speed_ = 0, post_peak_ = 0, max_strain_ = 0;
       unsigned int         every_ = 100;
       long                 extra_records_ = 10;
@@ -644,9 +675,17 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_hard_stiffness_contrast_scene()
+  namespace
   {
-    return std::make_unique<StiffnessContrastScene>();
-  }
-  std::unique_ptr<Scene> make_hard_avalanche_scene() { return std::make_unique<AvalancheScene>(); }
+    const SceneRegistration stiffness_contrast_registration(
+      "hard_stiffness_contrast",
+      "bonds 1e11 N/m beside contacts 1e8 N/m: the step adapts, dt/10 agrees",
+      make_scene<StiffnessContrastScene>);
+  } // namespace
+  namespace
+  {
+    const SceneRegistration avalanche_registration(
+      "hard_avalanche", "bonded block crushed past its peak: energy balance of the bond avalanche",
+      make_scene<AvalancheScene>);
+  } // namespace
 } // namespace cairn

@@ -1,4 +1,4 @@
-// Fast impact (issue 8, item 4): a ball hits a wall or a bonded slab at a speed that makes it
+// Fast impact: a ball hits a wall or a bonded slab at a speed that makes it
 // move a set fraction f of its radius per step, so that a contact gains about f R of overlap
 // in one step at the default (automatic) step.
 //
@@ -22,7 +22,7 @@
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -94,61 +94,22 @@ namespace cairn
       {
         if (dealii::Utilities::MPI::n_mpi_processes(ctx.comm) != 1)
           throw InputError("hard_impact: runs on one rank");
-        const auto  &law  = std::get<dem::LinearLaw>(dem_.ball_law);
-        const auto  &wlaw = std::get<dem::LinearLaw>(dem_.wall_law);
         const bool   slab = target_ == "slab";
         const double L = 2 * R_, h = L * std::sqrt(3.0) / 2;
-        const double m = rho_ * M_PI * R_ * R_;
-        // the target's surface line is y = 0: the wall, or the centres of the slab's top row
-        const dem::BallId impactor = slab ? cols_ * rows_ : 0;
-        const double      x0       = slab ? 0.5 * (cols_ - 1) * L : 0.0;
-
-        auto build = [&](dem::Simulation &sim) {
-          if (slab)
-            for (long r = 0; r < rows_; ++r)
-              for (long c = 0; c < cols_; ++c)
-                {
-                  // rows shifted by R alternately; the top row (r = rows-1) at y = 0, the
-                  // impactor above its middle ball
-                  const long   k = rows_ - 1 - r;
-                  const double x = (c + 0.5 * (k % 2)) * L;
-                  auto b = dem::Simulation::make_ball(r * cols_ + c, Vec2(x, -k * h), R_, rho_);
-                  if (r == 0)
-                    b.fixity = dem::dof_all;
-                  sim.add_ball(b);
-                }
-          else
-            {
-              dem::Wall floor;
-              floor.p0 = Vec2(-10 * R_, 0);
-              floor.p1 = Vec2(10 * R_, 0);
-              sim.add_wall(floor);
-            }
-        };
-
-        dem::Domain domain;
+        dem::Domain  domain;
         domain.lo = Vec2(-12 * R_, -(rows_ + 2) * h - 2 * R_);
         domain.hi = Vec2(cols_ * L + 12 * R_, 40 * R_);
         // First the step the engine chooses with the impactor at rest above the target.
-        const double y_touch = slab ? 2 * R_ : R_; // centre height at first touch
-        double       dt_auto = 0;
-        {
-          dem::Simulation probe(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
-          build(probe);
-          probe.add_ball(dem::Simulation::make_ball(impactor, Vec2(x0, y_touch + 0.5 * R_), R_,
-                                                    rho_));
-          probe.setup();
-          dt_auto = probe.time_step();
-        }
+        const double dt_auto = automatic_step(ctx, domain);
         const double v       = f_ * R_ / dt_auto;
         dem::SimulationParameters p = dem_.sim;
         if (divisor_ > 1)
           p.time_step = dt_auto / divisor_;
         dem::Simulation sim(ctx.comm, domain, p, dem_.ball_law, dem_.wall_law);
-        build(sim);
+        add_target(sim);
         // start 2.5 steps (of the automatic step) above the first touch
-        sim.add_ball(dem::Simulation::make_ball(impactor, Vec2(x0, y_touch + 2.5 * v * dt_auto),
-                                                R_, rho_));
+        sim.add_ball(dem::Simulation::make_ball(
+          impactor(), Vec2(x0(), y_touch() + 2.5 * v * dt_auto), R_, rho_));
         sim.setup();
         long bonds = 0;
         if (slab)
@@ -160,27 +121,98 @@ namespace cairn
             bonds = sim.install_bonds(bond, s, 1e-9 * R_);
           }
         const double dt = sim.time_step();
-        auto        &b  = sim.balls();
-        auto slot = [&]() {
-          for (std::size_t i = 0; i < b.n_owned; ++i)
-            if (b.id[i] == impactor)
-              return i;
-          throw std::runtime_error("hard_impact: the impactor left the rank");
-        };
-        b.v[slot()] = Vec2(0, -v);
+        sim.balls().v[slot(sim)] = Vec2(0, -v);
         ctx.pcout << "hard_impact: " << target_ << ", R = " << R_ << " m, dt = " << dt
                   << " s (automatic " << dt_auto << " s), impact speed " << v << " m/s = "
                   << v * dt / R_ << " R per step" << std::endl;
+        const Impact impact = hit(sim, v, dt_auto);
+        report(ctx, sim, impact, v, dt_auto, bonds, summary);
+      }
 
+    private:
+      /// The lowest centre height and the largest overlap of the impactor during the run.
+      struct Impact
+      {
+        std::uint64_t n_steps     = 0;
+        double        y_min       = HUGE_VAL;
+        double        max_overlap = 0;
+      };
+
+      /// The impactor's id: after the slab's balls.
+      dem::BallId impactor() const { return target_ == "slab" ? cols_ * rows_ : 0; }
+      /// The impactor's x: above the slab's middle ball.
+      double x0() const { return target_ == "slab" ? 0.5 * (cols_ - 1) * (2 * R_) : 0.0; }
+      /// The impactor's centre height when it first touches: the target's surface line is
+      /// y = 0, the wall or the centres of the slab's top row.
+      double y_touch() const { return target_ == "slab" ? 2 * R_ : R_; }
+
+      /// The target: a bonded slab (its bottom row fixed, its top row's centres at y = 0) or a
+      /// floor wall at y = 0.
+      void add_target(dem::Simulation &sim) const
+      {
+        const double L = 2 * R_, h = L * std::sqrt(3.0) / 2;
+        if (target_ == "slab")
+          for (long r = 0; r < rows_; ++r)
+            for (long c = 0; c < cols_; ++c)
+              {
+                // rows shifted by R alternately; the top row (r = rows-1) at y = 0, the
+                // impactor above its middle ball
+                const long   k = rows_ - 1 - r;
+                const double x = (c + 0.5 * (k % 2)) * L;
+                auto b = dem::Simulation::make_ball(r * cols_ + c, Vec2(x, -k * h), R_, rho_);
+                if (r == 0)
+                  b.fixity = dem::dof_all;
+                sim.add_ball(b);
+              }
+        else
+          {
+            dem::Wall floor;
+            floor.p0 = Vec2(-10 * R_, 0);
+            floor.p1 = Vec2(10 * R_, 0);
+            sim.add_wall(floor);
+          }
+      }
+
+      /// Phase 1: the step the engine chooses with the impactor at rest half a radius above
+      /// its first touch.
+      double automatic_step(const RunContext &ctx, const dem::Domain &domain) const
+      {
+        dem::Simulation probe(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
+        add_target(probe);
+        probe.add_ball(
+          dem::Simulation::make_ball(impactor(), Vec2(x0(), y_touch() + 0.5 * R_), R_, rho_));
+        probe.setup();
+        return probe.time_step();
+      }
+
+      /// Where the impactor is in the balls of its rank.
+      std::size_t slot(dem::Simulation &sim) const
+      {
+        const auto &b = sim.balls();
+        for (std::size_t i = 0; i < b.n_owned; ++i)
+          if (b.id[i] == impactor())
+            return i;
+        throw std::runtime_error("hard_impact: the impactor left the rank");
+      }
+
+      /// Phase 2: the impact at speed v and its rebound, Impact/durations contact times.
+      Impact hit(dem::Simulation &sim, double v, double dt_auto) const
+      {
+        const bool   slab = target_ == "slab";
+        const double m    = rho_ * M_PI * R_ * R_;
+        const double dt   = sim.time_step();
+        const auto  &law  = std::get<dem::LinearLaw>(dem_.ball_law);
+        const auto  &wlaw = std::get<dem::LinearLaw>(dem_.wall_law);
+        auto        &b    = sim.balls();
+        Impact       out;
         const double t_contact = M_PI * std::sqrt(m / (slab ? law.kn : wlaw.kn));
         const double T         = 2.5 * v * dt_auto / v + durations_ * t_contact;
-        const auto   n_steps   = static_cast<std::uint64_t>(std::ceil(T / dt));
-        double       y_min = HUGE_VAL, max_overlap = 0;
-        long         broken = 0;
+        const auto   n_steps = out.n_steps = static_cast<std::uint64_t>(std::ceil(T / dt));
+        double      &y_min = out.y_min, &max_overlap = out.max_overlap;
         for (std::uint64_t n = 0; n < n_steps; ++n)
           {
             sim.cycle(1);
-            const std::size_t k = slot();
+            const std::size_t k = slot(sim);
             y_min               = std::min(y_min, b.x[k].y());
             double ov           = R_ - b.x[k].y(); // with the wall
             if (slab)
@@ -192,8 +224,22 @@ namespace cairn
               }
             max_overlap = std::max(max_overlap, ov);
           }
-        broken = sim.diagnostics().cracks_tension + sim.diagnostics().cracks_shear;
-        const std::size_t k        = slot();
+        return out;
+      }
+
+      /// Phase 3: tunnelling, overlap and rebound in the summary.
+      void report(const RunContext &ctx, dem::Simulation &sim, const Impact &impact, double v,
+                  double dt_auto, long bonds, Summary &summary) const
+      {
+        const bool   slab = target_ == "slab";
+        const double m    = rho_ * M_PI * R_ * R_;
+        const double dt   = sim.time_step();
+        const auto  &wlaw = std::get<dem::LinearLaw>(dem_.wall_law);
+        const auto  &b    = sim.balls();
+        const std::uint64_t n_steps = impact.n_steps;
+        const double y_min = impact.y_min, max_overlap = impact.max_overlap;
+        const long   broken = sim.diagnostics().cracks_tension + sim.diagnostics().cracks_shear;
+        const std::size_t k        = slot(sim);
         const double      y_end    = b.x[k].y();
         const double      v_out    = b.v[k].y();
         const bool        tunneled = y_min < 0 || y_end < 0;
@@ -222,7 +268,6 @@ namespace cairn
                   << std::endl;
       }
 
-    private:
       DemConfig            dem_;
       std::string          target_;
       double R_ = 0, rho_ = 0, f_ = 0, divisor_ = 1, modulus_ = 0, strength_ = 0, durations_ = 0;
@@ -230,5 +275,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_hard_impact_scene() { return std::make_unique<HardImpactScene>(); }
+  namespace
+  {
+    const SceneRegistration registration(
+      "hard_impact", "a fast ball hits a wall or a bonded slab: refused or no tunnelling",
+      make_scene<HardImpactScene>);
+  } // namespace
 } // namespace cairn

@@ -1,4 +1,4 @@
-// Long run of an undamped contact oscillator (issue 8, item 7): a ball pressed by a constant
+// Long run of an undamped contact oscillator: a ball pressed by a constant
 // external force F0 onto a fixed ball of the same size, rotation fixed, released from an
 // overlap delta0 + A (delta0 = F0/k_n the static overlap, A < delta0) so that it oscillates
 // about equilibrium on the linear normal spring and the contact never opens. Optionally a
@@ -28,7 +28,7 @@
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -96,10 +96,49 @@ namespace cairn
         if (Ft > 0 && !(ks > 0))
           throw InputError("Contact/shear stiffness: must be positive with a tangential load");
 
+        dem::Simulation sim(ctx.comm, domain(), dem_.sim, dem_.ball_law, dem_.wall_law);
+        add_balls(sim, F0, A, Ft);
+        sim.setup();
+        const Oscillator o       = start(ctx, sim, kn, A);
+        const Records    records = oscillate(ctx, sim, o, kn, A);
+        report(ctx, sim, o, records, A, Ft, ks, summary);
+      }
+
+    private:
+      /// The moving ball and the frequencies of its oscillation.
+      struct Oscillator
+      {
+        std::size_t k = 0;            ///< index of the moving ball in sim.balls()
+        double      m = 0, dt = 0;    ///< its mass, the time step
+        double      omega = 0;        ///< sqrt(k_n/m), the continuous oscillation
+        double      theta = 0;        ///< phase per step of the exact discrete solution
+        double      omega_num = 0;    ///< theta/dt, the central-difference frequency
+      };
+
+      /// What the oscillation records.
+      struct Records
+      {
+        double              max_dev = 0, min_overlap = HUGE_VAL, max_slip_ratio = 0;
+        double              H0 = std::nan(""), H_dev = 0, H_last = 0;
+        double              e_min = HUGE_VAL, e_max = -HUGE_VAL;
+        double              sum_u = 0;
+        long                min_contacts = 1 << 30, max_contacts = 0;
+        std::vector<double> energy;
+        std::vector<double> crossings; ///< upward zero crossings of eta (s)
+      };
+
+      dem::Domain domain() const
+      {
         dem::Domain domain;
         domain.lo = dem::Vec2(-4 * radius_, -2 * radius_);
         domain.hi = dem::Vec2(4 * radius_, 6 * radius_);
-        dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
+        return domain;
+      }
+
+      /// Phase 1: the fixed ball and, above it at the overlap delta0 + A, the moving ball
+      /// pressed by F0 (and pushed sideways by F_t), rotation fixed.
+      void add_balls(dem::Simulation &sim, double F0, double A, double Ft) const
+      {
         auto fixed = dem::Simulation::make_ball(0, dem::Vec2::Zero(), radius_, rho_);
         fixed.fixity = dem::dof_all;
         auto ball = dem::Simulation::make_ball(
@@ -108,22 +147,45 @@ namespace cairn
         ball.f_ext  = dem::Vec2(Ft, -F0);
         sim.add_ball(fixed);
         sim.add_ball(ball);
-        sim.setup();
+      }
 
-        auto &b = sim.balls();
-        std::size_t k = b.id[0] == 1 ? 0 : 1;
-        const double m     = b.mass[k];
-        const double dt    = sim.time_step();
-        const double omega = std::sqrt(kn / m);
-        const double theta = 2 * std::asin(0.5 * omega * dt); // per step, exact discrete
-        const double omega_num = theta / dt;
+      /// Phase 2: the frequencies, and the symmetric leapfrog start of the moving ball.
+      Oscillator start(const RunContext &ctx, dem::Simulation &sim, double kn, double A) const
+      {
+        auto             &b = sim.balls();
+        Oscillator        o;
+        const std::size_t k = o.k = b.id[0] == 1 ? 0 : 1;
+        const double      m = o.m = b.mass[k];
+        const double      dt = o.dt = sim.time_step();
+        const double      omega = o.omega = std::sqrt(kn / m);
+        // per step, exact discrete
+        const double theta     = o.theta = 2 * std::asin(0.5 * omega * dt);
+        const double omega_num = o.omega_num = theta / dt;
         // Symmetric leapfrog start: v^{-1/2} = -a_0 dt/2 with a_0 = k_n A/m (upward).
         b.v[k] = dem::Vec2(0, -0.5 * kn * A / m * dt);
 
         ctx.pcout << "hard_oscillator: dt = " << dt << " s, omega dt = " << omega * dt
                   << ", omega_num/omega - 1 = " << omega_num / omega - 1 << ", " << steps_
                   << " steps (" << steps_ * theta / (2 * M_PI) << " periods)" << std::endl;
+        return o;
+      }
 
+      /// Phase 3: `Oscillator/steps` steps, one at a time, against the exact discrete
+      /// solution; a row of history.csv every `Output/history interval` steps.
+      Records oscillate(const RunContext &ctx, dem::Simulation &sim, const Oscillator &o,
+                        double kn, double A) const
+      {
+        const double mu = std::get<dem::LinearLaw>(dem_.ball_law).mu;
+        const double m = o.m, dt = o.dt, omega = o.omega, theta = o.theta;
+        const std::size_t k = o.k;
+        auto             &b = sim.balls();
+        Records           r;
+        // The loop's accumulators, by their names in the formulas.
+        auto &max_dev = r.max_dev, &min_overlap = r.min_overlap;
+        auto &max_slip_ratio = r.max_slip_ratio, &sum_u = r.sum_u;
+        auto &H0 = r.H0, &H_dev = r.H_dev, &H_last = r.H_last, &e_min = r.e_min, &e_max = r.e_max;
+        auto &min_contacts = r.min_contacts, &max_contacts = r.max_contacts;
+        auto &energy = r.energy, &crossings = r.crossings;
         CsvWriter history(ctx.output_dir / "history.csv",
                           {"step", "t", "overlap_m", "overlap_discrete_exact_m",
                            "overlap_continuous_m", "energy_J", "shadow_energy_J",
@@ -131,17 +193,9 @@ namespace cairn
                           ctx.comm);
         Progress progress(ctx.comm, dem_.progress_interval_s);
 
-        const double E_osc = 0.5 * kn * A * A; // the oscillation's energy: the scale
         auto overlap_of = [&](const dem::Vec2 &x) { return 2 * radius_ - x.norm(); };
         dem::Vec2 x_prev = b.x[k], v_prev = b.v[k];
         double    eta_prev = overlap_of(x_prev) - delta0_;
-        double    max_dev = 0, min_overlap = HUGE_VAL, max_slip_ratio = 0;
-        double    H0 = std::nan(""), H_dev = 0, H_last = 0;
-        double    e_min = HUGE_VAL, e_max = -HUGE_VAL;
-        double    sum_u = 0;
-        long      min_contacts = 1 << 30, max_contacts = 0;
-        std::vector<double> energy;
-        std::vector<double> crossings; // upward zero crossings of eta (s)
         const std::uint64_t every = dem_.history_interval;
         for (std::uint64_t n = 0; n < steps_; ++n)
           {
@@ -186,7 +240,21 @@ namespace cairn
             v_prev   = v;
             eta_prev = eta;
           }
+        return r;
+      }
 
+      /// Phase 4: frequency, phase, energy and slip against the references, in the summary.
+      void report(const RunContext &ctx, const dem::Simulation &sim, const Oscillator &o,
+                  const Records &r, double A, double Ft, double ks, Summary &summary) const
+      {
+        const double kn    = std::get<dem::LinearLaw>(dem_.ball_law).kn;
+        const double dt = o.dt, omega = o.omega, theta = o.theta, omega_num = o.omega_num;
+        const double E_osc = 0.5 * kn * A * A; // the oscillation's energy: the scale
+        const auto  &energy = r.energy, &crossings = r.crossings;
+        const double max_dev = r.max_dev, min_overlap = r.min_overlap;
+        const double H0 = r.H0, H_dev = r.H_dev, H_last = r.H_last, e_min = r.e_min,
+                     e_max = r.e_max, sum_u = r.sum_u, max_slip_ratio = r.max_slip_ratio;
+        const long   min_contacts = r.min_contacts, max_contacts = r.max_contacts;
         // Energy drift: mean over the last tenth of the steps against the first tenth.
         const std::size_t tenth = std::max<std::size_t>(1, energy.size() / 10);
         double first = 0, last = 0;
@@ -251,8 +319,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_hard_oscillator_scene()
+  namespace
   {
-    return std::make_unique<HardOscillatorScene>();
-  }
+    const SceneRegistration registration(
+      "hard_oscillator", "ball pressed on a fixed ball: 10^7-step undamped oscillation",
+      make_scene<HardOscillatorScene>);
+  } // namespace
 } // namespace cairn

@@ -1,4 +1,4 @@
-// Size contrast (issue 8, item 3): fines between large balls, radius ratio 10 in one packing.
+// Size contrast: fines between large balls, radius ratio 10 in one packing.
 // Large balls (radius R) sit on a periodic hexagonal lattice; each triangular void holds one
 // fine of radius r = R/ratio (two per large ball) at its centre, slightly perturbed. The
 // spacing s = sqrt(3) (R + r - d) makes every fine overlap the three large balls of its cage
@@ -23,7 +23,7 @@
 #include "cases/driver/output.h"
 #include "common.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -236,8 +236,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_hard_size_contrast_scene()
+  namespace
   {
-    return std::make_unique<HardSizeContrastScene>();
-  }
+    const SceneRegistration registration(
+      "hard_size_contrast", "radius ratio 10 packing: engine contacts = brute force",
+      make_scene<HardSizeContrastScene>);
+  } // namespace
 } // namespace cairn

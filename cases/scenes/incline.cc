@@ -1,4 +1,4 @@
-// A disc on an inclined wall (issue 2, item 6). References (rigid disc, Coulomb friction):
+// A disc on an inclined wall. References (rigid disc, Coulomb friction):
 //  - rotation fixed, tan(theta) < mu: it sticks, a = 0;
 //  - rotation fixed, tan(theta) > mu: it slides, a = g (sin theta - mu cos theta);
 //  - rotation free, mu >= tan(theta)/3: it rolls without slip, a = (2/3) g sin theta
@@ -14,7 +14,7 @@
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -174,5 +174,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_incline_scene() { return std::make_unique<InclineScene>(); }
+  namespace
+  {
+    const SceneRegistration registration(
+      "incline", "a disc on an inclined wall: sticking, sliding, rolling",
+      make_scene<InclineScene>);
+  } // namespace
 } // namespace cairn

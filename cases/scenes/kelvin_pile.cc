@@ -1,4 +1,4 @@
-// A small gravity pile with generalized Kelvin contacts (issue 3, item 6): balls with radii
+// A small gravity pile with generalized Kelvin contacts: balls with radii
 // uniform in [R_min, R_max] fall from a loose staggered grid onto a floor wall in a box that is
 // periodic in x, with no local damping, and creep toward their relaxed state.
 //
@@ -28,7 +28,7 @@
 #include "cases/driver/output.h"
 #include "common.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -94,19 +94,59 @@ namespace cairn
 
       void run(const RunContext &ctx, Summary &summary) override
       {
-        const auto &law  = std::get<dem::KelvinLaw>(dem_.ball_law);
-        const auto &wlaw = std::get<dem::KelvinLaw>(dem_.wall_law);
-        const bool  root = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
+        double          width = 0;
+        dem::Simulation sim(ctx.comm, domain(width), dem_.sim, dem_.ball_law, dem_.wall_law);
+        add_floor_and_balls(sim, width);
+        sim.setup();
+        const double dt_over_tau_trapezoidal = warn_stiff_viscoelastic(sim, dem_, std::cerr);
+        const auto         balls = sim.gather_balls();
+        const CriticalStep step  = critical_step(ctx, sim, balls, width);
+        const CreepRecords creep = creep_run(ctx, sim, balls, width);
+        report(ctx, sim, step, creep, dt_over_tau_trapezoidal, summary);
+        BallVtkSeries vtk(ctx.output_dir, ctx.comm);
+        vtk.write(sim);
+      }
 
+    private:
+      /// PFC's critical step min sqrt(m / sum k), sqrt(I / sum k_s R^2) rebuilt from a
+      /// brute-force count of every ball's potential contacts (rank 0), and the engine's.
+      struct CriticalStep
+      {
+        double from_km      = std::numeric_limits<double>::infinity(); ///< k = K_m
+        double from_relaxed = std::numeric_limits<double>::infinity(); ///< relaxed stiffness
+        double engine       = 0;
+      };
+
+      /// What the creep run records: the series of the plots and the settled and last values.
+      struct CreepRecords
+      {
+        std::vector<double> ts, energy, ratio_series;
+        double              e_max_increase = 0, e_max_increase_settled = 0;
+        double              t_settled = -1, overlap_settled = 0, overlap_last = 0;
+        double              e_scale            = 0;
+        double              min_ratio_increase = HUGE_VAL; // smallest rise between records
+        double              floor_settled = 0, floor_last = 0;
+      };
+
+      /// The box, periodic in x, tall enough for the grid; its width in `width`.
+      dem::Domain domain(double &width) const
+      {
         const double cell = 2 * rmax_ * (1 + gap_);
         const double row  = cell * std::sqrt(3.0) / 2;
         dem::Domain  domain;
         domain.lo       = dem::Vec2(0, 0);
         domain.hi       = dem::Vec2(cols_ * cell, (rows_ + 2) * row + cell);
         domain.periodic = {{true, false}};
-        const double width = domain.hi.x();
-        dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
-        dem::Wall       floor;
+        width           = domain.hi.x();
+        return domain;
+      }
+
+      /// Phase 1: the floor and the balls on their loose staggered grid.
+      void add_floor_and_balls(dem::Simulation &sim, double width) const
+      {
+        const double cell = 2 * rmax_ * (1 + gap_);
+        const double row  = cell * std::sqrt(3.0) / 2;
+        dem::Wall    floor;
         floor.p0 = dem::Vec2(-width, 0); // longer than the box: no seam at the ends
         floor.p1 = dem::Vec2(2 * width, 0);
         sim.add_wall(floor);
@@ -118,16 +158,20 @@ namespace cairn
               const dem::Vec2 p((c + 0.25 + 0.5 * (r % 2)) * cell, 0.5 * cell + r * row);
               sim.add_ball(dem::Simulation::make_ball(r * cols_ + c, p, R, rho_));
             }
-        sim.setup();
-        const double dt_over_tau_trapezoidal = warn_stiff_viscoelastic(sim, dem_, std::cerr);
-        const dem::Vec2 g = dem_.sim.gravity;
+      }
 
-        // ---- critical step from K_m: PFC's estimate rebuilt from a brute-force pair count
-        auto         balls       = sim.gather_balls();
-        double       dt_expected = std::numeric_limits<double>::infinity();
-        double       dt_relaxed  = dt_expected;
+      /// Phase 2: the critical step from K_m, PFC's estimate rebuilt from a brute-force pair
+      /// count, against the engine's.
+      CriticalStep critical_step(const RunContext &ctx, const dem::Simulation &sim,
+                                 const std::vector<dem::Balls::Record> &balls,
+                                 double width) const
+      {
+        const auto  &law  = std::get<dem::KelvinLaw>(dem_.ball_law);
+        const auto  &wlaw = std::get<dem::KelvinLaw>(dem_.wall_law);
+        CriticalStep out;
+        double      &dt_expected = out.from_km, &dt_relaxed = out.from_relaxed;
         const double skin        = sim.skin();
-        if (root)
+        if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
           {
             const double kb = law.normal.km + law.shear.km, ksb = law.shear.km;
             const double kw = wlaw.normal.km + wlaw.shear.km, ksw = wlaw.shear.km;
@@ -153,39 +197,45 @@ namespace cairn
                                          std::sqrt(a.inertia / (m * ksr * a.radius * a.radius))});
               }
           }
-        const double dt_crit = sim.critical_time_step();
+        out.engine = sim.critical_time_step();
         ctx.pcout << "kelvin_pile: " << sim.total_balls() << " balls, dt = " << sim.time_step()
-                  << " s; critical step " << dt_crit << " s, from K_m " << dt_expected
+                  << " s; critical step " << out.engine << " s, from K_m " << dt_expected
                   << " s (from the relaxed stiffness it would be " << dt_relaxed << " s)"
                   << std::endl;
+        return out;
+      }
 
-        // ---- the run
-        CsvWriter history(ctx.output_dir / "history.csv",
-                          {"step", "t", "kinetic_J", "strain_J", "potential_J", "total_J",
-                           "mean_overlap_m", "contacts", "unbalanced_ratio"},
+      /// Phase 3: the pile settles and creeps for `Pile/duration`, a record (history.csv)
+      /// every `Output/history interval` steps. `balls`: the balls at the start.
+      CreepRecords creep_run(const RunContext &ctx, dem::Simulation &sim,
+                             std::vector<dem::Balls::Record> balls, double width) const
+      {
+        const bool      root = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
+        const auto     &wlaw = std::get<dem::KelvinLaw>(dem_.wall_law);
+        const dem::Vec2 g    = dem_.sim.gravity;
+        CsvWriter       history(ctx.output_dir / "history.csv",
+                                {"step", "t", "kinetic_J", "strain_J", "potential_J", "total_J",
+                                 "mean_overlap_m", "contacts", "unbalanced_ratio"},
                           ctx.comm);
-        Progress            progress(ctx.comm, dem_.progress_interval_s);
-        std::vector<double> ts, energy, ratio_series;
-        double              e_max_increase = 0, e_max_increase_settled = 0;
-        double              t_settled = -1, overlap_settled = 0, overlap_last = 0;
-        double              prev_e = std::nan(""), e_scale = 0;
-        double              min_ratio_increase = HUGE_VAL; // smallest rise between records
+        Progress     progress(ctx.comm, dem_.progress_interval_s);
+        CreepRecords out;
+        double       prev_e = std::nan("");
         // Floor: in static equilibrium the floor carries the whole weight W (periodic sides),
         // so K_m sum(floor overlaps)/W is 1 in the instantaneous state and (K_m+K_k)/K_k
         // relaxed, however the load is shared among the floor contacts (the chain is linear:
         // sum u_i(t) = int J(t-s) dW_floor(s), J the creep compliance).
-        double weight = 0, floor_settled = 0, floor_last = 0;
+        double weight = 0;
         for (const auto &b : balls)
           weight -= b.mass * g.y();
         MPI_Bcast(&weight, 1, MPI_DOUBLE, 0, ctx.comm);
-        const double floor_km = wlaw.normal.km;
-        const std::uint64_t chunk = dem_.history_interval;
+        const double        floor_km = wlaw.normal.km;
+        const std::uint64_t chunk    = dem_.history_interval;
         // (the automatic step changes at list builds, as the pile gets denser)
         while (sim.time() < duration_)
           {
             sim.cycle(chunk);
-            const auto &d  = sim.diagnostics();
-            balls          = sim.gather_balls();
+            const auto &d = sim.diagnostics();
+            balls         = sim.gather_balls();
             double pot = 0, overlap = 0, floor_sum = 0;
             long   touching = 0;
             if (root)
@@ -202,36 +252,46 @@ namespace cairn
             const double e = d.kinetic_energy + d.strain_energy + pot;
             if (!std::isnan(prev_e))
               {
-                e_max_increase = std::max(e_max_increase, e - prev_e);
-                if (t_settled >= 0)
-                  e_max_increase_settled = std::max(e_max_increase_settled, e - prev_e);
+                out.e_max_increase = std::max(out.e_max_increase, e - prev_e);
+                if (out.t_settled >= 0)
+                  out.e_max_increase_settled = std::max(out.e_max_increase_settled, e - prev_e);
               }
-            e_scale = std::max(e_scale, d.kinetic_energy + d.strain_energy);
-            prev_e  = e;
-            if (t_settled < 0 && d.unbalanced_ratio < settled_ && touching > 0)
+            out.e_scale = std::max(out.e_scale, d.kinetic_energy + d.strain_energy);
+            prev_e      = e;
+            if (out.t_settled < 0 && d.unbalanced_ratio < settled_ && touching > 0)
               {
-                t_settled       = d.time;
-                overlap_settled = overlap;
-                floor_settled   = floor_sum * floor_km / weight;
+                out.t_settled       = d.time;
+                out.overlap_settled = overlap;
+                out.floor_settled   = floor_sum * floor_km / weight;
               }
-            if (t_settled >= 0 && overlap_last > 0)
-              min_ratio_increase =
-                std::min(min_ratio_increase, (overlap - overlap_last) / overlap_settled);
-            overlap_last = overlap;
-            floor_last   = floor_sum * floor_km / weight;
+            if (out.t_settled >= 0 && out.overlap_last > 0)
+              out.min_ratio_increase = std::min(out.min_ratio_increase,
+                                                (overlap - out.overlap_last) / out.overlap_settled);
+            out.overlap_last = overlap;
+            out.floor_last   = floor_sum * floor_km / weight;
             history.row({double(d.step), d.time, d.kinetic_energy, d.strain_energy, pot, e,
                          overlap, double(d.contacts), d.unbalanced_ratio});
-            ts.push_back(d.time);
-            energy.push_back(e);
-            ratio_series.push_back(floor_sum * floor_km / weight);
+            out.ts.push_back(d.time);
+            out.energy.push_back(e);
+            out.ratio_series.push_back(floor_sum * floor_km / weight);
             progress.update(sim, sim.time() / duration_);
           }
+        return out;
+      }
 
-        // ---- results
-        const auto  &un = law.normal;
+      /// Phase 4: the creep and the energy against Kelvin's constant-force creep, in the
+      /// summary and the plots.
+      void report(const RunContext &ctx, const dem::Simulation &sim, const CriticalStep &step,
+                  const CreepRecords &r, double dt_over_tau_trapezoidal, Summary &summary) const
+      {
+        const auto  &un = std::get<dem::KelvinLaw>(dem_.ball_law).normal;
         const double tr = un.ck / un.kk; // retardation time of constant-force creep
         const double ratio_relaxed = (un.km + un.kk) / un.kk;
-        const double ratio_final   = overlap_settled > 0 ? overlap_last / overlap_settled : 0;
+        const double ratio_final = r.overlap_settled > 0 ? r.overlap_last / r.overlap_settled : 0;
+        const double t_settled   = r.t_settled, e_scale = r.e_scale;
+        const double floor_settled = r.floor_settled, floor_last = r.floor_last;
+        const double e_max_increase = r.e_max_increase;
+        const double dt_crit = step.engine, dt_expected = step.from_km;
         // Constant-force Kelvin creep, c(t) = (K_m/K_k)(1 - exp(-t/t_r)). A contact loaded at
         // s in [0, t_settled] has the ratio (1 + c(T - s))/(1 + c(t_settled - s)) at the end T
         // against the settled record: between the two bounds s = 0 (loaded at the start, the
@@ -240,21 +300,21 @@ namespace cairn
         const double T          = sim.time();
         const double ratio_low  = t_settled >= 0 ? (1 + creep(T)) / (1 + creep(t_settled)) : 0;
         const double ratio_high = t_settled >= 0 ? 1 + creep(T - t_settled) : 0;
-        const double e0 = energy.front(), e1 = energy.back();
+        const double e0 = r.energy.front(), e1 = r.energy.back();
         summary.set("balls", sim.total_balls());
         summary.set("steps", static_cast<long>(sim.step()));
         summary.set("time_step_s", sim.time_step());
         summary.set("critical_time_step_s", dt_crit);
         summary.set("critical_time_step_from_km_s", dt_expected);
-        summary.set("critical_time_step_from_relaxed_s", dt_relaxed);
+        summary.set("critical_time_step_from_relaxed_s", step.from_relaxed);
         summary.set("critical_time_step_relative_error",
                     std::abs(dt_crit / dt_expected - 1));
         summary.set("retardation_time_s", tr);
         summary.set("dt_over_tau_normal", sim.time_step() / un.tau());
         summary.set("dt_over_tau_trapezoidal_max", dt_over_tau_trapezoidal);
         summary.set("settled_time_s", t_settled);
-        summary.set("mean_overlap_settled_m", overlap_settled);
-        summary.set("mean_overlap_final_m", overlap_last);
+        summary.set("mean_overlap_settled_m", r.overlap_settled);
+        summary.set("mean_overlap_final_m", r.overlap_last);
         // The floor contacts, against the instantaneous value W/K_m: the clean measure.
         summary.set("mean_overlap_ratio_final", floor_last);
         summary.set("mean_overlap_ratio_settled", floor_settled);
@@ -266,7 +326,7 @@ namespace cairn
         summary.set("mean_overlap_ratio_relaxed", ratio_relaxed);
         summary.set("mean_overlap_ratio_all_contacts_creep_low", ratio_low);
         summary.set("mean_overlap_ratio_all_contacts_creep_high", ratio_high);
-        summary.set("mean_overlap_ratio_min_increase", min_ratio_increase);
+        summary.set("mean_overlap_ratio_min_increase", r.min_ratio_increase);
         summary.set("energy_initial_J", e0);
         summary.set("energy_final_J", e1);
         summary.set("energy_dissipated_J", e0 - e1);
@@ -275,7 +335,7 @@ namespace cairn
         // run (the potential energy is an offset and would hide them).
         summary.set("energy_max_increase_J", e_max_increase);
         summary.set("energy_max_increase_relative", e_max_increase / e_scale);
-        summary.set("energy_max_increase_settled_relative", e_max_increase_settled / e_scale);
+        summary.set("energy_max_increase_settled_relative", r.e_max_increase_settled / e_scale);
         summary.set("unbalanced_ratio_final", sim.diagnostics().unbalanced_ratio);
         ctx.pcout << "kelvin_pile: settled at t = " << t_settled << " s, mean overlap ratio "
                   << ratio_final << " (Kelvin creep " << ratio_low << " to " << ratio_high
@@ -285,15 +345,16 @@ namespace cairn
                   << ratio_relaxed << "); energy " << e0 << " -> " << e1
                   << " J, largest increase between records " << e_max_increase / e_scale
                   << " of the kinetic + strain scale" << std::endl;
-        if (root)
+        if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
           {
+            const auto         &ts = r.ts;
             std::vector<double> e_rel;
-            for (const double e : energy)
+            for (const double e : r.energy)
               e_rel.push_back(e - e1);
             write_svg_plot(ctx.output_dir / "overlap_ratio.svg",
                            {"Kelvin pile: floor overlap / instantaneous (W/K_m)", "t (s)",
                             "ratio"},
-                           {{"cairn", ts, ratio_series},
+                           {{"cairn", ts, r.ratio_series},
                             {"relaxed (K_m+K_k)/K_k", {ts.front(), ts.back()},
                              {ratio_relaxed, ratio_relaxed}, false, true}});
             write_svg_plot(ctx.output_dir / "energy.svg",
@@ -301,11 +362,8 @@ namespace cairn
                             "E - E_final (J)", false, true},
                            {{"kinetic + springs + gravity", ts, e_rel}});
           }
-        BallVtkSeries vtk(ctx.output_dir, ctx.comm);
-        vtk.write(sim);
       }
 
-    private:
       /// Surface gap between two balls, minimum image along the periodic x axis.
       static double gap(const dem::Balls::Record &a, const dem::Balls::Record &b, double width)
       {
@@ -338,5 +396,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_kelvin_pile_scene() { return std::make_unique<KelvinPileScene>(); }
+  namespace
+  {
+    const SceneRegistration registration(
+      "kelvin_pile", "gravity pile with Kelvin contacts creeping to its relaxed state",
+      make_scene<KelvinPileScene>);
+  } // namespace
 } // namespace cairn

@@ -1,4 +1,4 @@
-// The seed paper's verification (Wang et al. 2009, Fig. 2; issue 3): two balls side by side,
+// The seed paper's verification (Wang et al. 2009, Fig. 2): two balls side by side,
 // positions and rotations fixed, overlap u0 applied at t = 0 and held. Reference, the generalized
 // Kelvin relaxation (REFERENCE.md 2.2):
 //   f(t) = u0 [K_m K_k/(K_m+K_k) + K_m^2/(K_m+K_k) exp(-t/tau)],  tau = C_k/(K_m+K_k)
@@ -17,7 +17,7 @@
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -89,31 +89,66 @@ namespace cairn
                              static_cast<const dem::viscoelastic_detail::ViscoelasticLawBase &>(
                                std::get<dem::KelvinLaw>(dem_.ball_law)) :
                              std::get<dem::BurgersLaw>(dem_.ball_law);
-        const dem::ViscoelasticUnit &nrm = base.normal, &shr = base.shear;
-        integrator_                      = base.integrator;
+        integrator_        = base.integrator;
         const bool burgers = std::holds_alternative<dem::BurgersLaw>(dem_.ball_law);
         if (!creep_ && burgers)
           throw InputError("Relaxation/mode: the relaxation reference is for the kelvin model; "
                            "use mode = creep for burgers");
         if (!creep_ && dem_.sim.time_step == 0)
           dem_.sim.time_step = duration_ / steps_;
+        const Reference ref{base.normal, base.shear, burgers,
+                            burgers ? 1.0 / base.normal.inv_cm : 0, f0_};
 
-        const double cm = burgers ? 1.0 / nrm.inv_cm : 0;
-        auto relaxation = [](const dem::ViscoelasticUnit &u, double u0, double t) {
-          const double tau = u.ck / (u.km + u.kk);
-          return u0 * (u.km * u.kk / (u.km + u.kk) + u.km * u.km / (u.km + u.kk) * std::exp(-t / tau));
-        };
-        auto creep = [&](double t) {
-          return f0_ / nrm.km + f0_ / nrm.kk * (1 - std::exp(-nrm.kk * t / nrm.ck)) +
-                 (burgers ? f0_ * t / cm : 0.0);
-        };
-
-        const double R = radius_;
-        const double u_start = creep_ ? f0_ / nrm.km : u0_;
-        dem::Domain  domain;
-        domain.lo = dem::Vec2(-4 * R, -4 * R);
-        domain.hi = dem::Vec2(4 * R, 4 * R);
+        dem::Domain domain;
+        domain.lo = dem::Vec2(-4 * radius_, -4 * radius_);
+        domain.hi = dem::Vec2(4 * radius_, 4 * radius_);
         dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
+        add_balls(sim, ref);
+        sim.setup();
+        const Records records = hold(ctx, sim, ref);
+        report(ctx, sim, ref, records, summary);
+      }
+
+    private:
+      /// The closed forms (REFERENCE.md 2.2) of the law's constants.
+      struct Reference
+      {
+        const dem::ViscoelasticUnit &nrm, &shr; ///< the normal and shear units
+        bool                         burgers;
+        double                       cm; ///< the Burgers series dashpot; 0 for kelvin
+        double                       f0; ///< the creep force
+
+        /// The force of a unit under a displacement u0 held from t = 0.
+        static double relaxation(const dem::ViscoelasticUnit &u, double u0, double t)
+        {
+          const double tau = u.ck / (u.km + u.kk);
+          return u0 *
+                 (u.km * u.kk / (u.km + u.kk) + u.km * u.km / (u.km + u.kk) * std::exp(-t / tau));
+        }
+        /// The normal displacement under the force f0 held from t = 0.
+        double creep(double t) const
+        {
+          return f0 / nrm.km + f0 / nrm.kk * (1 - std::exp(-nrm.kk * t / nrm.ck)) +
+                 (burgers ? f0 * t / cm : 0.0);
+        }
+      };
+
+      /// What the run records: the plots' series and the errors.
+      struct Records
+      {
+        std::vector<double> ts, fn, fa, fs, fsa;
+        double              max_err = 0, max_err_shear = 0, last_fn = 0, last_value = 0;
+      };
+
+      /// Phase 1: the two balls side by side, overlapping by u0 (relaxation; turned during
+      /// the first step for the shear displacement) or by f0/K_m and pushed by f0 (creep).
+      void add_balls(dem::Simulation &sim, const Reference &ref) const
+      {
+        const dem::ViscoelasticUnit &nrm = ref.nrm;
+        const bool   burgers = ref.burgers;
+        const double cm      = ref.cm;
+        const double R       = radius_;
+        const double u_start = creep_ ? f0_ / nrm.km : u0_;
         auto a = dem::Simulation::make_ball(0, dem::Vec2(-R + 0.5 * u_start, 0), R, density_);
         auto b = dem::Simulation::make_ball(1, dem::Vec2(R - 0.5 * u_start, 0), R, density_);
         a.fixity = dem::dof_all;
@@ -132,18 +167,29 @@ namespace cairn
           }
         sim.add_ball(a);
         sim.add_ball(b);
-        sim.setup();
+      }
 
+      /// Phase 2: the displacement (relaxation) or the force (creep) held for
+      /// `Relaxation/duration`, one step at a time against the closed form; history.csv.
+      Records hold(const RunContext &ctx, dem::Simulation &sim, const Reference &reference) const
+      {
+        const dem::ViscoelasticUnit &nrm = reference.nrm, &shr = reference.shr;
+        const auto   relaxation = &Reference::relaxation;
+        const auto   creep      = [&](double t) { return reference.creep(t); };
+        const double R          = radius_;
         const std::uint64_t n = std::llround(duration_ / sim.time_step());
         const std::uint64_t every = std::max<std::uint64_t>(1, n / 500);
-        std::vector<std::string> cols = {"t", "normal_force", "shear_force", "normal_force_analytic"};
+        std::vector<std::string> cols = {"t", "normal_force", "shear_force",
+                                         "normal_force_analytic"};
         if (creep_)
           cols = {"t", "normal_force", "shear_force", "overlap", "overlap_analytic"};
         else
           cols.push_back("shear_force_analytic");
         CsvWriter history(ctx.output_dir / "history.csv", cols, ctx.comm);
-        std::vector<double> ts, fn, fa, fs, fsa;
-        double max_err = 0, max_err_shear = 0, last_fn = 0, last_value = 0;
+        Records r;
+        auto   &ts = r.ts, &fn = r.fn, &fa = r.fa, &fs = r.fs, &fsa = r.fsa;
+        double &max_err = r.max_err, &max_err_shear = r.max_err_shear, &last_fn = r.last_fn,
+               &last_value = r.last_value;
         for (std::uint64_t k = 0; k <= n; ++k)
           {
             sim.cycle(1);
@@ -189,6 +235,16 @@ namespace cairn
                 fsa.push_back(creep_ ? 0 : relaxation(shr, us0_, t));
               }
           }
+        return r;
+      }
+
+      /// Phase 3: the errors against the closed form in the summary; the plot.
+      void report(const RunContext &ctx, const dem::Simulation &sim, const Reference &reference,
+                  const Records &r, Summary &summary) const
+      {
+        const dem::ViscoelasticUnit &nrm = reference.nrm;
+        const double max_err = r.max_err, max_err_shear = r.max_err_shear;
+        const auto  &ts = r.ts, &fn = r.fn, &fa = r.fa, &fs = r.fs, &fsa = r.fsa;
         summary.set("contact_model", dem::model_name(dem_.ball_law));
         summary.set("mode", creep_ ? "creep" : "relaxation");
         summary.set("integrator", integrator_ == dem::ViscoelasticIntegrator::exponential ?
@@ -199,12 +255,12 @@ namespace cairn
         summary.set("max_relative_error", max_err);
         if (creep_)
           {
-            summary.set("final_overlap_m", last_value);
-            summary.set("final_overlap_analytic_m", creep(duration_ + sim.time_step()));
+            summary.set("final_overlap_m", r.last_value);
+            summary.set("final_overlap_analytic_m", reference.creep(duration_ + sim.time_step()));
           }
         else
           {
-            summary.set("final_normal_force_N", last_fn);
+            summary.set("final_normal_force_N", r.last_fn);
             summary.set("relaxed_force_analytic_N", u0_ * nrm.km * nrm.kk / (nrm.km + nrm.kk));
             summary.set("max_relative_error_shear", max_err_shear);
           }
@@ -237,8 +293,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_kelvin_relaxation_scene()
+  namespace
   {
-    return std::make_unique<KelvinRelaxationScene>();
-  }
+    const SceneRegistration registration(
+      "kelvin_relaxation", "two balls: Kelvin/Burgers relaxation and creep (seed Fig. 2)",
+      make_scene<KelvinRelaxationScene>);
+  } // namespace
 } // namespace cairn

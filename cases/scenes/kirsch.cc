@@ -1,4 +1,4 @@
-// Scene "kirsch" (issue 5): the deal.II elastic far field around a circular
+// Scene "kirsch": the deal.II elastic far field around a circular
 // hole, excavated in stages, compared with Kirsch's infinite-plate solution
 // (REFERENCE.md 4.1). Stresses in the summary are compression positive, in
 // MPa; displacements are those caused by the excavation, u_r outward positive.
@@ -10,7 +10,7 @@
 // (Verification/annulus outer radius = c, default 5): displacement, and the
 // total stress (Frobenius norm), relative to the L2 norm of the Kirsch
 // displacement and of the Kirsch stress change sigma_K - sigma_0.
-#include "kirsch.h"
+#include "cases/driver/scene.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
@@ -425,9 +425,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene>
-  make_kirsch_scene()
+  namespace
   {
-    return std::make_unique<KirschScene>();
-  }
+    const SceneRegistration registration(
+      "kirsch", "elastic far field around a circular hole vs Kirsch",
+      make_scene<KirschScene>);
+  } // namespace
 } // namespace cairn

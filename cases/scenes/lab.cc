@@ -1,4 +1,4 @@
-// Virtual laboratory tests on a bonded-particle specimen (issue 4; Potyondy & Cundall 2004):
+// Virtual laboratory tests on a bonded-particle specimen (Potyondy & Cundall 2004):
 // specimen genesis (with linear contacts of the Contact stiffnesses whatever the model, as
 // the tunnel's: every contact model is tested on the same packing) or a saved specimen,
 // parallel bonds installed at the isotropic stress,
@@ -22,7 +22,7 @@
 #include "dem/error.h"
 #include "dem/lab/genesis.h"
 #include "dem/lab/moduli.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -41,6 +41,92 @@ namespace cairn
       return d != 0 ? (n * sxy - sx * sy) / d : 0.0;
     }
 
+    /// The scene's state between the phases of a test, and what a checkpoint keeps of it.
+    struct LabState
+    {
+      Vec2   lo, hi, c;                    ///< the specimen box and its centre
+      Vec2   dlo, dhi;                     ///< the simulation's domain
+      double W0 = 0, H0 = 0;               ///< the box's size when the bonds are installed
+      double D  = 0;                       ///< the Brazilian disc's diameter
+      double porosity = 0, specimen_porosity = 0, interior_porosity = 0;
+      double genesis_stress = NAN;         ///< Pa, the genesis' final mean stress; NaN: loaded
+      long   n_bonds        = 0;
+      std::vector<Vec2>   x0;              ///< reference positions of the strain fit (rank 0)
+      std::vector<double> e_ax, e_lat, s_ax, cracks_n, e_pl;
+      std::vector<double> e_lat_walls;     ///< biaxial: lateral strain from the side walls
+      double              peak = 0, peak_force = 0;
+      std::size_t         peak_index    = 0;
+      std::uint64_t       history_bytes = 0; ///< length of history.csv at the checkpoint
+      std::vector<std::pair<double, std::string>> vtk_entries;
+
+      /// The checkpoint's scene bytes, with the length of history.csv and the ParaView
+      /// snapshots so far.
+      void write(dem::ByteWriter &w, CsvWriter &history, const BallVtkSeries &vtk) const
+      {
+        w.put(lo);
+        w.put(hi);
+        w.put(c);
+        w.put(dlo);
+        w.put(dhi);
+        w.put(D);
+        w.put(porosity);
+        w.put(specimen_porosity);
+        w.put(interior_porosity);
+        w.put(n_bonds);
+        w.put(x0);
+        w.put(e_pl);
+        w.put(e_ax);
+        w.put(e_lat);
+        w.put(e_lat_walls);
+        w.put(s_ax);
+        w.put(cracks_n);
+        w.put(peak);
+        w.put(peak_force);
+        w.put(static_cast<std::uint64_t>(peak_index));
+        w.put(history.bytes());
+        w.put(static_cast<std::uint64_t>(vtk.entries().size()));
+        for (const auto &entry : vtk.entries())
+          {
+            w.put(entry.first);
+            w.put(entry.second);
+          }
+        w.put(genesis_stress);
+      }
+
+      void read(dem::ByteReader r)
+      {
+        r.get(lo);
+        r.get(hi);
+        r.get(c);
+        r.get(dlo);
+        r.get(dhi);
+        r.get(D);
+        r.get(porosity);
+        r.get(specimen_porosity);
+        r.get(interior_porosity);
+        r.get(n_bonds);
+        r.get(x0);
+        r.get(e_pl);
+        r.get(e_ax);
+        r.get(e_lat);
+        r.get(e_lat_walls);
+        r.get(s_ax);
+        r.get(cracks_n);
+        r.get(peak);
+        r.get(peak_force);
+        peak_index = r.get<std::uint64_t>();
+        r.get(history_bytes);
+        vtk_entries.resize(r.get<std::uint64_t>());
+        for (auto &e : vtk_entries)
+          {
+            r.get(e.first);
+            r.get(e.second);
+          }
+        if (!r.at_end()) // a checkpoint without the genesis stress: NaN, as for a loaded one
+          r.get(genesis_stress);
+      }
+    };
+
     class LabScene : public Scene
     {
     public:
@@ -54,288 +140,53 @@ namespace cairn
         d.friction         = 0.5;
         d.local_damping    = 0.7;
         declare_dem_parameters(prm, d);
-        prm.enter_subsection("Specimen");
-        prm.declare_entry("width", "0.0317", dealii::Patterns::Double(), "m");
-        prm.declare_entry("height", "0.0634", dealii::Patterns::Double(), "m");
-        prm.declare_entry("minimum radius", "0.27e-3", dealii::Patterns::Double(), "m");
-        prm.declare_entry("maximum radius", "0.4482e-3", dealii::Patterns::Double(),
-                          "m (R_max/R_min = 1.66)");
-        prm.declare_entry("density", "2630", dealii::Patterns::Double(), "kg/m^3");
-        prm.declare_entry("porosity", "0.16", dealii::Patterns::Double(), "2D target porosity");
-        prm.declare_entry("isotropic stress", "0.1e6", dealii::Patterns::Double(),
-                          "Mean stress installed by scaling the radii before bonding (Pa).");
-        prm.declare_entry("seed", "1", dealii::Patterns::Integer(0), "");
-        prm.declare_entry("stress tolerance", "0.05", dealii::Patterns::Double(),
-                          "Genesis ends when the mean stress is within this fraction of the isotropic "
-                          "stress ...");
-        prm.declare_entry("ratio tolerance", "5e-3", dealii::Patterns::Double(),
-                          "... and the unbalanced-force ratio is below this.");
-        prm.declare_entry("maximum steps", "400000", dealii::Patterns::Integer(1),
-                          "Limit of the genesis steps.");
-        prm.declare_entry("floaters", "remove", dealii::Patterns::Selection("remove|keep"),
-                          "balls with fewer than 3 contacts after the growth rounds: removed, or "
-                          "kept and grown at the end until each touches its cage (then bonded)");
-        prm.declare_entry("genesis", "walls", dealii::Patterns::Selection("walls|periodic"),
-                          "walls: the PFC container with servo walls; periodic: a doubly "
-                          "periodic cell (no walls) copied side by side to cover the specimen, "
-                          "which is then cut out (balls wholly inside), the way large "
-                          "assemblies such as the tunnel's are made.");
-        prm.declare_entry("cell size", "0", dealii::Patterns::Double(0),
-                          "Side of the square periodic cell (m); 0 = the specimen width.");
-        prm.declare_entry("load from", "", dealii::Patterns::Anything(),
-                          "A specimen file written by `save to`; empty = make one.");
-        prm.declare_entry("save to", "", dealii::Patterns::Anything(),
-                          "Write the specimen here (relative paths: in the output directory).");
-        prm.leave_subsection();
-        prm.enter_subsection("Bonds");
-        declare_bond_type(prm);
-        prm.declare_entry("modulus", "62e9", dealii::Patterns::Double(), "Ebar_c (Pa)");
-        prm.declare_entry("stiffness ratio", "2.5", dealii::Patterns::Double(), "kbar_n/kbar_s");
-        prm.declare_entry("radius multiplier", "1", dealii::Patterns::Double(), "lambda");
-        prm.declare_entry("tensile strength mean", "157e6", dealii::Patterns::Double(), "Pa");
-        prm.declare_entry("tensile strength std", "36e6", dealii::Patterns::Double(), "Pa");
-        prm.declare_entry("shear strength mean", "157e6", dealii::Patterns::Double(), "Pa");
-        prm.declare_entry("shear strength std", "36e6", dealii::Patterns::Double(), "Pa");
-        prm.declare_entry("gap", "1e-6", dealii::Patterns::Double(),
-                          "Bonds join balls closer than R_a + R_b + gap (m).");
-        prm.declare_entry("seed", "11", dealii::Patterns::Integer(0), "");
-        prm.leave_subsection();
-        prm.enter_subsection("Test");
-        prm.declare_entry("type", "uniaxial", dealii::Patterns::Selection("uniaxial|biaxial|brazilian"), "");
-        prm.declare_entry("platen speed", "0.05", dealii::Patterns::Double(),
-                          "Speed of each platen toward the other (m/s).");
-        prm.declare_entry("confinement", "1e6", dealii::Patterns::Double(),
-                          "Confining stress of the biaxial test (Pa).");
-        prm.declare_entry("post-peak fraction", "0.7", dealii::Patterns::Double(),
-                          "Stop when the stress has fallen below this fraction of the peak.");
-        prm.declare_entry("maximum strain", "0.02", dealii::Patterns::Double(),
-                          "Stop at this axial strain (platens) in any case.");
-        prm.declare_entry("record interval", "500", dealii::Patterns::Integer(1), "steps");
-        prm.leave_subsection();
+        specimen_block(specimen_).declare(prm);
+        bond_block(bonds_).declare(prm);
+        test_block().declare(prm);
       }
 
       void parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
-        prm.enter_subsection("Specimen");
-        sp_.width            = prm.get_double("width");
-        sp_.height           = prm.get_double("height");
-        sp_.rmin             = prm.get_double("minimum radius");
-        sp_.rmax             = prm.get_double("maximum radius");
-        sp_.density          = prm.get_double("density");
-        sp_.porosity         = prm.get_double("porosity");
-        sp_.isotropic_stress = prm.get_double("isotropic stress");
-        sp_.seed             = prm.get_integer("seed");
-        sp_.stress_tolerance = prm.get_double("stress tolerance");
-        sp_.ratio_tolerance  = prm.get_double("ratio tolerance");
-        sp_.max_steps        = prm.get_integer("maximum steps");
-        sp_.keep_floaters    = prm.get("floaters") == "keep";
-        genesis_             = prm.get("genesis");
-        cell_                = prm.get_double("cell size");
-        load_                = prm.get("load from");
-        save_                = prm.get("save to");
-        prm.leave_subsection();
-        prm.enter_subsection("Bonds");
-        contact_bonds_          = parse_bond_type(prm);
-        bond_.modulus           = prm.get_double("modulus");
-        bond_.stiffness_ratio   = prm.get_double("stiffness ratio");
-        bond_.radius_multiplier = prm.get_double("radius multiplier");
-        strength_.tensile_mean  = prm.get_double("tensile strength mean");
-        strength_.tensile_std   = prm.get_double("tensile strength std");
-        strength_.shear_mean    = prm.get_double("shear strength mean");
-        strength_.shear_std     = prm.get_double("shear strength std");
-        strength_.seed          = prm.get_integer("seed");
-        gap_                    = prm.get_double("gap");
-        prm.leave_subsection();
-        prm.enter_subsection("Test");
-        type_      = prm.get("type");
-        speed_     = prm.get_double("platen speed");
-        confine_   = prm.get_double("confinement");
-        post_peak_ = prm.get_double("post-peak fraction");
-        max_strain_ = prm.get_double("maximum strain");
-        every_     = prm.get_integer("record interval");
-        prm.leave_subsection();
-        dem::check_bond_settings(bond_, strength_, gap_, contact_bonds_);
+        specimen_block(specimen_).parse(prm);
+        bond_block(bonds_).parse(prm);
+        test_block().parse(prm);
+        dem::check_bond_settings(bonds_.law, bonds_.strengths, bonds_.gap, bonds_.contact);
         require_positive("Test/platen speed", speed_);
         require_non_negative("Test/confinement", confine_);
         require_positive("Test/maximum strain", max_strain_);
         if (!(post_peak_ > 0 && post_peak_ < 1))
           throw InputError("Test/post-peak fraction: must be in (0, 1)");
-        if (!load_.empty() && !std::filesystem::exists(load_))
-          throw InputError("Specimen/load from: no such file " + load_);
+        if (!specimen_.load_from.empty() && !std::filesystem::exists(specimen_.load_from))
+          throw InputError("Specimen/load from: no such file " + specimen_.load_from);
       }
 
-      /// Resumable (issue 7): checkpoints between records; the scene state is the specimen box,
-      /// the reference positions of the strain fit, the histories so far, the peak, the length
-      /// of history.csv and the ParaView snapshots.
+      /// Checkpoints between records; the scene state is LabState.
       bool resumable() const override { return true; }
 
       void run(const RunContext &ctx, Summary &summary) override
       {
-        const bool root = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
-        Progress   progress(ctx.comm, dem_.progress_interval_s);
-        Checkpointer *const checkpoint = ctx.checkpoint;
-        const bool          resuming   = checkpoint && checkpoint->resuming();
-        // The scene's state; on resume read from the checkpoint instead of being built.
-        Vec2              lo, hi, c;
-        Vec2              dlo, dhi; // the simulation's domain
-        double            D = 0, porosity = 0, specimen_porosity = 0, interior_porosity = 0;
-        double            genesis_stress = NAN; // Pa, the genesis's final mean stress; NaN: loaded
-        long              n_bonds = 0;
-        std::vector<Vec2> x0;
-        std::vector<double> e_ax, e_lat, s_ax, cracks_n, e_pl;
-        std::vector<double> e_lat_walls; // biaxial: lateral strain from the side walls
-        double peak = 0, peak_force = 0;
-        std::size_t peak_index = 0;
-        std::uint64_t history_bytes = 0;
-        std::vector<std::pair<double, std::string>> vtk_entries;
+        Progress      progress(ctx.comm, dem_.progress_interval_s);
+        Checkpointer *checkpoint = ctx.checkpoint;
+        const bool    resuming   = checkpoint && checkpoint->resuming();
+        LabState      state;
         std::vector<dem::Balls::Record> balls;
         if (resuming)
           {
-            auto r = checkpoint->scene_state();
-            r.get(lo);
-            r.get(hi);
-            r.get(c);
-            r.get(dlo);
-            r.get(dhi);
-            r.get(D);
-            r.get(porosity);
-            r.get(specimen_porosity);
-            r.get(interior_porosity);
-            r.get(n_bonds);
-            r.get(x0);
-            r.get(e_pl);
-            r.get(e_ax);
-            r.get(e_lat);
-            r.get(e_lat_walls);
-            r.get(s_ax);
-            r.get(cracks_n);
-            r.get(peak);
-            r.get(peak_force);
-            peak_index = r.get<std::uint64_t>();
-            r.get(history_bytes);
-            vtk_entries.resize(r.get<std::uint64_t>());
-            for (auto &e : vtk_entries)
-              {
-                r.get(e.first);
-                r.get(e.second);
-              }
-            if (!r.at_end()) // not in checkpoints written before it was added
-              r.get(genesis_stress);
+            state.read(checkpoint->scene_state());
             ctx.pcout << "lab: resuming at step " << checkpoint->resumed_step() << std::endl;
           }
         else
-          {
-            dem::Specimen sp;
-            const std::string save_path =
-              save_.empty() || std::filesystem::path(save_).is_absolute() ?
-                save_ :
-                (ctx.output_dir / save_).string();
-            if (!save_path.empty())
-              {
-                // Before a genesis of minutes: the folder the specimen goes to must exist.
-                std::error_code ec;
-                const auto      folder = std::filesystem::path(save_path).parent_path();
-                if (!folder.empty() && !std::filesystem::is_directory(folder) &&
-                    !std::filesystem::create_directories(folder, ec))
-                  throw InputError("Specimen/save to: cannot create the folder " + folder.string() +
-                                   (ec ? " (" + ec.message() + ")" : std::string()));
-              }
-            if (!load_.empty())
-              sp = dem::load_specimen(load_);
-            else
-              {
-                ctx.pcout << "lab: specimen genesis ..." << std::endl;
-                auto report = [&](const dem::Simulation &s, const char *phase) {
-                  progress.update(s, -1, phase);
-                };
-                if (genesis_ == "periodic")
-                  sp = periodic_specimen(ctx, report);
-                else
-                  sp = dem::make_specimen(ctx.comm, sp_, dem_.sim, dem_.genesis_law,
-                                          dem_.genesis_wall_law, report);
-                ctx.pcout << "lab: " << sp.balls.size() << " balls, porosity " << sp.porosity
-                          << ", " << sp.floaters_removed << " floaters removed"
-                          << (sp_.keep_floaters ?
-                                ", " + std::to_string(sp.floaters_grown) + " grown to touch" :
-                                std::string())
-                          << ", " << sp.steps
-                          << " steps, box " << (sp.hi - sp.lo).transpose() << " m" << std::endl;
-                genesis_stress = sp.mean_stress;
-              }
-            if (!save_path.empty())
-              dem::save_specimen(save_path, sp, ctx.comm);
-            specimen_porosity = dem::porosity(sp.balls, sp.lo, sp.hi);
-            interior_porosity = dem::porosity_in(sp.balls, sp.lo + 0.1 * (sp.hi - sp.lo),
-                                                 sp.hi - 0.1 * (sp.hi - sp.lo));
-
-            lo       = sp.lo;
-            hi       = sp.hi;
-            balls    = sp.balls;
-            c        = 0.5 * (lo + hi);
-            porosity = sp.porosity;
-            if (type_ == "brazilian")
-              {
-                // The disc: balls wholly inside the inscribed circle.
-                D = std::min(hi.x() - lo.x(), hi.y() - lo.y());
-                std::vector<dem::Balls::Record> disc;
-                for (const auto &b : balls)
-                  if ((b.x - c).norm() + b.radius <= 0.5 * D)
-                    disc.push_back(b);
-                balls = disc;
-                double top = -1e300, bottom = 1e300;
-                for (const auto &b : balls)
-                  top = std::max(top, b.x.y() + b.radius), bottom = std::min(bottom, b.x.y() - b.radius);
-                lo = Vec2(c.x() - 0.5 * D, bottom);
-                hi = Vec2(c.x() + 0.5 * D, top);
-              }
-          }
+          balls = prepare_specimen(ctx, progress, state);
         // A specimen cut from a tiled periodic cell has rough faces: platens and side walls
         // are put at the ball extents and seated with servo control at the isotropic stress
         // before the bonds are installed, as the walls of a walled genesis are.
-        const bool seat = genesis_ == "periodic" && type_ != "brazilian";
+        const bool seat = specimen_.container == "periodic" && type_ != "brazilian";
         if (seat && !resuming)
-          {
-            lo = Vec2(1e300, 1e300);
-            hi = -lo;
-            for (const auto &b : balls)
-              {
-                lo = lo.cwiseMin(b.x - Vec2(b.radius, b.radius));
-                hi = hi.cwiseMax(b.x + Vec2(b.radius, b.radius));
-              }
-          }
-        double     W0 = hi.x() - lo.x(), H0 = hi.y() - lo.y();
-        dem::Domain  domain;
-        if (!resuming)
-          {
-            dlo = lo - Vec2(W0, H0);
-            dhi = hi + Vec2(W0, H0);
-          }
-        domain.lo = dlo;
-        domain.hi = dhi;
-        dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
-        const double m = 0.5 * std::max(W0, H0);
-        dem::Wall bottom, top;
-        bottom.p0 = Vec2(lo.x() - m, lo.y());
-        bottom.p1 = Vec2(hi.x() + m, lo.y());
-        top.p0    = Vec2(hi.x() + m, hi.y());
-        top.p1    = Vec2(lo.x() - m, hi.y());
-        bottom.velocity = Vec2(0, speed_);
-        top.velocity    = Vec2(0, -speed_);
-        sim.add_wall(bottom);
-        sim.add_wall(top);
-        if (type_ == "biaxial" || seat)
-          {
-            dem::Wall left, right;
-            left.p0  = Vec2(lo.x(), hi.y() + m);
-            left.p1  = Vec2(lo.x(), lo.y() - m);
-            right.p0 = Vec2(hi.x(), lo.y() - m);
-            right.p1 = Vec2(hi.x(), hi.y() + m);
-            left.servo = right.servo = true;
-            left.target_force = right.target_force = confine_ * H0;
-            sim.add_wall(left);
-            sim.add_wall(right);
-          }
+          fit_box_to_balls(balls, state);
+        dem::Simulation sim(ctx.comm, domain(state, resuming), dem_.sim, dem_.ball_law,
+                            dem_.wall_law);
+        add_walls(sim, state, seat);
         if (resuming)
           checkpoint->restore(sim);
         else
@@ -345,72 +196,241 @@ namespace cairn
             sim.setup();
             for (auto &w : sim.walls())
               if (w.servo)
-                w.max_speed = 1e-4 * sp_.rmin / sim.time_step();
+                w.max_speed = 1e-4 * specimen_.genesis.rmin / sim.time_step();
             if (seat)
-              {
-                auto &w = sim.walls();
-                for (int k = 0; k < 2; ++k)
-                  {
-                    w[k].servo     = true;
-                    w[k].velocity  = Vec2::Zero();
-                    w[k].max_speed = 1e-4 * sp_.rmin / sim.time_step();
-                  }
-                const double s0 = sp_.isotropic_stress;
-                // Frictionless, as in genesis, so that the packing re-jams against flat walls.
-                sim.set_friction(0, 0);
-                for (int chunk = 0; chunk < 500; ++chunk)
-                  {
-                    const double Wn = w[3].p0.x() - w[2].p0.x(), Hn = w[1].p0.y() - w[0].p0.y();
-                    w[0].target_force = w[1].target_force = s0 * Wn;
-                    w[2].target_force = w[3].target_force = s0 * Hn;
-                    sim.cycle(200);
-                    progress.update(sim, -1);
-                    bool ok = sim.diagnostics().unbalanced_ratio < 1e-2;
-                    for (int k = 0; k < 4; ++k)
-                      ok = ok && std::abs(w[k].normal_force() / w[k].target_force - 1) < 0.1;
-                    if (ok && chunk >= 4)
-                      break;
-                  }
-                sim.set_friction(std::visit([](const auto &l) { return l.mu; }, dem_.ball_law),
-                                 std::visit([](const auto &l) { return l.mu; }, dem_.wall_law));
-                lo = Vec2(w[2].p0.x(), w[0].p0.y());
-                hi = Vec2(w[3].p0.x(), w[1].p0.y());
-                W0 = hi.x() - lo.x();
-                H0 = hi.y() - lo.y();
-                ctx.pcout << "lab: platens seated at " << s0 / 1e6 << " MPa after " << sim.step()
-                          << " steps, specimen " << W0 << " x " << H0 << " m" << std::endl;
-                for (int k = 0; k < 2; ++k)
-                  {
-                    w[k].servo    = false;
-                    w[k].velocity = Vec2(0, k == 0 ? speed_ : -speed_);
-                  }
-                if (type_ == "biaxial")
-                  w[2].target_force = w[3].target_force = confine_ * H0;
-                else
-                  for (int k = 2; k < 4; ++k)
-                    {
-                      // The side walls leave: moved one width outward, at rest.
-                      const Vec2 away(k == 2 ? -W0 : W0, 0);
-                      w[k].servo    = false;
-                      w[k].velocity = Vec2::Zero();
-                      w[k].p0 += away;
-                      w[k].p1 += away;
-                    }
-              }
-            c       = 0.5 * (lo + hi);
-            n_bonds = sim.install_bonds(bond_, strength_, gap_, contact_bonds_);
+              seat_platens(ctx, sim, progress, state);
+            state.c       = 0.5 * (state.lo + state.hi);
+            state.n_bonds = sim.install_bonds(bonds_.law, bonds_.strengths, bonds_.gap,
+                                              bonds_.contact);
           }
-        ctx.pcout << "lab: " << type_ << " test, " << sim.total_balls() << " balls, " << n_bonds
-                  << " bonds, dt = " << sim.time_step() << " s" << std::endl;
+        ctx.pcout << "lab: " << type_ << " test, " << sim.total_balls() << " balls, "
+                  << state.n_bonds << " bonds, dt = " << sim.time_step() << " s" << std::endl;
+        if (!resuming)
+          for (const auto &b : sim.gather_balls())
+            state.x0.push_back(b.x);
+        load(ctx, sim, progress, state);
+        report(ctx, sim, state, summary);
+      }
 
-        // Reference positions for the strain fit (rank 0).
+    private:
+      /// The Test entries.
+      ParameterBlock test_block()
+      {
+        using dealii::Patterns::Double;
+        ParameterBlock b("Test");
+        b.add("type", type_, "uniaxial",
+              dealii::Patterns::Selection("uniaxial|biaxial|brazilian"), "");
+        b.add("platen speed", speed_, "0.05", Double(),
+              "Speed of each platen toward the other (m/s).");
+        b.add("confinement", confine_, "1e6", Double(),
+              "Confining stress of the biaxial test (Pa).");
+        b.add("post-peak fraction", post_peak_, "0.7", Double(),
+              "Stop when the stress has fallen below this fraction of the peak.");
+        b.add("maximum strain", max_strain_, "0.02", Double(),
+              "Stop at this axial strain (platens) in any case.");
+        b.add("record interval", every_, "500", dealii::Patterns::Integer(1), "steps");
+        return b;
+      }
+
+      /// Phase 1: the specimen, made by genesis or loaded (and saved if asked), its
+      /// porosities and box in `state`; the Brazilian disc cut from it. Returns its balls.
+      std::vector<dem::Balls::Record> prepare_specimen(const RunContext &ctx, Progress &progress,
+                                                    LabState &state) const
+      {
+        const std::string &save = specimen_.save_to, &load = specimen_.load_from;
+        dem::Specimen      sp;
+        const std::string  save_path = save.empty() || std::filesystem::path(save).is_absolute() ?
+                                         save :
+                                         (ctx.output_dir / save).string();
+        if (!save_path.empty())
+          {
+            // Before a genesis of minutes: the folder the specimen goes to must exist.
+            std::error_code ec;
+            const auto      folder = std::filesystem::path(save_path).parent_path();
+            if (!folder.empty() && !std::filesystem::is_directory(folder) &&
+                !std::filesystem::create_directories(folder, ec))
+              throw InputError("Specimen/save to: cannot create the folder " + folder.string() +
+                               (ec ? " (" + ec.message() + ")" : std::string()));
+          }
+        if (!load.empty())
+          sp = dem::load_specimen(load);
+        else
+          {
+            ctx.pcout << "lab: specimen genesis ..." << std::endl;
+            auto report = [&](const dem::Simulation &s, const char *phase) {
+              progress.update(s, -1, phase);
+            };
+            if (specimen_.container == "periodic")
+              sp = periodic_specimen(ctx, report);
+            else
+              sp = dem::make_specimen(ctx.comm, specimen_.genesis, dem_.sim, dem_.genesis_law,
+                                      dem_.genesis_wall_law, report);
+            ctx.pcout << "lab: " << sp.balls.size() << " balls, porosity " << sp.porosity << ", "
+                      << sp.floaters_removed << " floaters removed"
+                      << (specimen_.genesis.keep_floaters ?
+                            ", " + std::to_string(sp.floaters_grown) + " grown to touch" :
+                            std::string())
+                      << ", " << sp.steps << " steps, box " << (sp.hi - sp.lo).transpose()
+                      << " m" << std::endl;
+            state.genesis_stress = sp.mean_stress;
+          }
+        if (!save_path.empty())
+          dem::save_specimen(save_path, sp, ctx.comm);
+        state.specimen_porosity = dem::porosity(sp.balls, sp.lo, sp.hi);
+        state.interior_porosity = dem::porosity_in(sp.balls, sp.lo + 0.1 * (sp.hi - sp.lo),
+                                                   sp.hi - 0.1 * (sp.hi - sp.lo));
+
+        Vec2 &lo = state.lo, &hi = state.hi, &c = state.c;
+        lo                          = sp.lo;
+        hi                          = sp.hi;
+        c                           = 0.5 * (lo + hi);
+        state.porosity              = sp.porosity;
+        std::vector<dem::Balls::Record> balls = sp.balls;
+        if (type_ == "brazilian")
+          {
+            // The disc: balls wholly inside the inscribed circle.
+            const double D = state.D = std::min(hi.x() - lo.x(), hi.y() - lo.y());
+            std::vector<dem::Balls::Record> disc;
+            for (const auto &b : balls)
+              if ((b.x - c).norm() + b.radius <= 0.5 * D)
+                disc.push_back(b);
+            balls      = disc;
+            double top = -1e300, bottom = 1e300;
+            for (const auto &b : balls)
+              top = std::max(top, b.x.y() + b.radius),
+              bottom = std::min(bottom, b.x.y() - b.radius);
+            lo = Vec2(c.x() - 0.5 * D, bottom);
+            hi = Vec2(c.x() + 0.5 * D, top);
+          }
+        return balls;
+      }
+
+      /// The box of a specimen with rough faces: the extents of its balls.
+      static void fit_box_to_balls(const std::vector<dem::Balls::Record> &balls, LabState &state)
+      {
+        state.lo = Vec2(1e300, 1e300);
+        state.hi = -state.lo;
+        for (const auto &b : balls)
+          {
+            state.lo = state.lo.cwiseMin(b.x - Vec2(b.radius, b.radius));
+            state.hi = state.hi.cwiseMax(b.x + Vec2(b.radius, b.radius));
+          }
+      }
+
+      /// The simulation's domain: the box and its size again on every side (kept in a
+      /// checkpoint: a resumed run has the domain of the run it continues).
+      static dem::Domain domain(LabState &state, bool resuming)
+      {
+        state.W0 = state.hi.x() - state.lo.x();
+        state.H0 = state.hi.y() - state.lo.y();
         if (!resuming)
           {
-            const auto all = sim.gather_balls();
-            for (const auto &b : all)
-              x0.push_back(b.x);
+            state.dlo = state.lo - Vec2(state.W0, state.H0);
+            state.dhi = state.hi + Vec2(state.W0, state.H0);
           }
-        const Vec2 mlo = c - 0.4 * Vec2(W0, H0), mhi = c + 0.4 * Vec2(W0, H0);
+        dem::Domain d;
+        d.lo = state.dlo;
+        d.hi = state.dhi;
+        return d;
+      }
+
+      /// Phase 2: the platens (moving toward each other) and, for the biaxial test or the
+      /// seating of a rough specimen, the servo side walls. The same on a resumed run (the
+      /// checkpoint then restores their state).
+      void add_walls(dem::Simulation &sim, const LabState &state, bool seat) const
+      {
+        const Vec2  &lo = state.lo, &hi = state.hi;
+        const double m  = 0.5 * std::max(state.W0, state.H0);
+        dem::Wall    bottom, top;
+        bottom.p0       = Vec2(lo.x() - m, lo.y());
+        bottom.p1       = Vec2(hi.x() + m, lo.y());
+        top.p0          = Vec2(hi.x() + m, hi.y());
+        top.p1          = Vec2(lo.x() - m, hi.y());
+        bottom.velocity = Vec2(0, speed_);
+        top.velocity    = Vec2(0, -speed_);
+        sim.add_wall(bottom);
+        sim.add_wall(top);
+        if (type_ == "biaxial" || seat)
+          {
+            dem::Wall left, right;
+            left.p0    = Vec2(lo.x(), hi.y() + m);
+            left.p1    = Vec2(lo.x(), lo.y() - m);
+            right.p0   = Vec2(hi.x(), lo.y() - m);
+            right.p1   = Vec2(hi.x(), hi.y() + m);
+            left.servo = right.servo = true;
+            left.target_force = right.target_force = confine_ * state.H0;
+            sim.add_wall(left);
+            sim.add_wall(right);
+          }
+      }
+
+      /// Phase 3 (a rough specimen): the four walls servo-controlled at the isotropic stress
+      /// until the packing is seated, the box (`state`) taken from them; then the platens
+      /// move at the test's speed and the side walls confine (biaxial) or leave.
+      void seat_platens(const RunContext &ctx, dem::Simulation &sim, Progress &progress,
+                        LabState &state) const
+      {
+        auto &w = sim.walls();
+        for (int k = 0; k < 2; ++k)
+          {
+            w[k].servo     = true;
+            w[k].velocity  = Vec2::Zero();
+            w[k].max_speed = 1e-4 * specimen_.genesis.rmin / sim.time_step();
+          }
+        const double s0 = specimen_.genesis.isotropic_stress;
+        // Frictionless, as in genesis, so that the packing re-jams against flat walls.
+        sim.set_friction(0, 0);
+        for (int chunk = 0; chunk < 500; ++chunk)
+          {
+            const double Wn = w[3].p0.x() - w[2].p0.x(), Hn = w[1].p0.y() - w[0].p0.y();
+            w[0].target_force = w[1].target_force = s0 * Wn;
+            w[2].target_force = w[3].target_force = s0 * Hn;
+            sim.cycle(200);
+            progress.update(sim, -1);
+            bool ok = sim.diagnostics().unbalanced_ratio < 1e-2;
+            for (int k = 0; k < 4; ++k)
+              ok = ok && std::abs(w[k].normal_force() / w[k].target_force - 1) < 0.1;
+            if (ok && chunk >= 4)
+              break;
+          }
+        sim.set_friction(std::visit([](const auto &l) { return l.mu; }, dem_.ball_law),
+                         std::visit([](const auto &l) { return l.mu; }, dem_.wall_law));
+        state.lo       = Vec2(w[2].p0.x(), w[0].p0.y());
+        state.hi       = Vec2(w[3].p0.x(), w[1].p0.y());
+        const double W0 = state.W0 = state.hi.x() - state.lo.x();
+        const double H0 = state.H0 = state.hi.y() - state.lo.y();
+        ctx.pcout << "lab: platens seated at " << s0 / 1e6 << " MPa after " << sim.step()
+                  << " steps, specimen " << W0 << " x " << H0 << " m" << std::endl;
+        for (int k = 0; k < 2; ++k)
+          {
+            w[k].servo    = false;
+            w[k].velocity = Vec2(0, k == 0 ? speed_ : -speed_);
+          }
+        if (type_ == "biaxial")
+          w[2].target_force = w[3].target_force = confine_ * H0;
+        else
+          for (int k = 2; k < 4; ++k)
+            {
+              // The side walls leave: moved one width outward, at rest.
+              const Vec2 away(k == 2 ? -W0 : W0, 0);
+              w[k].servo    = false;
+              w[k].velocity = Vec2::Zero();
+              w[k].p0 += away;
+              w[k].p1 += away;
+            }
+      }
+
+      /// Phase 4: the loading, a record every `Test/record interval` steps (history.csv,
+      /// the histories in `state`), until past the peak or at the maximum strain; a
+      /// checkpoint may be written after each record.
+      void load(const RunContext &ctx, dem::Simulation &sim, Progress &progress,
+                LabState &state) const
+      {
+        const bool   root     = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
+        const bool   resuming = ctx.checkpoint && ctx.checkpoint->resuming();
+        const double W0 = state.W0, H0 = state.H0;
+        // The measurement region: the central 80 % of the specimen.
+        const Vec2 mlo = state.c - 0.4 * Vec2(W0, H0), mhi = state.c + 0.4 * Vec2(W0, H0);
 
         const bool biaxial = type_ == "biaxial";
         std::vector<std::string> columns = {"step", "t", "axial_strain_platens", "axial_strain",
@@ -421,12 +441,12 @@ namespace cairn
         if (biaxial)
           columns.push_back("lateral_strain_walls");
         CsvWriter history =
-          resuming ? CsvWriter(ctx.output_dir / "history.csv", ctx.comm, history_bytes) :
+          resuming ? CsvWriter(ctx.output_dir / "history.csv", ctx.comm, state.history_bytes) :
                      CsvWriter(ctx.output_dir / "history.csv", columns, ctx.comm);
         BallVtkSeries vtk(ctx.output_dir, ctx.comm);
         BondVtkSeries bond_vtk(ctx.output_dir, ctx.comm);
         if (resuming)
-          vtk.restore_entries(vtk_entries);
+          vtk.restore_entries(state.vtk_entries);
         else
           {
             vtk.write(sim);
@@ -435,22 +455,22 @@ namespace cairn
         while (true)
           {
             sim.cycle(every_);
-            auto &walls = sim.walls();
-            const double H = walls[1].p0.y() - walls[0].p0.y();
+            auto        &walls = sim.walls();
+            const double H     = walls[1].p0.y() - walls[0].p0.y();
             if (type_ == "biaxial")
               walls[2].target_force = walls[3].target_force = confine_ * H;
             const double F = 0.5 * (walls[0].normal_force() + walls[1].normal_force());
             const double sigma =
-              type_ == "brazilian" ? 2 * F / (M_PI * D) : F / W0; // Pa, unit thickness
+              type_ == "brazilian" ? 2 * F / (M_PI * state.D) : F / W0; // Pa, unit thickness
             // Affine fit of the ball displacements in the measurement region.
             const auto all = sim.gather_balls();
-            double ex = 0, ey = 0;
+            double     ex = 0, ey = 0;
             if (root)
               {
                 std::vector<double> px, ux, py, uy;
-                for (std::size_t k = 0; k < all.size() && k < x0.size(); ++k)
+                for (std::size_t k = 0; k < all.size() && k < state.x0.size(); ++k)
                   {
-                    const Vec2 &p = x0[k];
+                    const Vec2 &p = state.x0[k];
                     if (p.x() < mlo.x() || p.x() > mhi.x() || p.y() < mlo.y() || p.y() > mhi.y())
                       continue;
                     px.push_back(p.x());
@@ -463,30 +483,32 @@ namespace cairn
               }
             double e[2] = {ex, ey};
             MPI_Bcast(e, 2, MPI_DOUBLE, 0, ctx.comm);
-            const Eigen::Matrix2d lw = sim.average_stress(mlo, mhi);
-            const auto &d = sim.diagnostics();
-            const double eps_pl = (H0 - H) / H0;
-            std::vector<double> row = {double(d.step), d.time, eps_pl, -e[1], -e[0],
-                                       sigma / 1e6, -lw(1, 1) / 1e6, -lw(0, 0) / 1e6,
-                                       double(d.cracks_tension), double(d.cracks_shear)};
+            const Eigen::Matrix2d lw     = sim.average_stress(mlo, mhi);
+            const auto           &d      = sim.diagnostics();
+            const double          eps_pl = (H0 - H) / H0;
+            std::vector<double>   row    = {double(d.step),           d.time,
+                                            eps_pl,                   -e[1],
+                                            -e[0],                    sigma / 1e6,
+                                            -lw(1, 1) / 1e6,          -lw(0, 0) / 1e6,
+                                            double(d.cracks_tension), double(d.cracks_shear)};
             if (biaxial)
               {
                 // PFC's wall-based lateral strain (compression positive: expansion < 0).
                 const double Wn = walls[3].p0.x() - walls[2].p0.x();
-                e_lat_walls.push_back((W0 - Wn) / W0);
-                row.push_back(e_lat_walls.back());
+                state.e_lat_walls.push_back((W0 - Wn) / W0);
+                row.push_back(state.e_lat_walls.back());
               }
             history.row(row);
-            e_pl.push_back(eps_pl);
-            e_ax.push_back(-e[1]);
-            e_lat.push_back(-e[0]);
-            s_ax.push_back(sigma);
-            cracks_n.push_back(d.cracks_tension + d.cracks_shear);
-            if (sigma > peak)
+            state.e_pl.push_back(eps_pl);
+            state.e_ax.push_back(-e[1]);
+            state.e_lat.push_back(-e[0]);
+            state.s_ax.push_back(sigma);
+            state.cracks_n.push_back(d.cracks_tension + d.cracks_shear);
+            if (sigma > state.peak)
               {
-                peak       = sigma;
-                peak_force = F;
-                peak_index = s_ax.size() - 1;
+                state.peak       = sigma;
+                state.peak_force = F;
+                state.peak_index = state.s_ax.size() - 1;
               }
             progress.update(sim, std::min(1.0, eps_pl / max_strain_));
             // Past the peak: the stress has fallen below the set fraction of it after cracking
@@ -494,45 +516,31 @@ namespace cairn
             // specimen breaks about D / 2R of them, ~1 %): neither the early fluctuations of a
             // fresh specimen nor the crushing of the single ball a platen first touches on a
             // rough face (the Brazilian disc) are a peak.
-            if ((peak > 0 && sigma < post_peak_ * peak && s_ax.size() > peak_index + 2 &&
-                 d.cracks_tension + d.cracks_shear >= std::max(1.0, 0.005 * n_bonds)) ||
+            if ((state.peak > 0 && sigma < post_peak_ * state.peak &&
+                 state.s_ax.size() > state.peak_index + 2 &&
+                 d.cracks_tension + d.cracks_shear >= std::max(1.0, 0.005 * state.n_bonds)) ||
                 eps_pl > max_strain_)
               break;
-            if (checkpoint)
-              checkpoint->safe_point(sim, [&](dem::ByteWriter &w) {
-                w.put(lo);
-                w.put(hi);
-                w.put(c);
-                w.put(dlo);
-                w.put(dhi);
-                w.put(D);
-                w.put(porosity);
-                w.put(specimen_porosity);
-                w.put(interior_porosity);
-                w.put(n_bonds);
-                w.put(x0);
-                w.put(e_pl);
-                w.put(e_ax);
-                w.put(e_lat);
-                w.put(e_lat_walls);
-                w.put(s_ax);
-                w.put(cracks_n);
-                w.put(peak);
-                w.put(peak_force);
-                w.put(static_cast<std::uint64_t>(peak_index));
-                w.put(history.bytes());
-                w.put(static_cast<std::uint64_t>(vtk.entries().size()));
-                for (const auto &entry : vtk.entries())
-                  {
-                    w.put(entry.first);
-                    w.put(entry.second);
-                  }
-                w.put(genesis_stress);
+            if (ctx.checkpoint)
+              ctx.checkpoint->safe_point(sim, [&](dem::ByteWriter &w) {
+                state.write(w, history, vtk);
               });
           }
         vtk.write(sim);
         bond_vtk.write(sim);
+      }
 
+      /// Phase 5: the moduli, strengths and cracks in the summary; cracks.csv, balls.csv and
+      /// the stress-strain and crack-map plots.
+      void report(const RunContext &ctx, dem::Simulation &sim, const LabState &state,
+                  Summary &summary) const
+      {
+        const bool root    = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
+        const bool biaxial = type_ == "biaxial";
+        const auto &s_ax = state.s_ax, &e_ax = state.e_ax, &e_lat = state.e_lat,
+                   &e_pl = state.e_pl, &cracks_n = state.cracks_n;
+        const double      peak       = state.peak;
+        const std::size_t peak_index = state.peak_index;
         // Moduli from the pre-peak stretch between 10 % and 50 % of the peak: from the balls'
         // affine strains (the material), and from the walls (PFC's measure: platen
         // displacement, side walls in the biaxial test; includes the seating of the rough
@@ -546,7 +554,7 @@ namespace cairn
               ls.push_back(e_lat[k]);
               xs_pl.push_back(e_pl[k]);
               if (biaxial)
-                ls_w.push_back(e_lat_walls[k]);
+                ls_w.push_back(state.e_lat_walls[k]);
             }
         const double E    = xs.size() >= 2 ? slope(xs, ys) : 0.0;
         const double nu   = xs.size() >= 2 ? -slope(xs, ls) : 0.0;
@@ -559,25 +567,26 @@ namespace cairn
               sigma_ci = s_ax[k];
               break;
             }
-        const auto cracks = sim.gather_cracks();
-        const auto &d     = sim.diagnostics();
+        const auto  cracks = sim.gather_cracks();
+        const auto &d      = sim.diagnostics();
         summary.set("test", type_);
         summary.set("balls", sim.total_balls());
-        summary.set("bonds_installed", n_bonds);
-        summary.set("bond_type", contact_bonds_ ? "contact" : "parallel");
-        summary.set("porosity", porosity);
-        summary.set("specimen_porosity", specimen_porosity);
-        summary.set("interior_porosity", interior_porosity);
-        summary.set("genesis", load_.empty() ? genesis_ : std::string("loaded"));
-        if (!std::isnan(genesis_stress))
-          summary.set("genesis_mean_stress_MPa", genesis_stress / 1e6);
+        summary.set("bonds_installed", state.n_bonds);
+        summary.set("bond_type", bonds_.contact ? "contact" : "parallel");
+        summary.set("porosity", state.porosity);
+        summary.set("specimen_porosity", state.specimen_porosity);
+        summary.set("interior_porosity", state.interior_porosity);
+        summary.set("genesis",
+                    specimen_.load_from.empty() ? specimen_.container : std::string("loaded"));
+        if (!std::isnan(state.genesis_stress))
+          summary.set("genesis_mean_stress_MPa", state.genesis_stress / 1e6);
         summary.set("time_step_s", sim.time_step());
         summary.set("peak_stress_MPa", peak / 1e6);
         if (type_ == "uniaxial")
           summary.set("ucs_MPa", peak / 1e6);
         if (type_ == "brazilian")
           summary.set("tensile_strength_MPa", peak / 1e6);
-        summary.set("peak_force_N", peak_force);
+        summary.set("peak_force_N", state.peak_force);
         summary.set("youngs_modulus_GPa", E / 1e9);
         summary.set("poisson_ratio", nu);
         summary.set("youngs_modulus_platens_GPa", E_pl / 1e9);
@@ -608,8 +617,9 @@ namespace cairn
                             {"axial (platens)", e_pl, s_mpa, false, true},
                             {"lateral (balls)", e_lat, s_mpa}});
             write_crack_map(ctx.output_dir / "crack_map.svg",
-                            type_ + " test: cracks at the end (" + std::to_string(cracks.size()) + ")",
-                            sim.gather_balls(), cracks, lo, hi);
+                            type_ + " test: cracks at the end (" + std::to_string(cracks.size()) +
+                              ")",
+                            sim.gather_balls(), cracks, state.lo, state.hi);
           }
         else
           {
@@ -618,16 +628,16 @@ namespace cairn
           }
       }
 
-    private:
       /// A periodic cell, tiled over the specimen rectangle [0, W] x [0, H]; the balls wholly
       /// inside are kept (ids renumbered 0..n-1 in tiling order) and the box is the rectangle.
       dem::Specimen periodic_specimen(
         const RunContext &ctx,
         const std::function<void(const dem::Simulation &, const char *)> &report) const
       {
-        dem::SpecimenParameters cp = sp_;
-        cp.width = cp.height = cell_ > 0 ? cell_ : sp_.width;
-        if (cell_ > 0)
+        const double            cell_size = specimen_.cell_size;
+        dem::SpecimenParameters cp        = specimen_.genesis;
+        cp.width = cp.height = cell_size > 0 ? cell_size : specimen_.genesis.width;
+        if (cell_size > 0)
           cp.width_parameter = cp.height_parameter = "Specimen/cell size";
         const dem::Specimen cell =
           dem::make_periodic_specimen(ctx.comm, cp, dem_.sim, dem_.genesis_law, report);
@@ -636,7 +646,7 @@ namespace cairn
                   << cell.mean_stress / 1e6 << " MPa" << std::endl;
         dem::Specimen out;
         out.lo = Vec2(0, 0);
-        out.hi = Vec2(sp_.width, sp_.height);
+        out.hi = Vec2(specimen_.genesis.width, specimen_.genesis.height);
         for (auto &b : dem::tile_specimen(cell, out.lo, out.hi, {}))
           if (b.x.x() - b.radius >= out.lo.x() && b.x.x() + b.radius <= out.hi.x() &&
               b.x.y() - b.radius >= out.lo.y() && b.x.y() + b.radius <= out.hi.y())
@@ -652,17 +662,19 @@ namespace cairn
         return out;
       }
 
-      DemConfig                 dem_;
-      dem::SpecimenParameters   sp_;
-      dem::ParallelBondLaw      bond_;
-      dem::BondStrengths        strength_;
-      double                    gap_ = 0, speed_ = 0, confine_ = 0, post_peak_ = 0, max_strain_ = 0;
-      std::string               load_, save_, type_, genesis_;
-      double                    cell_ = 0;
-      unsigned int              every_ = 500;
-      bool                      contact_bonds_ = false;
+      DemConfig        dem_;
+      SpecimenSettings specimen_;
+      BondSettings     bonds_;
+      std::string      type_;
+      double           speed_ = 0, confine_ = 0, post_peak_ = 0, max_strain_ = 0;
+      unsigned int     every_ = 500;
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_lab_scene() { return std::make_unique<LabScene>(); }
+  namespace
+  {
+    const SceneRegistration registration(
+      "lab", "bonded specimen: genesis and uniaxial, biaxial or Brazilian test",
+      make_scene<LabScene>);
+  } // namespace
 } // namespace cairn

@@ -1,4 +1,4 @@
-// The lattice benchmark and energy-conservation scene (issue 2, item 7; REFERENCE.md 3.3).
+// The lattice benchmark and energy-conservation scene (REFERENCE.md 3.3).
 // Defined so that another code can run exactly the same scene: a periodic box holding a
 // hexagonal lattice of discs of radius 0.2 m at spacing 0.399 m (each disc overlaps its six
 // neighbours by 1 mm), positions perturbed uniformly by up to +-0.0003 m in x and y,
@@ -10,7 +10,7 @@
 #include "cases/driver/output.h"
 #include "common.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -87,7 +87,44 @@ namespace cairn
         domain.hi       = dem::Vec2(nx * spacing_, ny * h);
         domain.periodic = {{true, true}};
         dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
-        Random rng(seed_);
+        add_balls(sim, nx, ny);
+        const auto t_setup = std::chrono::steady_clock::now();
+        sim.setup();
+        const double setup_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
+        const long n       = sim.total_balls();
+        const long n_bonds = bonded_ ? install_bonds(sim) : 0;
+        ctx.pcout << "lattice: " << n << " balls (" << nx << " x " << ny << "), dt = "
+                  << sim.time_step() << " s (critical " << sim.critical_time_step() << " s), "
+                  << steps_ << " steps" << std::endl;
+
+        Energy       energy;
+        const double loop_s = cycle(ctx, sim, energy);
+        report(ctx, sim, energy, {n, n_bonds, loop_s, setup_s, baseline}, summary);
+        BallVtkSeries vtk(ctx.output_dir, ctx.comm);
+        if (n <= 200000)
+          vtk.write(sim);
+      }
+
+    private:
+      /// The total energy at each record.
+      struct Energy
+      {
+        std::vector<double> steps, total;
+      };
+
+      /// The counts and times report() reads.
+      struct Counts
+      {
+        long   n = 0, n_bonds = 0;
+        double loop_s = 0, setup_s = 0, baseline = 0; ///< wall seconds; bytes per rank
+      };
+
+      /// Phase 1: the hexagonal lattice of nx x ny balls, perturbed, with random velocities.
+      void add_balls(dem::Simulation &sim, long nx, long ny) const
+      {
+        const double h = spacing_ * std::sqrt(3.0) / 2;
+        Random       rng(seed_);
         for (long r = 0; r < ny; ++r)
           for (long c = 0; c < nx; ++c)
             {
@@ -98,37 +135,36 @@ namespace cairn
               b.v    = dem::Vec2(rng.uniform(-speed_, speed_), rng.uniform(-speed_, speed_));
               sim.add_ball(b);
             }
-        const auto t_setup = std::chrono::steady_clock::now();
-        sim.setup();
-        const double setup_s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
-        const long n = sim.total_balls();
-        long       n_bonds = 0;
-        if (bonded_)
-          {
-            dem::ParallelBondLaw law;
-            std::visit(
-              [&](const auto &l) {
-                law.modulus         = l.normal_stiffness();
-                law.stiffness_ratio = l.normal_stiffness() / l.shear_stiffness();
-              },
-              dem_.ball_law);
-            if (!(law.stiffness_ratio > 0 && std::isfinite(law.stiffness_ratio)))
-              throw InputError("Lattice/bonded: needs positive normal and shear stiffness");
-            dem::BondStrengths unbreakable;
-            unbreakable.tensile_mean = unbreakable.shear_mean = 1e300;
-            n_bonds = sim.install_bonds(law, unbreakable, 0.0);
-          }
-        ctx.pcout << "lattice: " << n << " balls (" << nx << " x " << ny << "), dt = "
-                  << sim.time_step() << " s (critical " << sim.critical_time_step() << " s), "
-                  << steps_ << " steps" << std::endl;
+      }
 
+      /// Phase 2 (Lattice/bonded): unbreakable bonds of the contacts' stiffness between the
+      /// touching balls; returns their number.
+      long install_bonds(dem::Simulation &sim) const
+      {
+        dem::ParallelBondLaw law;
+        std::visit(
+          [&](const auto &l) {
+            law.modulus         = l.normal_stiffness();
+            law.stiffness_ratio = l.normal_stiffness() / l.shear_stiffness();
+          },
+          dem_.ball_law);
+        if (!(law.stiffness_ratio > 0 && std::isfinite(law.stiffness_ratio)))
+          throw InputError("Lattice/bonded: needs positive normal and shear stiffness");
+        dem::BondStrengths unbreakable;
+        unbreakable.tensile_mean = unbreakable.shear_mean = 1e300;
+        return sim.install_bonds(law, unbreakable, 0.0);
+      }
+
+      /// Phase 3: Lattice/steps steps, a row of history.csv every `Output/history interval`;
+      /// returns the wall seconds of the loop.
+      double cycle(const RunContext &ctx, dem::Simulation &sim, Energy &energy) const
+      {
+        auto &steps = energy.steps, &total = energy.total;
         CsvWriter history(ctx.output_dir / "history.csv",
                           {"step", "t", "kinetic_J", "strain_J", "total_J", "contacts",
                            "unbalanced_ratio"},
                           ctx.comm);
         Progress  progress(ctx.comm, dem_.progress_interval_s);
-        std::vector<double> steps, total;
         auto record = [&] {
           const auto &d = sim.diagnostics();
           const double E = d.kinetic_energy + d.strain_energy;
@@ -150,6 +186,16 @@ namespace cairn
           }
         const double loop_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return loop_s;
+      }
+
+      /// Phase 4: the throughput, memory and energy drift in the summary; the energy plot.
+      void report(const RunContext &ctx, const dem::Simulation &sim, const Energy &energy,
+                  const Counts &counts, Summary &summary) const
+      {
+        const auto  &steps = energy.steps, &total = energy.total;
+        const long   n = counts.n, n_bonds = counts.n_bonds;
+        const double loop_s = counts.loop_s, setup_s = counts.setup_s, baseline = counts.baseline;
         const double rate = loop_s > 0 ? double(n) * steps_ / loop_s : 0;
         const double bond_rate = loop_s > 0 ? double(n_bonds) * steps_ / loop_s : 0;
         const double mem  = peak_memory_bytes(ctx.comm) - baseline;
@@ -202,12 +248,8 @@ namespace cairn
                               "energy (J)"},
                              {{"total energy", steps, total}});
           }
-        BallVtkSeries vtk(ctx.output_dir, ctx.comm);
-        if (n <= 200000)
-          vtk.write(sim);
       }
 
-    private:
       DemConfig     dem_;
       long          balls_ = 0;
       std::uint64_t steps_ = 0;
@@ -217,5 +259,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_lattice_scene() { return std::make_unique<LatticeScene>(); }
+  namespace
+  {
+    const SceneRegistration registration(
+      "lattice", "periodic hexagonal lattice: throughput benchmark and energy conservation",
+      make_scene<LatticeScene>);
+  } // namespace
 } // namespace cairn

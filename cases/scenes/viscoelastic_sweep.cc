@@ -1,4 +1,4 @@
-// Error against cost of the generalized Kelvin contact (issue 3, item 4). For each dt/tau and
+// Error against cost of the generalized Kelvin contact. For each dt/tau and
 // both integrators: the relaxation of one fresh contact under a held overlap u0 and a held
 // shear displacement u_s0 (imposed in the first step), max relative error over [0, 5 tau]
 // against the closed form (REFERENCE.md 2.2)
@@ -20,7 +20,7 @@
 #include "dem/contact/linear.h"
 #include "dem/contact/viscoelastic.h"
 #include "dem/error.h"
-#include "dem_scenes.h"
+#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -270,8 +270,10 @@ namespace cairn
     };
   } // namespace
 
-  std::unique_ptr<Scene> make_viscoelastic_sweep_scene()
+  namespace
   {
-    return std::make_unique<ViscoelasticSweepScene>();
-  }
+    const SceneRegistration registration(
+      "viscoelastic_sweep", "Kelvin contact: error and ns/update against dt/tau",
+      make_scene<ViscoelasticSweepScene>);
+  } // namespace
 } // namespace cairn
