@@ -133,6 +133,7 @@ namespace cairn
       /// The lowest centre height and the largest overlap of the impactor during the run.
       struct Impact
       {
+        double        dt          = 0; ///< the time step at the start
         std::uint64_t n_steps     = 0;
         double        y_min       = HUGE_VAL;
         double        max_overlap = 0;
@@ -200,11 +201,11 @@ namespace cairn
       {
         const bool   slab = target_ == "slab";
         const double m    = rho_ * M_PI * R_ * R_;
-        const double dt   = sim.time_step();
         const auto  &law  = std::get<dem::LinearLaw>(dem_.ball_law);
         const auto  &wlaw = std::get<dem::LinearLaw>(dem_.wall_law);
         auto        &b    = sim.balls();
         Impact       out;
+        const double dt = out.dt = sim.time_step();
         const double t_contact = M_PI * std::sqrt(m / (slab ? law.kn : wlaw.kn));
         const double T         = 2.5 * v * dt_auto / v + durations_ * t_contact;
         const auto   n_steps = out.n_steps = static_cast<std::uint64_t>(std::ceil(T / dt));
@@ -233,7 +234,7 @@ namespace cairn
       {
         const bool   slab = target_ == "slab";
         const double m    = rho_ * M_PI * R_ * R_;
-        const double dt   = sim.time_step();
+        const double dt   = impact.dt;
         const auto  &wlaw = std::get<dem::LinearLaw>(dem_.wall_law);
         const auto  &b    = sim.balls();
         const std::uint64_t n_steps = impact.n_steps;

@@ -110,28 +110,7 @@ namespace cairn
         domain.hi       = dem::Vec2(nx * s, ny * h);
         domain.periodic = {{true, true}};
         dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
-        Random          rng(seed_);
-        dem::BallId     id = 0;
-        for (long r = 0; r < ny; ++r)
-          for (long c = 0; c < nx; ++c)
-            {
-              const dem::Vec2 p((c + 0.25 + 0.5 * (r % 2)) * s, (r + 0.5) * h);
-              auto L = dem::Simulation::make_ball(id++, p, radius_, rho_);
-              L.v    = dem::Vec2(rng.uniform(-v_large_, v_large_), rng.uniform(-v_large_, v_large_));
-              sim.add_ball(L);
-              // The centroids of the up and down triangles (p, p + a1, p + a2) and
-              // (p + a1, p + a2, p + a1 + a2), a1 = (s, 0), a2 = (s/2, h).
-              for (const dem::Vec2 &off : {dem::Vec2(0.5 * s, h / 3), dem::Vec2(s, 2 * h / 3)})
-                {
-                  dem::Vec2 q = p + off + dem::Vec2(rng.uniform(-pert_, pert_),
-                                                    rng.uniform(-pert_, pert_));
-                  q.x() -= domain.hi.x() * std::floor(q.x() / domain.hi.x());
-                  q.y() -= domain.hi.y() * std::floor(q.y() / domain.hi.y());
-                  auto f = dem::Simulation::make_ball(id++, q, rf, rho_);
-                  f.v    = dem::Vec2(rng.uniform(-v_fine_, v_fine_), rng.uniform(-v_fine_, v_fine_));
-                  sim.add_ball(f);
-                }
-            }
+        add_packing(sim, domain, s, h, nx, ny);
         sim.setup();
         const long n = sim.total_balls();
         ctx.pcout << "hard_size_contrast: " << n << " balls (" << nx * ny << " large R = "
@@ -164,26 +143,7 @@ namespace cairn
                 const auto   all = sim.gather_balls();
                 const double dt  = sim.time_step();
                 if (root)
-                  {
-                    std::vector<dem::Vec2> x(all.size());
-                    for (std::size_t i = 0; i < all.size(); ++i)
-                      x[i] = all[i].x - all[i].v * dt; // where the last force loop saw them
-                    counts[0] = 0;
-                    for (std::size_t i = 0; i < all.size(); ++i)
-                      for (std::size_t j = i + 1; j < all.size(); ++j)
-                        {
-                          dem::Vec2 d = x[j] - x[i];
-                          d.x() -= W * std::round(d.x() / W);
-                          d.y() -= H * std::round(d.y() / H);
-                          const double rs = all[i].radius + all[j].radius;
-                          if (d.squaredNorm() < rs * rs)
-                            {
-                              ++counts[0];
-                              const int fines = (all[i].radius < radius_) + (all[j].radius < radius_);
-                              ++counts[fines == 1 ? 1 : (fines == 2 ? 2 : 3)];
-                            }
-                        }
-                  }
+                  count_pairs(all, dt, W, H, counts);
                 MPI_Bcast(counts, 4, MPI_LONG, 0, ctx.comm);
                 ++records;
                 const long miss = std::abs(counts[0] - engine);
@@ -227,6 +187,62 @@ namespace cairn
       }
 
     private:
+      /// The large balls on a periodic hexagonal lattice of spacing s (nx x ny), each with
+      /// its two fines at the centroids of the triangles it starts, slightly perturbed.
+      void add_packing(dem::Simulation &sim, const dem::Domain &domain, double s, double h,
+                       long nx, long ny) const
+      {
+        const double rf = radius_ / ratio_;
+        Random          rng(seed_);
+        dem::BallId     id = 0;
+        for (long r = 0; r < ny; ++r)
+          for (long c = 0; c < nx; ++c)
+            {
+              const dem::Vec2 p((c + 0.25 + 0.5 * (r % 2)) * s, (r + 0.5) * h);
+              auto L = dem::Simulation::make_ball(id++, p, radius_, rho_);
+              L.v    = dem::Vec2(rng.uniform(-v_large_, v_large_), rng.uniform(-v_large_, v_large_));
+              sim.add_ball(L);
+              // The centroids of the up and down triangles (p, p + a1, p + a2) and
+              // (p + a1, p + a2, p + a1 + a2), a1 = (s, 0), a2 = (s/2, h).
+              for (const dem::Vec2 &off : {dem::Vec2(0.5 * s, h / 3), dem::Vec2(s, 2 * h / 3)})
+                {
+                  dem::Vec2 q = p + off + dem::Vec2(rng.uniform(-pert_, pert_),
+                                                    rng.uniform(-pert_, pert_));
+                  q.x() -= domain.hi.x() * std::floor(q.x() / domain.hi.x());
+                  q.y() -= domain.hi.y() * std::floor(q.y() / domain.hi.y());
+                  auto f = dem::Simulation::make_ball(id++, q, rf, rho_);
+                  f.v    = dem::Vec2(rng.uniform(-v_fine_, v_fine_), rng.uniform(-v_fine_, v_fine_));
+                  sim.add_ball(f);
+                }
+            }
+      }
+
+      /// The touching pairs counted by brute force at the positions the last force loop saw
+      /// (minimum image in the W x H periodic box): counts = {total, fine-large, fine-fine,
+      /// large-large}.
+      void count_pairs(const std::vector<dem::Balls::Record> &all, double dt, double W, double H,
+                       long (&counts)[4]) const
+      {
+        std::vector<dem::Vec2> x(all.size());
+        for (std::size_t i = 0; i < all.size(); ++i)
+          x[i] = all[i].x - all[i].v * dt; // where the last force loop saw them
+        counts[0] = 0;
+        for (std::size_t i = 0; i < all.size(); ++i)
+          for (std::size_t j = i + 1; j < all.size(); ++j)
+            {
+              dem::Vec2 d = x[j] - x[i];
+              d.x() -= W * std::round(d.x() / W);
+              d.y() -= H * std::round(d.y() / H);
+              const double rs = all[i].radius + all[j].radius;
+              if (d.squaredNorm() < rs * rs)
+                {
+                  ++counts[0];
+                  const int fines = (all[i].radius < radius_) + (all[j].radius < radius_);
+                  ++counts[fines == 1 ? 1 : (fines == 2 ? 2 : 3)];
+                }
+            }
+      }
+
       DemConfig     dem_;
       long          n_large_ = 0;
       double        radius_ = 0, ratio_ = 0, spacing_ = 0, pert_ = 0, fine_overlap_ = 0, v_fine_ = 0, v_large_ = 0,
