@@ -56,9 +56,9 @@ namespace
 // stress and the displacement evaluated at the points. Every round must give the first
 // round's bits in the unit rhs, the rhs with point forces, both solutions and both
 // evaluations. With MUMPS factorizing across the 2 ranks (contributions from the other rank
-// added in the order in which they arrive) this test failed in each of 6 tries on 2 ranks
-// (the solution differed in 1 to 6 of the 7 rounds; the matrix and the rhs were the same bit
-// for bit); with the whole matrix factorized on every rank it passed in each of 4 tries of 8
+// added in the order in which they arrive) this test failed in each of 3 tries on 2 ranks
+// (the solution differed from round 0 in 1 to 6 of the 7 rounds; the matrix and the rhs, dumped
+// by PETSc's -ksp_view_mat/-ksp_view_rhs, were the same bit for bit); with the whole matrix factorized on every rank it passed in each of 4 tries of 8
 // rounds, 3 of them beside two busy loops.
 TEST(ElasticFarField, DirectSolveIsBitwiseRepeatable)
 {
