@@ -1009,3 +1009,4 @@ cairn_bad_input(specimen_outside_box "ball 7 at (0.005, 0.03) is outside the box
 cairn_bad_input(specimen_inverted_box "the box must be finite with hi > lo" ${_lab}
   --set "Specimen/load from=${_bs}/inverted_box.csv")
 # <<< checkpoint and resume, guards
+include(${CMAKE_CURRENT_SOURCE_DIR}/coupling.cmake)

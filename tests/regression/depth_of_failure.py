@@ -4,7 +4,7 @@ and compares it with the run's summary.json.
 
     depth_of_failure.py RUN [--density F] [--tol T]
 
-The definition (README "The coupled tunnel", dem/bond/notch_depth.h), re-implemented from the
+The definition (README "The coupled tunnel", coupling/analysis/notch_depth.h), re-implemented from the
 text: within +-15 degrees of the sigma_max axis and of its opposite, windows 2 R_mean wide slid
 outward from the wall r = a in steps of R_mean/4; a window fails when its cracks (cracks.csv)
 reach F times the bonds it held (the bond density bonds_installed over the packed disc of

@@ -1,13 +1,13 @@
 #pragma once
 
-#include "dem/bond/parallel_bond.h"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
 
-namespace cairn::dem
+#include "dem/bond/parallel_bond.h"
+
+namespace cairn::coupling
 {
   /// Where and how a notch's depth is read from the crack records (`notch_depths`).
   struct NotchDepthParameters
@@ -34,7 +34,7 @@ namespace cairn::dem
    * the wall, whose depth moves in jumps of w; with s < w the depth moves with the cracks in
    * steps of s (a notch edge moved by delta moves the depth by delta, to within s).
    */
-  inline std::array<double, 2> notch_depths(const std::vector<Crack>       &cracks,
+  inline std::array<double, 2> notch_depths(const std::vector<dem::Crack> &cracks,
                                             const NotchDepthParameters &p)
   {
     const double a = p.radius, w = p.window, s = p.step;
@@ -69,4 +69,4 @@ namespace cairn::dem
       }
     return depth;
   }
-} // namespace cairn::dem
+} // namespace cairn::coupling

@@ -1,4 +1,4 @@
-// The depth of a notch read from crack records (dem/bond/notch_depth.h, the tunnel's depth of
+// The depth of a notch read from crack records (coupling/analysis/notch_depth.h, the tunnel's depth of
 // failure) against depths worked out by hand for crack fields of known shape: cracks laid at a
 // uniform density rho over a band of a sector (a point set of equal-area cells, so that a
 // window's count is rho times its area to within one row of cells), with a window counted as
@@ -14,9 +14,11 @@
 #include <cmath>
 #include <vector>
 
-#include "dem/bond/notch_depth.h"
+#include "coupling/analysis/notch_depth.h"
 
-using namespace cairn::dem;
+using namespace cairn::coupling;
+using cairn::dem::BondFailure;
+using cairn::dem::Crack;
 
 namespace
 {

@@ -1,0 +1,330 @@
+// The tunnel scene's set-up: its parameters (cases/tunnel.prm documents a run; the far field's
+// options are coupling::FarFieldOptions'), the geometry they give and the packing of the zone.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "cases/driver/output.h"
+#include "cases/scenes/tunnel.h"
+#include "coupling/pre_analysis.h"
+#include "dem/error.h"
+
+namespace cairn::tunnel
+{
+  using dem::Vec2;
+
+  void Parameters::declare(dealii::ParameterHandler &prm)
+  {
+    // Seed Table 2: E_c = 20 GPa (k_n = t E_c), k_n/k_s = 1, friction 0.5; Kelvin springs
+    // K_m = K_k = 1e8 N/m (normal and shear).
+    DemDefaults d = seed_table2_defaults();
+    d.kelvin_ck   = 1e6;
+    declare_dem_parameters(prm, d);
+    prm.enter_subsection("Specimen");
+    prm.declare_entry("packing", "random", dealii::Patterns::Selection("random|lattice"),
+                      "random: periodic-cell genesis tiled over the zone; lattice: "
+                      "hexagonal lattice of equal touching discs (coupling tests).");
+    prm.declare_entry("minimum radius", "0.16", dealii::Patterns::Double(), "m");
+    prm.declare_entry("maximum radius", "0.24", dealii::Patterns::Double(),
+                      "m (mean 0.2 m as the seed; a spread avoids a crystal)");
+    prm.declare_entry("density", "2700", dealii::Patterns::Double(), "kg/m^3");
+    prm.declare_entry("porosity", "0.16", dealii::Patterns::Double(), "");
+    prm.declare_entry("isotropic stress", "0.1e6", dealii::Patterns::Double(), "Pa");
+    prm.declare_entry("cell size", "8", dealii::Patterns::Double(),
+                      "Side of the periodic genesis cell that is tiled (m).");
+    prm.declare_entry("seed", "1", dealii::Patterns::Integer(0), "");
+    prm.declare_entry("maximum steps", "200000", dealii::Patterns::Integer(1), "genesis");
+    prm.declare_entry("floaters", "keep", dealii::Patterns::Selection("remove|keep"),
+                      "the cell's balls with fewer than 3 contacts after the growth rounds: "
+                      "kept and grown at the end until each touches its cage (P&C's "
+                      "elimination, no holes), or removed");
+    prm.leave_subsection();
+    prm.enter_subsection("Bonds");
+    prm.declare_entry("modulus", "20e9", dealii::Patterns::Double(), "Ebar_c (Pa)");
+    prm.declare_entry("stiffness ratio", "1", dealii::Patterns::Double(), "kbar_n/kbar_s");
+    prm.declare_entry("radius multiplier", "1", dealii::Patterns::Double(), "lambda");
+    prm.declare_entry("tensile strength mean", "30e6", dealii::Patterns::Double(), "Pa");
+    prm.declare_entry("tensile strength std", "0.3e6", dealii::Patterns::Double(), "Pa");
+    prm.declare_entry("shear strength mean", "30e6", dealii::Patterns::Double(), "Pa");
+    prm.declare_entry("shear strength std", "0.3e6", dealii::Patterns::Double(), "Pa");
+    prm.declare_entry("unbreakable", "false", dealii::Patterns::Bool(),
+                      "Elastic tests: bonds never break.");
+    prm.declare_entry("gap", "1e-4", dealii::Patterns::Double(), "m");
+    prm.declare_entry("seed", "11", dealii::Patterns::Integer(0), "");
+    prm.declare_entry("install at", "genesis", dealii::Patterns::Selection("genesis|in-situ"),
+                      "genesis: at the packing's small isotropic stress, before the "
+                      "in-situ stress is applied (PFC's order; the bonds then carry their "
+                      "share of the in-situ stress as a pre-compression); in-situ: once the "
+                      "zone carries the in-situ stress (rock cemented under its overburden: "
+                      "the bonds carry only what the excavation adds; the far field gets "
+                      "the bonded zone's constants from a probe strain).");
+    prm.leave_subsection();
+    prm.enter_subsection("Tunnel");
+    prm.declare_entry("radius", "13", dealii::Patterns::Double(), "a (m)");
+    prm.declare_entry("sigma_c", "0", dealii::Patterns::Double(),
+                      "UCS of the particle material (Pa) for Martin's depth of failure "
+                      "and the zone size; 0 = the value measured by cases/lab/"
+                      "seed_uniaxial.prm for the Table 2 material (README): 40.8 MPa, "
+                      "33.1 MPa with Specimen/floaters = remove.");
+    prm.declare_entry("sigma_max over sigma_c", "1.0", dealii::Patterns::Double(),
+                      "Sets the in-situ stress: sigma_max = 3 sigma1 - sigma3 (wall).");
+    prm.declare_entry("stress ratio", "2", dealii::Patterns::Double(), "sigma1/sigma3");
+    prm.declare_entry("sigma1 angle", "0", dealii::Patterns::Double(),
+                      "degrees from horizontal");
+    prm.declare_entry("excavate", "true", dealii::Patterns::Bool(),
+                      "false: stop after the in-situ state (the patch test).");
+    prm.declare_entry("stages", "5", dealii::Patterns::Integer(1),
+                      "support released in equal steps");
+    prm.declare_entry("zone radius", "0", dealii::Patterns::Double(),
+                      "Inner radius of the band (m); 0 = from the elastic pre-analysis.");
+    prm.declare_entry("initiation fraction", "0.333", dealii::Patterns::Double(),
+                      "Pre-analysis: the zone covers sigma1 - sigma3 > this x sigma_c.");
+    prm.declare_entry("margin", "2", dealii::Patterns::Double(), "m beyond the pre-analysis");
+    prm.declare_entry("band width", "3", dealii::Patterns::Double(), "m");
+    coupling::FarFieldOptions::declare(prm);
+    prm.declare_entry("exchange interval", "100", dealii::Patterns::Integer(1), "steps");
+    prm.declare_entry("coarse correction interval", "0", dealii::Patterns::Integer(0),
+                      "Exchanges between coarse corrections (coupling/README.md); 0 = none.");
+    prm.declare_entry("ratio tolerance", "1e-3", dealii::Patterns::Double(),
+                      "Equilibrium: unbalanced-force ratio below this ...");
+    prm.declare_entry("anchor tolerance", "1e-5", dealii::Patterns::Double(),
+                      "... and anchors moving less than this x the mean radius.");
+    prm.declare_entry("maximum stage steps", "60000", dealii::Patterns::Integer(1), "");
+    prm.declare_entry("minimum stage steps", "2000", dealii::Patterns::Integer(0),
+                      "An excavation stage runs at least this long (several wave transits "
+                      "of the zone: the elastic predictor leaves the wall close to "
+                      "equilibrium, cracking takes longer to show).");
+    prm.declare_entry("quiet steps", "1000", dealii::Patterns::Integer(0),
+                      "A stage is in equilibrium only when no bond broke in its last this "
+                      "many steps (progressive failure).");
+    prm.declare_entry("installation tolerance", "0.005", dealii::Patterns::Double(),
+                      "Relative error of the zone's mean stress at the in-situ state.");
+    prm.declare_entry("failure density", "0.1", dealii::Patterns::Double(),
+                      "Depth of failure: a window (2 R_mean wide, +-15 degrees) is failed "
+                      "when this fraction of its bonds broke (README). May differ on "
+                      "--resume: a finished run resumed from its last checkpoint re-reads "
+                      "its depth with another value in seconds.");
+    prm.leave_subsection();
+  }
+
+  void Parameters::parse(dealii::ParameterHandler &prm)
+  {
+    dem = parse_dem_parameters(prm);
+    prm.enter_subsection("Specimen");
+    packing                   = prm.get("packing");
+    specimen.rmin             = prm.get_double("minimum radius");
+    specimen.rmax             = prm.get_double("maximum radius");
+    specimen.density          = prm.get_double("density");
+    specimen.porosity         = prm.get_double("porosity");
+    specimen.isotropic_stress = prm.get_double("isotropic stress");
+    specimen.width = specimen.height = prm.get_double("cell size");
+    specimen.width_parameter = specimen.height_parameter = "Specimen/cell size";
+    specimen.seed                                         = prm.get_integer("seed");
+    specimen.max_steps                                    = prm.get_integer("maximum steps");
+    specimen.keep_floaters                                = prm.get("floaters") == "keep";
+    prm.leave_subsection();
+    prm.enter_subsection("Bonds");
+    bond.modulus           = prm.get_double("modulus");
+    bond.stiffness_ratio   = prm.get_double("stiffness ratio");
+    bond.radius_multiplier = prm.get_double("radius multiplier");
+    strength.tensile_mean  = prm.get_double("tensile strength mean");
+    strength.tensile_std   = prm.get_double("tensile strength std");
+    strength.shear_mean    = prm.get_double("shear strength mean");
+    strength.shear_std     = prm.get_double("shear strength std");
+    strength.seed          = prm.get_integer("seed");
+    if (prm.get_bool("unbreakable"))
+      strength.tensile_mean = strength.shear_mean = 1e300;
+    gap           = prm.get_double("gap");
+    bonds_in_situ = prm.get("install at") == "in-situ";
+    prm.leave_subsection();
+    prm.enter_subsection("Tunnel");
+    radius                 = prm.get_double("radius");
+    sigma_c                = prm.get_double("sigma_c");
+    sigma_max_over_sigma_c = prm.get_double("sigma_max over sigma_c");
+    stress_ratio           = prm.get_double("stress ratio");
+    sigma1_angle           = prm.get_double("sigma1 angle");
+    excavate               = prm.get_bool("excavate");
+    stages                 = prm.get_integer("stages");
+    zone_radius            = prm.get_double("zone radius");
+    initiation_fraction    = prm.get_double("initiation fraction");
+    margin                 = prm.get_double("margin");
+    band_width             = prm.get_double("band width");
+    far_field.parse(prm, "Tunnel");
+    exchange_interval      = prm.get_integer("exchange interval");
+    coarse_every           = prm.get_integer("coarse correction interval");
+    ratio_tolerance        = prm.get_double("ratio tolerance");
+    anchor_tolerance       = prm.get_double("anchor tolerance");
+    max_stage_steps        = prm.get_integer("maximum stage steps");
+    min_stage_steps        = prm.get_integer("minimum stage steps");
+    quiet_steps            = prm.get_integer("quiet steps");
+    installation_tolerance = prm.get_double("installation tolerance");
+    failure_density        = prm.get_double("failure density");
+    prm.leave_subsection();
+    if (sigma_c == 0)
+      sigma_c = specimen.keep_floaters ? default_sigma_c : default_sigma_c_holes;
+    require_positive("Tunnel/radius", radius);
+    require_positive("Tunnel/sigma_c", sigma_c);
+    require_positive("Tunnel/sigma_max over sigma_c", sigma_max_over_sigma_c);
+    if (!(stress_ratio >= 1))
+      throw InputError("Tunnel/stress ratio: sigma1/sigma3 must be at least 1");
+    require_positive("Tunnel/band width", band_width);
+    require_non_negative("Tunnel/zone radius", zone_radius);
+    far_field.check();
+    if (zone_radius > 0 && !(zone_radius > radius || !excavate))
+      throw InputError("Tunnel/zone radius: must exceed the tunnel radius");
+    require_in_half_open("Tunnel/initiation fraction", initiation_fraction, 0, 1);
+    require_non_negative("Tunnel/margin", margin);
+    require_positive("Tunnel/ratio tolerance", ratio_tolerance);
+    require_positive("Tunnel/anchor tolerance", anchor_tolerance);
+    require_positive("Tunnel/installation tolerance", installation_tolerance);
+    // A window fails when its broken bonds reach this fraction of the bonds it held: 0 would
+    // fail every window, above 1 none.
+    require_in_half_open("Tunnel/failure density", failure_density, 0, 1);
+    if (max_stage_steps < std::max(min_stage_steps, quiet_steps))
+      throw InputError("Tunnel/maximum stage steps: must not be below the minimum stage "
+                       "steps nor the quiet steps (" +
+                       std::to_string(std::max(min_stage_steps, quiet_steps)) + "), got " +
+                       std::to_string(max_stage_steps));
+    require_positive("Specimen/minimum radius", specimen.rmin);
+    if (!(specimen.rmax >= specimen.rmin))
+      throw InputError("Specimen/maximum radius: must not be below the minimum radius");
+    dem::check_bond_settings(bond, strength, gap);
+    // sigma_max = 3 sigma1 - sigma3 = (3 k0 - 1) sigma3.
+    sigma3 = sigma_max_over_sigma_c * sigma_c / (3 * stress_ratio - 1);
+    sigma1 = stress_ratio * sigma3;
+  }
+
+  /// The radii of the run: the zone from the pre-analysis unless given, its band, the packing.
+  Geometry make_geometry(const Parameters &p, dealii::ConditionalOStream &pcout)
+  {
+    const bool        full = p.full_particle_model();
+    Geometry          g;
+    g.sigma0   = coupling::in_situ_stress(p.sigma1, p.sigma3, p.sigma1_angle);
+    g.rmean    = 0.5 * (p.specimen.rmin + p.specimen.rmax);
+    g.box_half = 0.5 * p.far_field.width; // full particle model: boundary balls in the
+    g.t_bound  = 4 * p.specimen.rmax;     // box's outer 2 x 2 R_max
+    const coupling::PreAnalysis pre =
+      full || p.zone_radius > 0 ?
+        coupling::PreAnalysis{p.zone_radius, false} :
+        coupling::pre_analysis({p.radius, p.sigma1, p.sigma3, p.sigma1_angle, 0.25,
+                                p.initiation_fraction * p.sigma_c, p.margin, 6});
+    g.r_in  = full ? g.box_half - g.t_bound : pre.r_in;
+    g.r_out = full ? g.box_half : g.r_in + p.band_width;
+    pcout << "tunnel: a = " << p.radius << " m, sigma1 = " << p.sigma1 / 1e6
+          << " MPa, sigma3 = " << p.sigma3 / 1e6 << " MPa (sigma_max/sigma_c = "
+          << p.sigma_max_over_sigma_c << ", sigma_c = " << p.sigma_c / 1e6 << " MPa); "
+          << (full ? "full particle model of the " : "particle zone r < ")
+          << (full ? p.far_field.width : g.r_in)
+          << (full ? " m box, boundary balls in its outer " : " m, band to ")
+          << (full ? g.t_bound : g.r_out) << " m" << std::endl;
+    if (pre.at_reach)
+      pcout << "tunnel: warning: the elastic sigma1 - sigma3 exceeds the crack-initiation "
+            << "level (Tunnel/initiation fraction x sigma_c = "
+            << p.initiation_fraction * p.sigma_c / 1e6 << " MPa; in situ "
+            << (p.sigma1 - p.sigma3) / 1e6 << " MPa) out to " << 6.0
+            << " a, where the pre-analysis stops: the zone is "
+            << "that wide, not where failure can reach; set Tunnel/zone radius "
+            << "(the README's studies use 25-35 m at these loads)" << std::endl;
+    // The packing: balls with centres in the disc r <= r_out + 2 R_max, so that every
+    // contact with its middle inside the band (weight > 0) exists: missing partners at the
+    // edge would push the band outward by about (R/W) sigma (measured: 2.5 % of the stress).
+    g.r_pack = full ? g.box_half : g.r_out + 2 * p.specimen.rmax;
+    g.r_meas = g.r_in - 2 * p.specimen.rmax; // mean stress over r < r_meas
+    if (!full && !(g.box_half > g.r_pack))
+      {
+        std::ostringstream m;
+        m << "Tunnel/far field width: " << p.far_field.width << " m does not hold the "
+          << "particle zone and its band (balls out to r = " << g.r_pack
+          << " m): it must exceed twice that";
+        throw InputError(m.str());
+      }
+    return g;
+  }
+
+  /// The particle zone's domain: the packing's disc (or box) and a margin.
+  dem::Domain zone_domain(const Parameters &p, const Geometry &g)
+  {
+    const double ext = g.r_pack + 4 * p.specimen.rmax;
+    dem::Domain  domain;
+    domain.lo = Vec2(-ext, -ext);
+    domain.hi = Vec2(ext, ext);
+    return domain;
+  }
+
+  /// The balls of a fresh run (a hexagonal lattice or a tiled periodic cell) and its
+  /// porosity.
+  Packing make_packing(const RunContext &ctx, const Parameters &p, const Geometry &g,
+                       Progress &progress)
+  {
+    const dem::SpecimenParameters &sp   = p.specimen;
+    const double                   half = g.box_half, r_pack = g.r_pack;
+    const bool                     full = p.full_particle_model();
+    auto in_pack = [&](const Vec2 &x) {
+      return full ? std::max(std::abs(x.x()), std::abs(x.y())) <= half - sp.rmax :
+                    x.norm() <= r_pack;
+    };
+    Packing packing;
+    auto   &balls = packing.balls;
+    if (p.packing == "lattice")
+      {
+        const double L = 2 * sp.rmax, h = L * std::sqrt(3.0) / 2;
+        const long   n  = static_cast<long>(std::ceil(r_pack / L)) + 1;
+        long         id = 0;
+        for (long r = -n; r <= n; ++r)
+          for (long c = -n; c <= n; ++c)
+            {
+              const Vec2 x((c + 0.5 * (std::abs(r) % 2)) * L, r * h);
+              if (in_pack(x))
+                balls.push_back(dem::Simulation::make_ball(id++, x, sp.rmax, sp.density));
+            }
+        packing.porosity = 1 - M_PI / (2 * std::sqrt(3.0));
+        return packing;
+      }
+    ctx.pcout << "tunnel: genesis of a periodic cell " << sp.width << " m ..." << std::endl;
+    // Genesis with linear contacts of the same stiffness whatever the model: linear and
+    // Kelvin runs start from the same packing.
+    const dem::Specimen cell = dem::make_periodic_specimen(
+      ctx.comm, sp, p.dem.sim, p.dem.genesis_law,
+      [&](const dem::Simulation &s, const char *phase) { progress.update(s, -1, phase); });
+    balls = dem::tile_specimen(cell, Vec2(-r_pack, -r_pack), Vec2(r_pack, r_pack), in_pack);
+    packing.porosity = cell.porosity;
+    ctx.pcout << "tunnel: cell of " << cell.balls.size() << " balls, porosity "
+              << cell.porosity << "; tiled: " << balls.size() << " balls" << std::endl;
+    return packing;
+  }
+
+  std::pair<double, double> pair_stiffness(const Parameters &p, const double r)
+  {
+    const auto   sec = p.bond.section(r, r);
+    const double kn  = std::visit([](const auto &l) { return l.normal_stiffness(); }, p.dem.ball_law);
+    const double ks  = std::visit([](const auto &l) { return l.shear_stiffness(); }, p.dem.ball_law);
+    return {kn + sec.kn * sec.area, ks + sec.ks * sec.area};
+  }
+
+  coupling::OverlapParameters overlap_parameters(const Parameters &p, const Geometry &g,
+                                                 const double k_pair, const bool restored)
+  {
+    coupling::OverlapParameters op;
+    op.r_inner = g.r_in;
+    op.r_outer = g.r_out;
+    op.penalty = p.far_field.penalty_factor * k_pair;
+    if (p.full_particle_model())
+      op.boundary = [half = g.box_half, t = g.t_bound](const Vec2 &x) {
+        return std::max(std::abs(x.x()), std::abs(x.y())) > half - t;
+      };
+    op.restored = restored;
+    return op;
+  }
+
+  coupling::RelaxControl relax_control(const Parameters &p, const Geometry &g)
+  {
+    coupling::RelaxControl rc;
+    rc.interval         = p.exchange_interval;
+    rc.max_steps        = p.max_stage_steps;
+    rc.ratio_tolerance  = p.ratio_tolerance;
+    rc.anchor_tolerance = p.anchor_tolerance * g.rmean;
+    rc.coarse_every     = p.coarse_every;
+    return rc;
+  }
+} // namespace cairn::tunnel
