@@ -41,7 +41,7 @@ namespace cairn::coupling
     return zone.cpl.relax(zone.control, zone.progress).steps;
   }
 
-  void install_in_situ(CoupledZone &zone, const InSituTarget &target, const Mat2 &sigma_start,
+  void install_in_situ(CoupledZone &zone, const InSituTarget &target, const Mat2 sigma_start,
                        InSituState &state,
                        const std::function<void(const InSituIteration &)> &record)
   {

@@ -69,7 +69,7 @@ namespace cairn::coupling
    * their equilibrium share before the packing's non-affine relaxation and break some).
    * `state` holds the first guess of the constants and the zone's stress on entry. Collective.
    */
-  void install_in_situ(CoupledZone &zone, const InSituTarget &target, const Mat2 &sigma_start,
+  void install_in_situ(CoupledZone &zone, const InSituTarget &target, const Mat2 sigma_start,
                        InSituState &state,
                        const std::function<void(const InSituIteration &)> &record = {});
 

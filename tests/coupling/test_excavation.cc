@@ -5,12 +5,14 @@
 //   remaining inner ball is still in equilibrium (the supports are what the removed balls
 //   gave): |f + f_ext| below 1e-9 of the largest support force (rounding of sums of six forces
 //   of that size);
-// - the supports on the upper half of the wall add up to the traction the removed disc gave
-//   the rock there, -sigma . (0, 2a) (Cauchy, the rock's outward normal -e_r integrated over
-//   the half circle: int -e_r ds = -(0, 2a)), the closed form. The lattice's rows are parallel
-//   to the diameter and cut between, so the force across it per unit length is exactly
-//   sigma e_y; only the two ends of the chord, where a pair may fall on either side, differ:
-//   tolerance 4 times the largest support force (two pairs at each end).
+// - the supports on the upper half of the wall add up to the force the lower half of the disc
+//   gave the upper one across the diameter (the removed upper half is in equilibrium): the
+//   springs of the pairs that cross the diameter with a ball in the opening, each
+//   -L (k_n n n^T + k_s t t^T) eps n on its upper ball (REFERENCE.md 3.3's lattice, contact
+//   and bond in parallel); tolerance 2 |eps| relative, the springs' linearization in the
+//   strain. That is the continuum's traction -sigma . (0, 2a) (Cauchy, the rock's outward
+//   normal -e_r integrated over the half circle) to within the chord's two ends, a pair at
+//   each (checked to 10 %, about two pair forces against 2 (2a / L)).
 // - the release schedule leaves 1 - k/n of the supports after stage k: none after the last.
 #include <gtest/gtest.h>
 #include <mpi.h>
@@ -72,19 +74,35 @@ TEST(Excavation, SupportsOfTheUpperWallAgainstTheClosedForm)
   sim.refresh_forces();
   const Opening o = excavate(sim, a, 3 * test::Lattice::R, 4 * test::Lattice::R);
   Vec2          upper = Vec2::Zero();
-  double        fmax  = 0;
   for (std::size_t k = 0; k < o.supports.ids.size(); ++k) // every rank holds them all
-    {
-      if (o.supports.x[k].y() > 0)
-        upper += o.supports.force[k];
-      fmax = std::max(fmax, o.supports.force[k].norm());
-    }
-  const Mat2 sigma    = test::Lattice::lame(true).stress(strain());
-  const Vec2 expected = -sigma * Vec2(0, 2 * a);
-  EXPECT_NEAR(upper.x(), expected.x(), 4 * fmax);
-  EXPECT_NEAR(upper.y(), expected.y(), 4 * fmax);
-  // The closed form is not within the tolerance of zero: the test can tell.
-  EXPECT_GT(expected.norm(), 10 * 4 * fmax);
+    if (o.supports.x[k].y() > 0)
+      upper += o.supports.force[k];
+  // The closed form: the pairs (u above the diameter, l below) with a ball in the opening,
+  // each pushing u by -L (k_n n n^T + k_s t t^T) eps n (n the unit vector from l to u).
+  const auto   sec = test::Lattice::bond().section(test::Lattice::R, test::Lattice::R);
+  const double kn = test::Lattice::kn + sec.kn * sec.area, ks = test::Lattice::ks + sec.ks * sec.area;
+  const double L  = 2 * test::Lattice::R;
+  const Mat2   e  = strain();
+  Vec2         expected = Vec2::Zero();
+  long         pairs    = 0;
+  for (const Vec2 &Xu : lattice.X)
+    for (const Vec2 &Xl : lattice.X)
+      {
+        const Vec2 xu = Xu + e * Xu, xl = Xl + e * Xl;
+        if (!(xu.y() > 0 && xl.y() < 0 && (Xu - Xl).norm() < 1.01 * L))
+          continue;
+        if (!(xu.norm() < a || xl.norm() < a))
+          continue;
+        const Vec2 n = (Xu - Xl) / L, t(-n.y(), n.x());
+        expected += -L * (kn * n * n.transpose() + ks * t * t.transpose()) * (e * n);
+        ++pairs;
+      }
+  ASSERT_GT(pairs, 20); // about 2 (2a / L) diagonal pairs cross the diameter
+  EXPECT_NEAR(upper.x(), expected.x(), 2 * e.norm() * expected.norm());
+  EXPECT_NEAR(upper.y(), expected.y(), 2 * e.norm() * expected.norm());
+  // The continuum's -sigma (0, 2a) is the same to within the chord's two ends (a pair each).
+  const Vec2 continuum = -test::Lattice::lame(true).stress(e) * Vec2(0, 2 * a);
+  EXPECT_LT((expected - continuum).norm(), 0.1 * continuum.norm());
 }
 
 TEST(Excavation, ReleaseScheduleEndsWithoutSupports)

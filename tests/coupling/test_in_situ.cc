@@ -40,9 +40,10 @@ TEST(InSitu, StrainOfTheLatticeIsTheLameRelations)
   InSituState state;
   state.lame.lambda = 0.7 * exact.lambda;
   state.lame.mu     = 0.7 * exact.mu;
-  state.sigma       = ring_stress(*lattice.sim, r_meas); // zero: touching, unloaded
-  int iterations    = 0;
-  install_in_situ(zone, {sigma0, r_meas, tolerance}, state.sigma, state,
+  const Mat2 sigma_start = ring_stress(*lattice.sim, r_meas); // zero: touching, unloaded
+  state.sigma            = sigma_start;
+  int iterations         = 0;
+  install_in_situ(zone, {sigma0, r_meas, tolerance}, sigma_start, state,
                   [&](const InSituIteration &) { ++iterations; });
   EXPECT_GT(iterations, 1); // the soft guess needed a correction
   EXPECT_LT(relative_error(state.sigma, sigma0), tolerance);

@@ -68,9 +68,10 @@ TEST(NotchDepth, FollowsTheNotchEdgeWithinOneStep)
 
 TEST(NotchDepth, FixedRingsMoveInJumpsOfTheirWidth)
 {
-  // step = width: rings anchored at the wall (the measure of sessions 1-9). The depth is a
-  // whole number of rings, the analytic one rounded down to the ring grid: moving the notch's
-  // edge by a quarter ring moves it by 0 or by w; the sliding windows move by the quarter.
+  // step = width: rings anchored at the wall (the summary's depth_of_failure_ratio_rings). The
+  // depth is a whole number of rings, the analytic one rounded down to the ring grid: moving
+  // the notch's edge by a quarter ring moves it by 0 or by w; the sliding windows move by the
+  // quarter.
   double previous_rings = 0, previous_sliding = 0;
   for (int k = 0; k < 6; ++k)
     {
