@@ -6,6 +6,7 @@ add_library(cairn_dem
   error.cc
   neighbor_search.cc
   simulation.cc
+  creep.cc
   lab/genesis.cc)
 target_include_directories(cairn_dem PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(cairn_dem PUBLIC Eigen3::Eigen MPI::MPI_CXX PRIVATE cairn_warnings)

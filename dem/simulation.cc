@@ -1495,4 +1495,100 @@ namespace cairn::dem
       if (balls_.id[i] == id)
         apply(balls_.fixity[i], balls_.v[i], balls_.omega[i]);
   }
+  // ---- Creep time stepping (dem/creep.h)
+
+  void Simulation::advance_creep(const double dt)
+  {
+    std::visit(
+      [&](auto &store) {
+        if (!creeps(store.ball_law))
+          return;
+        const ContactCreepStep ball = creep_step_of(store.ball_law, dt);
+        const ContactCreepStep wall = creep_step_of(store.wall_law, dt);
+        for (auto &p : store.pairs)
+          creep_contact(ball, p.s);
+        for (auto &p : store.wall_pairs)
+          creep_contact(wall, p.s);
+      },
+      stores_);
+    time_ += dt;
+  }
+
+  double Simulation::max_creep_drop(const double dt) const
+  {
+    double local = 0;
+    std::visit(
+      [&](const auto &store) {
+        if (!creeps(store.ball_law))
+          return;
+        const ContactCreepStep ball = creep_step_of(store.ball_law, dt);
+        const ContactCreepStep wall = creep_step_of(store.wall_law, dt);
+        for (const auto &p : store.pairs)
+          local = std::max(local, contact_creep_drop(ball, p.s));
+        for (const auto &p : store.wall_pairs)
+          local = std::max(local, contact_creep_drop(wall, p.s));
+      },
+      stores_);
+    double global = local;
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    return global;
+  }
+
+  std::vector<KeyedForce> Simulation::gather_pair_forces() const
+  {
+    std::vector<KeyedForce> mine;
+    std::visit(
+      [&](const auto &store) {
+        const auto &law = store.ball_law;
+        for (const auto &p : store.pairs)
+          {
+            if (!(p.j < balls_.n_owned || balls_.id[p.i] < balls_.id[p.j]))
+              continue; // a shared pair once
+            const Vec2   d    = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
+            const double r    = balls_.radius[p.i] + balls_.radius[p.j];
+            const double dist = d.norm();
+            if (!(dist < r))
+              continue;
+            mine.push_back({make_key(balls_.id[p.i], balls_.id[p.j]),
+                            contact_normal_force(law, p.s, r - dist),
+                            contact_shear_force(law, p.s), 0});
+          }
+        for (const auto &p : store.wall_pairs)
+          {
+            Vec2         n;
+            const double overlap = balls_.radius[p.i] - walls_[p.wall].distance(balls_.x[p.i], n);
+            if (!(overlap > 0))
+              continue;
+            mine.push_back({PairKey{-1 - static_cast<BallId>(p.wall), balls_.id[p.i]},
+                            contact_normal_force(store.wall_law, p.s, overlap),
+                            contact_shear_force(store.wall_law, p.s), 0});
+          }
+      },
+      stores_);
+    int rank, size;
+    MPI_Comm_rank(comm_, &rank);
+    MPI_Comm_size(comm_, &size);
+    const int        bytes = static_cast<int>(mine.size() * sizeof(KeyedForce));
+    std::vector<int> counts(size), displs(size);
+    MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
+    std::vector<KeyedForce> all;
+    if (rank == 0)
+      {
+        long total = 0;
+        for (int p = 0; p < size; ++p)
+          {
+            displs[p] = static_cast<int>(total);
+            total += counts[p];
+          }
+        all.resize(total / sizeof(KeyedForce));
+      }
+    MPI_Gatherv(mine.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(),
+                MPI_BYTE, 0, comm_);
+    for (const BondRecord &b : gather_bonds())
+      all.push_back({PairKey{b.a, b.b}, b.fn, b.fs, 1});
+    std::sort(all.begin(), all.end(), [](const KeyedForce &l, const KeyedForce &r) {
+      return l.key < r.key || (l.key == r.key && l.bond < r.bond);
+    });
+    return all;
+  }
 } // namespace cairn::dem

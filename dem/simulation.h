@@ -15,6 +15,7 @@
 #include "bond/contact_bond.h"
 #include "bond/parallel_bond.h"
 #include "contact/models.h"
+#include "creep.h"
 #include "decomposition.h"
 #include "domain.h"
 #include "forces.h"
@@ -376,6 +377,22 @@ namespace cairn::dem
     std::string            guard_failure_;
     BlendZone              blend_;
     bool                   blend_active_ = false;
+
+  public:
+    // ---- Creep time stepping (dem/creep.h, docs/creep.md)
+    /**
+     * Steps 1 and 2 of a creep step: every viscoelastic chain of the ball and wall contacts
+     * creeps exactly over `dt` at the force it carries, and its series spring loses that creep
+     * (f -= K_m du_c, normal force clamped at 0); positions do not move; time += dt. Nothing
+     * happens to the chains of a law that does not creep (linear), but the time advances.
+     */
+    void advance_creep(double dt);
+    /// The largest relative force drop K_m du_c/f of any chain that advance_creep(dt) would
+    /// cause (all ranks), without changing anything.
+    double max_creep_drop(double dt) const;
+    /// Forces of all touching contacts (ball-ball once, ball-wall) and intact bonds, on rank 0,
+    /// sorted by (key, bond); empty elsewhere. Collective.
+    std::vector<KeyedForce> gather_pair_forces() const;
   };
 
   template <typename Predicate>

@@ -23,4 +23,5 @@ namespace cairn
   std::unique_ptr<Scene> make_hard_stiffness_contrast_scene();
   std::unique_ptr<Scene> make_hard_impact_scene();
   std::unique_ptr<Scene> make_hard_avalanche_scene();
+  std::unique_ptr<Scene> make_creep_assembly_scene();
 } // namespace cairn

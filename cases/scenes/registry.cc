@@ -32,6 +32,7 @@ namespace cairn
       {"hard_stiffness_contrast", "bonds 1e11 N/m beside contacts 1e8 N/m: the step adapts, dt/10 agrees (issue 8)", &make_hard_stiffness_contrast_scene},
       {"hard_impact", "a fast ball hits a wall or a bonded slab: refused or no tunnelling (issue 8)", &make_hard_impact_scene},
       {"hard_avalanche", "bonded block crushed past its peak: energy balance of the bond avalanche (issue 8)", &make_hard_avalanche_scene},
+      {"creep_assembly", "hexagonal assembly under constant stress, creep steps in physical time against J(t)/J(0)", &make_creep_assembly_scene},
       {"kirsch", "elastic far field around a circular hole vs Kirsch (issue 5)", &make_kirsch_scene},
     };
     return scenes;
