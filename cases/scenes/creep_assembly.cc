@@ -1,11 +1,13 @@
 // Creep of an unbonded, frictional hexagonal assembly under constant stress, advanced in
 // physical time by creep steps (dem/creep.h, docs/creep.md).
 //
-// Equal discs on a hexagonal lattice (rows along x, touching: the stress-free reference) rest
-// on a fixed floor and against a fixed left wall; constant forces on the boundary grains load
-// it: the top row (not offset: an odd number of rows) by p (2R) each downward (vertical stress p), the last ball of every row by
-// q (sqrt(3) R) toward the left wall (horizontal stress q). All contacts are compressed
-// (q > nu_2D p) and, as q != p, the diagonal contacts carry shear forces too.
+// Equal discs on a hexagonal lattice of vertical columns (touching: the stress-free reference)
+// in a box periodic in x rest on a fixed floor; a constant force p sqrt(3) R down on the top
+// ball of every column loads it (vertical stress p, no lateral strain: the period is fixed,
+// a zero displacement that the creep scales like any other). The vertical contacts and the
+// +-30 degree ones are all compressed, and the inclined ones carry shear forces too. (Rows
+// along x instead leave the horizontal contacts at zero force under this load, and side walls
+// or side forces leave boundary contacts with almost no normal force: not linear.)
 //
 // What it shows:
 //  - When every chain (normal and shear, ball-ball and ball-wall) has the same shape (the same
@@ -70,10 +72,10 @@ namespace cairn
     /// One creep run: its strains at the sample times and at every creep step, and its cost.
     struct CreepRun
     {
-      double              t0 = 0, eyy0 = 0, exx0 = 0; ///< the instantaneous state
-      std::vector<double> t, ratio_yy, ratio_xx;      ///< at every creep step
-      std::vector<double> sample_t, sample_yy, sample_xx;
-      double              max_error_yy = 0, max_error_xx = 0; ///< against the closed form
+      double              t0 = 0, eyy0 = 0, emid0 = 0; ///< the instantaneous state
+      std::vector<double> t, ratio_yy, ratio_mid;      ///< at every creep step
+      std::vector<double> sample_t, sample_yy, sample_mid;
+      double              max_error_yy = 0, max_error_mid = 0; ///< against the closed form
       double              min_step = HUGE_VAL, max_step = 0;  ///< creep steps but the last
       double              last_step = 0;
       std::uint64_t       creep_steps = 0, explicit_steps = 0, shrunk = 0;
@@ -96,17 +98,15 @@ namespace cairn
         d.friction  = 10;          // no slip
         declare_dem_parameters(prm, d);
         prm.enter_subsection("Assembly");
-        prm.declare_entry("columns", "10", dealii::Patterns::Integer(2), "Balls per row.");
-        prm.declare_entry("rows", "9", dealii::Patterns::Integer(3),
-                          "Rows of the lattice; odd, so that the top row is not offset and its "
-                          "last ball rests on two balls below (an offset one would roll off).");
+        prm.declare_entry("columns", "10", dealii::Patterns::Integer(2),
+                          "Columns of the lattice (even: the box is periodic in x).");
+        prm.declare_entry("rows", "10", dealii::Patterns::Integer(2), "Balls per column.");
         prm.declare_entry("radius", "0.01", dealii::Patterns::Double(), "m");
         prm.declare_entry("density", "2650", dealii::Patterns::Double(), "kg/m^3");
         prm.declare_entry("vertical stress", "1500", dealii::Patterns::Double(),
                           "p (Pa, unit thickness): force p 2R down on every top-row ball.");
-        prm.declare_entry("lateral ratio", "0.5", dealii::Patterns::Double(),
-                          "q/p: force q sqrt(3) R toward the left wall on the last ball of "
-                          "every row.");
+        prm.declare_entry("ramp steps", "5000", dealii::Patterns::Integer(100),
+                          "Explicit steps over which the loads grow to their value.");
         prm.leave_subsection();
         prm.enter_subsection("Creep");
         prm.declare_entry("duration", "1728000", dealii::Patterns::Double(),
@@ -153,15 +153,14 @@ namespace cairn
         R_       = prm.get_double("radius");
         rho_     = prm.get_double("density");
         p_       = prm.get_double("vertical stress");
-        lateral_ = prm.get_double("lateral ratio");
+        ramp_    = prm.get_integer("ramp steps");
         prm.leave_subsection();
-        if (rows_ % 2 == 0)
-          throw InputError("Assembly/rows: must be odd (the top row's last ball would roll off "
-                           "an offset row), got " + std::to_string(rows_));
+        if (cols_ % 2)
+          throw InputError("Assembly/columns: must be even (periodic in x), got " +
+                           std::to_string(cols_));
         require_positive("Assembly/radius", R_);
         require_positive("Assembly/density", rho_);
         require_positive("Assembly/vertical stress", p_);
-        require_positive("Assembly/lateral ratio", lateral_);
         prm.enter_subsection("Creep");
         duration_                     = prm.get_double("duration");
         creep_.initial_step           = prm.get_double("initial step");
@@ -197,17 +196,17 @@ namespace cairn
         const double tr = shape.retardation;
 
         CsvWriter history(ctx.output_dir / "history.csv",
-                          {"t_s", "step_s", "ratio_yy", "ratio_xx", "closed_form",
+                          {"t_s", "step_s", "ratio_strain", "ratio_middle", "closed_form",
                            "force_change", "unbalanced_ratio", "explicit_steps", "cracks"},
                           ctx.comm);
         const CreepRun main = simulate(ctx, creep_, {}, &history, true);
         const double   g_end = main.t.empty() ? 1.0 : closed_form(main.t.back(), main.t0);
         ctx.pcout << "creep_assembly: " << (homogeneous_ ? "same" : "different")
-                  << " chain shapes; instantaneous strain eps_yy " << main.eyy0 << ", eps_xx "
-                  << main.exx0 << "; at t = " << (main.t.empty() ? 0.0 : main.t.back())
+                  << " chain shapes; instantaneous strain eps " << main.eyy0 << ", middle displacement "
+                  << main.emid0 << "; at t = " << (main.t.empty() ? 0.0 : main.t.back())
                   << " s eps/eps_0 " << (main.ratio_yy.empty() ? 1.0 : main.ratio_yy.back())
                   << " (closed form " << g_end << "); largest error " << main.max_error_yy
-                  << " (yy), " << main.max_error_xx << " (xx); " << main.creep_steps
+                  << " (strain), " << main.max_error_mid << " (middle); " << main.creep_steps
                   << " creep steps, " << main.explicit_steps << " explicit steps"
                   << std::endl;
 
@@ -217,14 +216,14 @@ namespace cairn
         summary.set("relaxation_time_s", law.normal.tau());
         summary.set("maxwell_time_s", law.normal.is_kelvin() ? -1.0 : 1.0 / shape.inv_maxwell);
         summary.set("strain_instantaneous_yy", main.eyy0);
-        summary.set("strain_instantaneous_xx", main.exx0);
+        summary.set("displacement_instantaneous_middle_m", main.emid0);
         summary.set("time_final_s", main.t.empty() ? main.t0 : main.t.back());
         summary.set("creep_ratio_final_yy", main.ratio_yy.empty() ? 1.0 : main.ratio_yy.back());
-        summary.set("creep_ratio_final_xx", main.ratio_xx.empty() ? 1.0 : main.ratio_xx.back());
+        summary.set("creep_ratio_final_middle", main.ratio_mid.empty() ? 1.0 : main.ratio_mid.back());
         summary.set("creep_ratio_closed_form_final", g_end);
         summary.set("max_relative_error_yy", main.max_error_yy);
-        summary.set("max_relative_error_xx", main.max_error_xx);
-        summary.set("max_relative_error", std::max(main.max_error_yy, main.max_error_xx));
+        summary.set("max_relative_error_middle", main.max_error_mid);
+        summary.set("max_relative_error", std::max(main.max_error_yy, main.max_error_mid));
         summary.set("creep_steps", static_cast<long>(main.creep_steps));
         summary.set("creep_steps_shrunk", static_cast<long>(main.shrunk));
         summary.set("explicit_steps", static_cast<long>(main.explicit_steps));
@@ -247,8 +246,8 @@ namespace cairn
             write_svg_plot(ctx.output_dir / "creep.svg",
                            {"Creep of the assembly: strain / instantaneous strain", "t (s)",
                             "eps/eps_0", true, false},
-                           {{"eps_yy", main.t, main.ratio_yy, true},
-                            {"eps_xx", main.t, main.ratio_xx, true},
+                           {{"eps", main.t, main.ratio_yy, true},
+                            {"middle of the columns", main.t, main.ratio_mid, true},
                             {"closed form J(t)/J(0)", main.t, closed, false, true}});
           }
       }
@@ -265,37 +264,49 @@ namespace cairn
         return kmj(t) / kmj(t0);
       }
 
-      /// Initial (stress-free) position of ball `id`.
+      /**
+       * Initial position of ball `id`: the lattice at spacing 2R (1 - 1e-12), so that every
+       * neighbour pair and every ball on a wall touches from the first step (at exactly 2R,
+       * rounding decides). A contact that forms later starts its shear spring where it
+       * touches, not in the reference: an eigenstrain that the creep of the others does not
+       * scale (measured: 0.5 % off j(t)/j(0)). The prestress K_m 2R 1e-12 ~ 2e-6 N is 1e-7 of
+       * the contact forces.
+       */
       Vec2 initial_position(long id) const
       {
-        const long r = id / cols_, c = id % cols_;
-        return Vec2(R_ * (1 + 2 * c + (r % 2)), R_ * (1 + std::sqrt(3.0) * r));
+        const long   c = id / rows_, r = id % rows_;
+        const double a = R_ * (1 - 1e-12);
+        return Vec2(a * std::sqrt(3.0) * (c + 0.5), a * (1 + 2 * r + (c % 2)));
       }
 
-      /// Vertical strain (top row against the floor) and horizontal strain (last ball of every
-      /// row against the left wall), compression negative; on rank 0, broadcast.
-      void strains(const dem::Simulation &sim, double &eyy, double &exx) const
+      /// The constant force on ball `id`: p sqrt(3) R down on the top ball of every column.
+      Vec2 load(long id) const
+      {
+        return id % rows_ == rows_ - 1 ? Vec2(0, -p_ * std::sqrt(3.0) * R_) : Vec2::Zero();
+      }
+
+      /// Two displacement measures, compression negative, on rank 0 and broadcast: the strain
+      /// of the specimen (mean vertical displacement of the top balls over the height) and
+      /// the mean vertical displacement of the balls in the middle of every column (m).
+      void strains(const dem::Simulation &sim, double &eyy, double &emid) const
       {
         const auto all = sim.gather_balls();
         double     e[2] = {0, 0};
         if (!all.empty())
           {
-            const double H = initial_position(rows_ * cols_ - 1).y() + R_;
-            double       W = 0;
-            for (long r = 0; r < rows_; ++r)
-              W = std::max(W, initial_position(r * cols_ + cols_ - 1).x() + R_);
+            const double H = initial_position(rows_ - 1).y() + R_;
             for (const auto &b : all)
               {
                 const Vec2 x0 = initial_position(b.id);
-                if (b.id / cols_ == rows_ - 1)
+                if (b.id % rows_ == rows_ - 1)
                   e[0] += (b.x.y() - x0.y()) / H / cols_;
-                if (b.id % cols_ == cols_ - 1)
-                  e[1] += (b.x.x() - x0.x()) / W / rows_;
+                if (b.id % rows_ == rows_ / 2)
+                  e[1] += (b.x.y() - x0.y()) / cols_;
               }
           }
         MPI_Bcast(e, 2, MPI_DOUBLE, 0, sim.comm());
         eyy = e[0];
-        exx = e[1];
+        emid = e[1];
       }
 
       /// Touching contacts and mean |f_s| / mean f_n of the ball-ball contacts (rank 0, bcast).
@@ -323,31 +334,30 @@ namespace cairn
                         const std::vector<double> &sample_times, CsvWriter *history,
                         bool verbose) const
       {
-        const double h = std::sqrt(3.0) * R_;
-        dem::Domain  domain;
-        domain.lo = Vec2(-2 * R_, -2 * R_);
-        domain.hi = Vec2(2 * R_ * (cols_ + 2), h * rows_ + 4 * R_);
+        dem::Domain domain;
+        domain.lo       = Vec2(0, -2 * R_);
+        domain.hi       = Vec2(cols_ * std::sqrt(3.0) * R_ * (1 - 1e-12), 2 * R_ * (rows_ + 2));
+        domain.periodic = {{true, false}};
+        const double    width = domain.hi.x();
         dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
-        const double    top = h * rows_ + 2 * R_, right = 2 * R_ * (cols_ + 1);
-        dem::Wall       floor, left;
-        floor.p0 = Vec2(-R_, 0); // inward normal +y
-        floor.p1 = Vec2(right, 0);
-        left.p0  = Vec2(0, top); // inward normal +x
-        left.p1  = Vec2(0, -R_);
+        dem::Wall       floor;
+        floor.p0 = Vec2(-width, 0); // inward normal +y; longer than the box: no seam
+        floor.p1 = Vec2(2 * width, 0);
         sim.add_wall(floor);
-        sim.add_wall(left);
         for (long id = 0; id < rows_ * cols_; ++id)
           {
-            auto b = dem::Simulation::make_ball(id, initial_position(id), R_, rho_);
-            if (id / cols_ == rows_ - 1)
-              b.f_ext.y() -= p_ * 2 * R_;
-            if (id % cols_ == cols_ - 1)
-              b.f_ext.x() -= lateral_ * p_ * h;
-            if (getenv("CREEP_FIXROT"))
-              b.fixity = dem::dof_rotation;
-            sim.add_ball(b);
+            sim.add_ball(dem::Simulation::make_ball(id, initial_position(id), R_, rho_));
           }
         sim.setup();
+        // The loads grow linearly over the ramp (100 increments), then are held: a sudden load
+        // would make the weakly loaded contacts open and close again in the transient (each
+        // re-formed contact an eigenstrain, see initial_position).
+        for (int k = 1; k <= 100; ++k)
+          {
+            for (long id = 0; id < rows_ * cols_; ++id)
+              sim.set_external_force(id, 0.01 * k * load(id));
+            sim.cycle(std::max<std::uint64_t>(1, ramp_ / 100));
+          }
 
         CreepRun          run;
         dem::CreepStepper stepper(cp);
@@ -355,7 +365,7 @@ namespace cairn
         stepper.equilibrate(sim, ok);
         run.converged = ok;
         run.t0        = sim.time();
-        strains(sim, run.eyy0, run.exx0);
+        strains(sim, run.eyy0, run.emid0);
         contact_measures(sim, run.contacts0, run.shear_over_normal);
 
         const auto start = std::chrono::steady_clock::now();
@@ -369,14 +379,14 @@ namespace cairn
               next_sample < sample_times.size() ? sample_times[next_sample] : duration_;
             const dem::CreepStepReport r = stepper.step(sim, target - sim.time());
             run.converged = run.converged && r.converged;
-            double eyy, exx;
-            strains(sim, eyy, exx);
+            double eyy, emid;
+            strains(sim, eyy, emid);
             const double g = closed_form(r.time, run.t0);
             run.t.push_back(r.time);
             run.ratio_yy.push_back(eyy / run.eyy0);
-            run.ratio_xx.push_back(exx / run.exx0);
+            run.ratio_mid.push_back(emid / run.emid0);
             run.max_error_yy = std::max(run.max_error_yy, std::abs(eyy / run.eyy0 / g - 1));
-            run.max_error_xx = std::max(run.max_error_xx, std::abs(exx / run.exx0 / g - 1));
+            run.max_error_mid = std::max(run.max_error_mid, std::abs(emid / run.emid0 / g - 1));
             if (sim.time() < duration_)
               {
                 run.min_step = std::min(run.min_step, r.step);
@@ -387,10 +397,10 @@ namespace cairn
               {
                 run.sample_t.push_back(sim.time());
                 run.sample_yy.push_back(eyy / run.eyy0);
-                run.sample_xx.push_back(exx / run.exx0);
+                run.sample_mid.push_back(emid / run.emid0);
               }
             if (history)
-              history->row({r.time, r.step, eyy / run.eyy0, exx / run.exx0, g, r.force_change,
+              history->row({r.time, r.step, eyy / run.eyy0, emid / run.emid0, g, r.force_change,
                             r.ratio, static_cast<double>(r.explicit_steps),
                             static_cast<double>(r.cracks_total)});
             const auto now = std::chrono::steady_clock::now();
@@ -441,9 +451,9 @@ namespace cairn
           for (std::size_t k = 0; k < n; ++k)
             {
               const double g = closed_form(r.sample_t[k], r.t0);
-              cf = std::max({cf, std::abs(r.sample_yy[k] / g - 1), std::abs(r.sample_xx[k] / g - 1)});
+              cf = std::max({cf, std::abs(r.sample_yy[k] / g - 1), std::abs(r.sample_mid[k] / g - 1)});
               rf = std::max({rf, std::abs(r.sample_yy[k] / ref.sample_yy[k] - 1),
-                             std::abs(r.sample_xx[k] / ref.sample_xx[k] - 1)});
+                             std::abs(r.sample_mid[k] / ref.sample_mid[k] - 1)});
             }
           if (n < static_cast<std::size_t>(samples_))
             rf = HUGE_VAL; // a run that missed a sample time cannot be compared
@@ -485,7 +495,8 @@ namespace cairn
       DemConfig            dem_;
       dem::CreepParameters creep_;
       long                 cols_ = 0, rows_ = 0, samples_ = 0;
-      double               R_ = 0, rho_ = 0, p_ = 0, lateral_ = 0, duration_ = 0;
+      std::uint64_t        ramp_ = 0;
+      double               R_ = 0, rho_ = 0, p_ = 0, duration_ = 0;
       std::vector<double>  table_;
       double               reference_step_ = 0;
       bool                 homogeneous_    = false;
