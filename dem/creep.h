@@ -94,16 +94,25 @@ namespace cairn::dem
     return du;
   }
 
-  /// The relative force drop K_m du_c/|f| the creep step would cause in a chain (0 at f = 0).
+  /// The force a chain loses in the creep step, K_m du_c (without the clamp).
   template <typename Chain>
-  double creep_drop(const ChainCreepStep &c, const Chain &s)
+  double creep_force_loss(const ChainCreepStep &c, const Chain &s)
   {
-    if (s.f == 0.0)
-      return 0.0;
     double du = c.kelvin(s.f, s.uk);
     if constexpr (std::is_same_v<Chain, ViscoelasticUnit::State>)
       du += c.dashpot(s.f);
-    return c.km * du / s.f; // du has the sign of f when the chain creeps forward
+    return c.km * du;
+  }
+
+  /// The relative drop of a contact's force in the creep step: |(K_m du_c) of the normal and
+  /// the shear chain| over |(f_n, f_s)| (a chain's own force can be near 0, the shear chain of a
+  /// contact along a principal direction: its own ratio would say nothing about the contact).
+  template <typename Chain>
+  double contact_drop(const ContactCreepStep &c, const Chain &n, const Chain &t)
+  {
+    const double f = std::hypot(n.f, t.f);
+    return f > 0 ? std::hypot(creep_force_loss(c.normal, n), creep_force_loss(c.shear, t)) / f
+                 : 0.0;
   }
 
   /// Creep steps of the laws: the linear law does not creep.
@@ -134,22 +143,18 @@ namespace cairn::dem
     creep_chain(c.shear, false, s.shear);
   }
 
-  /// Largest relative force drop of the contact's chains in the creep step.
+  /// The relative drop of the contact's force in the creep step (contact_drop).
   inline double contact_creep_drop(const ContactCreepStep &, const LinearLaw::State &)
   {
     return 0.0;
   }
   inline double contact_creep_drop(const ContactCreepStep &c, const KelvinContactState &s)
   {
-    if (!s.loaded())
-      return 0.0;
-    return std::max(creep_drop(c.normal, s.normal), creep_drop(c.shear, s.shear));
+    return s.loaded() ? contact_drop(c, s.normal, s.shear) : 0.0;
   }
   inline double contact_creep_drop(const ContactCreepStep &c, const ViscoelasticContactState &s)
   {
-    if (!s.loaded)
-      return 0.0;
-    return std::max(creep_drop(c.normal, s.normal), creep_drop(c.shear, s.shear));
+    return s.loaded ? contact_drop(c, s.normal, s.shear) : 0.0;
   }
 
   /// The force of one touching contact or intact bond, named by its pair (for a wall contact
@@ -174,8 +179,9 @@ namespace cairn::dem
     /// re-equilibration), relative to the mean force at its start: above it the next step is
     /// halved; below it the next step grows by min(growth, 0.9 tolerance/change).
     double force_change_tolerance = 1e-2;
-    /// Largest relative force drop K_m du_c/f of any chain in the creep step (step 2): the
-    /// step is halved before it is taken until it is below this (keeps forces positive).
+    /// Largest relative drop of a contact's force in the creep step (step 2; contact_drop):
+    /// the step is halved before it is taken until it is below this (keeps the forces
+    /// positive, the Coulomb cap mu f_n away from f_s and the equilibrium short).
     double maximum_drop = 0.5;
     long   crack_budget = 10; ///< bonds broken per creep step; above it the next step is halved
     double equilibrium_ratio = 1e-6;     ///< unbalanced-force ratio of an equilibrium
@@ -200,7 +206,7 @@ namespace cairn::dem
     double        time = 0.0;         ///< physical time at its end (s)
     double        step = 0.0;         ///< Delta t taken (s)
     double        next_step = 0.0;    ///< Delta t of the next step (s)
-    double        drop = 0.0;         ///< largest relative force drop of a chain in step 2
+    double        drop = 0.0;         ///< largest relative drop of a contact's force in step 2
     double        force_change = 0.0; ///< largest force change over the step / mean force
     double        ratio = 0.0;        ///< unbalanced-force ratio at the end of the equilibrium
     long          cracks = 0;         ///< bonds broken in this step

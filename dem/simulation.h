@@ -387,8 +387,8 @@ namespace cairn::dem
      * happens to the chains of a law that does not creep (linear), but the time advances.
      */
     void advance_creep(double dt);
-    /// The largest relative force drop K_m du_c/f of any chain that advance_creep(dt) would
-    /// cause (all ranks), without changing anything.
+    /// The largest relative drop of a contact's force (dem/creep.h, contact_drop) that
+    /// advance_creep(dt) would cause (all ranks), without changing anything.
     double max_creep_drop(double dt) const;
     /// Forces of all touching contacts (ball-ball once, ball-wall) and intact bonds, on rank 0,
     /// sorted by (key, bond); empty elsewhere. Collective.

@@ -79,6 +79,6 @@ set(_tunnel_prm ${CMAKE_SOURCE_DIR}/cases/tunnel.prm)
 # checkpoint and bad-input tests.
 set(_spec ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_specimen/specimen.csv)
 
-foreach(area dem bonds lab far_field coupling tunnel hard_cases reliability bad_input)
+foreach(area dem bonds lab far_field coupling tunnel hard_cases reliability bad_input creep)
   include(${CMAKE_CURRENT_SOURCE_DIR}/areas/${area}.cmake)
 endforeach()

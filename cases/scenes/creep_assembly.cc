@@ -120,7 +120,9 @@ namespace cairn
                           "Largest change of a contact force over a creep step, over the mean "
                           "force: above it the next step is halved.");
         prm.declare_entry("maximum drop", "0.5", dealii::Patterns::Double(),
-                          "Largest relative force drop K_m du_c/f of a chain in a creep step.");
+                          "Largest relative drop of a contact's force, |K_m du_c| of its two "
+                          "chains over |(f_n, f_s)|, in a creep step: the step is halved until "
+                          "it is below.");
         prm.declare_entry("crack budget", "10", dealii::Patterns::Integer(0),
                           "Bonds broken per creep step above which the next one is halved.");
         prm.declare_entry("equilibrium ratio", "1e-7", dealii::Patterns::Double(),
@@ -218,10 +220,10 @@ namespace cairn
         summary.set("strain_instantaneous_yy", main.eyy0);
         summary.set("displacement_instantaneous_middle_m", main.emid0);
         summary.set("time_final_s", main.t.empty() ? main.t0 : main.t.back());
-        summary.set("creep_ratio_final_yy", main.ratio_yy.empty() ? 1.0 : main.ratio_yy.back());
+        summary.set("creep_ratio_final", main.ratio_yy.empty() ? 1.0 : main.ratio_yy.back());
         summary.set("creep_ratio_final_middle", main.ratio_mid.empty() ? 1.0 : main.ratio_mid.back());
         summary.set("creep_ratio_closed_form_final", g_end);
-        summary.set("max_relative_error_yy", main.max_error_yy);
+        summary.set("max_relative_error_strain", main.max_error_yy);
         summary.set("max_relative_error_middle", main.max_error_mid);
         summary.set("max_relative_error", std::max(main.max_error_yy, main.max_error_mid));
         summary.set("creep_steps", static_cast<long>(main.creep_steps));

@@ -89,14 +89,14 @@ TEST(Creep, NormalChainIsClampedAtZeroAndTheDropIsItsLoss)
 {
   // K_m/K_k = 3: a long step from the instantaneous state takes du_c ~ F/K_k, K_m du_c = 3 F:
   // the normal chain stops at 0 (no tension), the shear chain (no clamp) goes to F - 3F.
-  // creep_drop predicts K_m du_c/F before the step. Exact arithmetic on these numbers up to
-  // exp(-1000) = 0: 1e-12.
+  // contact_drop predicts |K_m du_c| over |(f_n, f_s)| before the step, 3 for both chains
+  // alike. Exact arithmetic on these numbers up to exp(-1000) = 0: 1e-12.
   const ViscoelasticUnit u = ViscoelasticUnit::kelvin(3e7, 1e7, 1e7); // t_r = 1 s
   const ChainCreepStep   c = ChainCreepStep::of(u, 1000.0);
   KelvinContactState     st;
   st.normal = {100.0, 0.0};
   st.shear  = {100.0, 0.0};
-  EXPECT_NEAR(creep_drop(c, st.normal), 3.0, 1e-12);
+  EXPECT_NEAR(contact_drop({c, c}, st.normal, st.shear), 3.0, 1e-12);
   creep_chain(c, true, st.normal);
   creep_chain(c, false, st.shear);
   EXPECT_EQ(st.normal.f, 0.0);
