@@ -6,6 +6,7 @@ set(CAIRN_DEM_SOURCES
   error.cc
   neighbor_search.cc
   simulation.cc
+  creep.cc
   lab/genesis.cc)
 add_library(cairn_dem ${CAIRN_DEM_SOURCES})
 target_include_directories(cairn_dem PUBLIC ${CMAKE_SOURCE_DIR})
