@@ -37,8 +37,7 @@ namespace cairn::dem
       }
     // The grid is capped at 4 cells per ball (plus 64), by making the cells larger (any size
     // of at least the reach finds every pair): an absurd extent against the cell size (a ball
-    // far away, a huge domain against tiny radii) would otherwise allocate nx*ny cells
-    // (issue 7).
+    // far away, a huge domain against tiny radii) would otherwise allocate nx*ny cells.
     const double ex = hi.x() - lo.x(), ey = hi.y() - lo.y();
     if (!std::isfinite(ex) || !std::isfinite(ey))
       throw std::runtime_error("neighbour search: a ball position is not finite (the run is "

@@ -51,7 +51,7 @@ namespace cairn::tunnel
 
     /// Measured UCS of the seed material: cases/lab/seed_uniaxial.prm (16 x 32 m, walled
     /// genesis with the floaters kept, platens at 0.025 m/s) over 5 seeds, 40.8 +- 1.4 MPa
-    /// (README "Bonded-particle rock"); with Specimen/floaters = remove (a material with holes
+    /// (docs/lab_calibration.md); with Specimen/floaters = remove (a material with holes
     /// where the floaters were) 33.1 +- 2.2 MPa.
     static constexpr double default_sigma_c       = 40.8e6;
     static constexpr double default_sigma_c_holes = 33.1e6;

@@ -155,7 +155,7 @@ namespace cairn::tunnel
                       {"Kirsch, side wall", rm, kss, false, true}});
   }
 
-  /// The depth of failure (README: windows 2 R_mean wide slid outward from the wall within
+  /// The depth of failure (docs/tunnel.md: windows 2 R_mean wide slid outward from the wall within
   /// +-15 degrees of the sigma_max axis on each side, failed when the broken fraction of
   /// their initial bonds reaches `failure density`; a notch's depth is the outer edge of its
   /// failed windows contiguous with the wall; r_f the deeper notch), the wall's convergence

@@ -65,7 +65,7 @@ namespace cairn::tunnel
     prm.declare_entry("sigma_c", "0", dealii::Patterns::Double(),
                       "UCS of the particle material (Pa) for Martin's depth of failure "
                       "and the zone size; 0 = the value measured by cases/lab/"
-                      "seed_uniaxial.prm for the Table 2 material (README): 40.8 MPa, "
+                      "seed_uniaxial.prm for the Table 2 material (docs/tunnel.md): 40.8 MPa, "
                       "33.1 MPa with Specimen/floaters = remove.");
     prm.declare_entry("sigma_max over sigma_c", "1.0", dealii::Patterns::Double(),
                       "Sets the in-situ stress: sigma_max = 3 sigma1 - sigma3 (wall).");
@@ -102,7 +102,7 @@ namespace cairn::tunnel
                       "Relative error of the zone's mean stress at the in-situ state.");
     prm.declare_entry("failure density", "0.1", dealii::Patterns::Double(),
                       "Depth of failure: a window (2 R_mean wide, +-15 degrees) is failed "
-                      "when this fraction of its bonds broke (README). May differ on "
+                      "when this fraction of its bonds broke (docs/tunnel.md). May differ on "
                       "--resume: a finished run resumed from its last checkpoint re-reads "
                       "its depth with another value in seconds.");
     prm.leave_subsection();
@@ -225,7 +225,7 @@ namespace cairn::tunnel
             << (p.sigma1 - p.sigma3) / 1e6 << " MPa) out to " << 6.0
             << " a, where the pre-analysis stops: the zone is "
             << "that wide, not where failure can reach; set Tunnel/zone radius "
-            << "(the README's studies use 25-35 m at these loads)" << std::endl;
+            << "(docs/tunnel.md uses 25-35 m at these loads)" << std::endl;
     // The packing: balls with centres in the disc r <= r_out + 2 R_max, so that every
     // contact with its middle inside the band (weight > 0) exists: missing partners at the
     // edge would push the band outward by about (R/W) sigma (measured: 2.5 % of the stress).

@@ -945,7 +945,7 @@ namespace cairn::dem
     for (const auto &b : s.balls)
       std::fprintf(f, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g\n", static_cast<long long>(b.id),
                    b.x.x(), b.x.y(), b.radius, b.mass, b.inertia);
-    // Checked (issue 7): a full disk must not leave a truncated specimen behind. Rank 0 only:
+    // Checked: a full disk must not leave a truncated specimen behind. Rank 0 only:
     // the driver stops the other ranks (cases/driver/driver.cc, agree_on_failure).
     const bool failed = std::fflush(f) != 0 || std::ferror(f);
     if (std::fclose(f) != 0 || failed)
@@ -987,7 +987,7 @@ namespace cairn::dem
       }
     if (!box || s.balls.empty())
       throw InputError("Specimen/load from: " + path + " is not a cairn specimen file");
-    // Every value a hand-edited or corrupt file can get wrong (issue 7): one line naming the
+    // Every value a hand-edited or corrupt file can get wrong: one line naming the
     // ball.
     auto num = [](double v) {
       std::ostringstream o;

@@ -56,7 +56,7 @@ add_test(NAME coupling.tunnel_has_cracks
           "cracks_total > 50" "depth_of_failure_ratio > 1.05" "dem_balls > 5000")
 set_tests_properties(coupling.tunnel_has_cracks PROPERTIES FIXTURES_REQUIRED tunnel_small_2ranks)
 # The depth of failure read again from the run's own files by an independent implementation
-# of the README's definition (tests/regression/depth_of_failure.py: the same windows, threshold
+# of the definition in docs/tunnel.md (tests/regression/depth_of_failure.py: the same windows, threshold
 # and bridging, from cracks.csv and the summary's bond count); tolerance 1e-9 a, the same
 # arithmetic on positions stored to 9 digits (a crack within 1e-8 m of a window edge would show
 # as a whole step, 0.004 a). Then the finished run, copied, is resumed from its last checkpoint

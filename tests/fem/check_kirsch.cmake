@@ -1,6 +1,6 @@
 # Checks the summary.json of cases/verification/kirsch.prm against Kirsch
 # (REFERENCE.md 4.1): cmake -DSUMMARY=<summary.json> -P check_kirsch.cmake
-# Tolerances (issue 5): 0.5 % for sigma_theta and u_r at the crown and the side
+# Tolerances: 0.5 % for sigma_theta and u_r at the crown and the side
 # wall. The Kirsch values themselves are checked against the closed forms at
 # the wall (3 sigma1 - sigma3, 3 sigma3 - sigma1, -(a/2G)(P + Q(3 - 4 nu)))
 # for the case's inputs: 20, 10 MPa, a = 13 m, E = 10 GPa, nu = 0.25.

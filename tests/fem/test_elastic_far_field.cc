@@ -159,7 +159,7 @@ TEST(ElasticFarField, PointForcesAreConsistentWithEvaluation)
 // (b) Kirsch at the crown and the side wall with the in-situ tractions held on
 // a box of half-width R = 100 a (far field >= 20 a). Test mesh: Q2, 32 cells
 // around the hole, geometric rings (square cells), one global refinement:
-// about 27k dofs. Tolerance 0.5 % for sigma_theta and u_r (issue 5). Error
+// about 27k dofs. Tolerance 0.5 % for sigma_theta and u_r. Error
 // budget: (i) the finite box changes the wall values by about 0.5 (a/R)^2
 // (measured 1.8 % for u_r at the crown with R = 20 a, 0.45 % with 40 a,
 // 0.1 % with 80 a: see fem/README.md), here below 0.1 %; (ii) the

@@ -1,4 +1,4 @@
-// Issue 7: the blow-up guards (each triggered here) and checkpoint/resume of the engine with
+// The blow-up guards (each triggered here) and checkpoint/resume of the engine with
 // every contact law, servo walls and the energy accumulators. Reference for resume: the same
 // run uninterrupted; tolerance 0 (bitwise), on 1 and 2 ranks (unit_tests_2ranks).
 #include <gtest/gtest.h>

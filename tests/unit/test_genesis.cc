@@ -1,4 +1,4 @@
-// Periodic specimen genesis and tiling (issue 4): the cell reaches its porosity and stress
+// Periodic specimen genesis and tiling: the cell reaches its porosity and stress
 // targets, checked by a brute-force Love-Weber sum over the returned balls, and a 2 x 2 tiling
 // of the cell has exactly the cell's periodic-image contacts at its seams.
 #include <gtest/gtest.h>

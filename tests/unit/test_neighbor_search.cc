@@ -91,7 +91,7 @@ TEST(NeighborSearch, PeriodicImagesFindPairsAcrossTheSeam)
     EXPECT_TRUE(ref[k] == got[k]);
 }
 
-// Issue 7: a ball far away from the others (1e12 m against radii of 1 mm) must not make the
+// A ball far away from the others (1e12 m against radii of 1 mm) must not make the
 // cell grid allocate (extent / cell size)^2 cells: the grid is capped at 4 cells per ball.
 // The pairs are still exactly the brute-force ones.
 TEST(NeighborSearch, FarAwayBallDoesNotBlowUpTheGrid)
