@@ -18,9 +18,7 @@
 #include <deal.II/lac/petsc_precondition.h>
 #include <deal.II/lac/petsc_solver.h>
 
-#include <petscmat.h>
 #include <petscsys.h>
-#include <petscvec.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparsity_tools.h>
 
@@ -327,112 +325,7 @@ namespace cairn::fem
     return k.far_field_stress();
   }
 
-  // ------------------------------------------------------------ the direct solver
-
-  /**
-   * A MUMPS Cholesky factorization of the whole matrix on every rank, kept for all right-hand
-   * sides: each rank gathers the matrix (MatCreateRedundantMatrix) and the right-hand side
-   * (VecScatterCreateToAll), factorizes and solves the whole system alone, and keeps its own
-   * rows of the solution. MUMPS spread over several ranks adds the contribution blocks that
-   * reach a front from another rank in the order in which the messages arrive, so two runs on
-   * 2 ranks differed in the last bits (tests/fem/test_far_field_repeat.cc); within one rank it
-   * does the same operations in the same order every time. Every rank holds the whole factor:
-   * this suits the far fields of the coupling (1e4-1e5 dofs in 2D, factors of a few 10 MB).
-   * One rank uses the matrix and the vectors as they are.
-   */
-  template <int dim>
-  class ElasticFarField<dim>::DirectSolver
-  {
-  public:
-    DirectSolver(const MPI_Comm comm, const LA::MPI::SparseMatrix &A)
-      : parallel_(Utilities::MPI::n_mpi_processes(comm) > 1)
-    {
-      const Mat a = A;
-      if (parallel_)
-        check(MatCreateRedundantMatrix(a, Utilities::MPI::n_mpi_processes(comm),
-                                       MPI_COMM_NULL, MAT_INITIAL_MATRIX, &whole_));
-      const Mat m = parallel_ ? whole_ : a;
-      check(MatGetFactor(m, MATSOLVERMUMPS, MAT_FACTOR_CHOLESKY, &factor_));
-      // Approximate minimum fill ordering (MUMPS ICNTL(7) = 2).
-      check(MatMumpsSetIcntl(factor_, 7, 2));
-      MatFactorInfo info;
-      check(MatFactorInfoInitialize(&info));
-      check(MatCholeskyFactorSymbolic(factor_, m, nullptr, &info));
-      check(MatCholeskyFactorNumeric(factor_, m, &info));
-      MatFactorError error;
-      check(MatFactorGetError(factor_, &error));
-      failed_ = error != MAT_FACTOR_NOERROR;
-    }
-
-    ~DirectSolver()
-    {
-      VecDestroy(&x_whole_);
-      VecDestroy(&b_whole_);
-      VecScatterDestroy(&gather_);
-      MatDestroy(&factor_);
-      MatDestroy(&whole_);
-    }
-
-    DirectSolver(const DirectSolver &) = delete;
-    DirectSolver &
-    operator=(const DirectSolver &) = delete;
-
-    /// The factorization failed (a singular matrix).
-    bool
-    failed() const
-    {
-      return failed_;
-    }
-
-    /// x = A^-1 b; x is an owned vector with the layout of b.
-    void
-    solve(const LA::MPI::Vector &b, LA::MPI::Vector &x)
-    {
-      if (!parallel_)
-        {
-          check(MatSolve(factor_, b, x));
-          return;
-        }
-      if (!gather_)
-        {
-          check(VecScatterCreateToAll(b, &gather_, &b_whole_));
-          check(VecDuplicate(b_whole_, &x_whole_));
-        }
-      check(VecScatterBegin(gather_, b, b_whole_, INSERT_VALUES, SCATTER_FORWARD));
-      check(VecScatterEnd(gather_, b, b_whole_, INSERT_VALUES, SCATTER_FORWARD));
-      check(MatSolve(factor_, b_whole_, x_whole_));
-      // This rank's rows of the whole solution.
-      PetscInt begin, end;
-      check(VecGetOwnershipRange(x, &begin, &end));
-      const PetscScalar *whole;
-      PetscScalar       *own;
-      check(VecGetArrayRead(x_whole_, &whole));
-      check(VecGetArray(x, &own));
-      std::copy(whole + begin, whole + end, own);
-      check(VecRestoreArray(x, &own));
-      check(VecRestoreArrayRead(x_whole_, &whole));
-    }
-
-  private:
-    static void
-    check(const PetscErrorCode ierr)
-    {
-      AssertThrow(ierr == 0, ExcPETScError(ierr));
-    }
-
-    bool       parallel_;
-    bool       failed_   = false;
-    Mat        whole_    = nullptr; ///< the whole matrix on this rank (several ranks)
-    Mat        factor_   = nullptr;
-    VecScatter gather_   = nullptr; ///< the whole right-hand side to every rank
-    Vec        b_whole_  = nullptr;
-    Vec        x_whole_  = nullptr;
-  };
-
   // ------------------------------------------------------------ the solver
-
-  template <int dim>
-  ElasticFarField<dim>::~ElasticFarField() = default;
 
   template <int dim>
   ElasticFarField<dim>::ElasticFarField(MPI_Comm                         comm,
@@ -797,9 +690,15 @@ namespace cairn::fem
         preconditioner_->initialize(system_matrix_, data);
       }
     else
-      // Factorized here, kept for all right-hand sides; a failed factorization is reported
-      // by the first solve.
-      direct_ = std::make_unique<DirectSolver>(comm_, system_matrix_);
+      {
+        // The factorization happens at the first solve and is kept by the
+        // solver object for all later right-hand sides.
+        direct_ = std::make_unique<PETScWrappers::SparseDirectMUMPS>(
+          direct_control_, comm_);
+        direct_->set_symmetric_mode(true);
+        LA::MPI::Vector x = make_rhs();
+        direct_->solve(system_matrix_, x, unit_rhs_);
+      }
     preconditioner_seconds_ = tp.wall_time();
   }
 
@@ -841,12 +740,16 @@ namespace cairn::fem
       x                       = 0.;
       if (norm > 0. && direct_)
         {
-          if (direct_->failed())
-            failure = "far field: the direct solve (MUMPS) failed: the stiffness matrix is "
-                      "singular or indefinite (check Material/Young's modulus > 0, Poisson's "
-                      "ratio < 0.5 and that the boundary holds the body)";
-          else
-            direct_->solve(rhs, x);
+          try
+            {
+              direct_->solve(system_matrix_, x, rhs);
+            }
+          catch (const std::exception &)
+            {
+              failure = "far field: the direct solve (MUMPS) failed: the stiffness matrix is "
+                        "singular or indefinite (check Material/Young's modulus > 0, Poisson's "
+                        "ratio < 0.5 and that the boundary holds the body)";
+            }
           stats.iterations = 1;
         }
       else if (norm > 0.)

@@ -43,8 +43,7 @@ namespace cairn::fem
   };
 
   /// Linear solver: CG with BoomerAMG, or a MUMPS Cholesky factorization
-  /// kept for all right-hand sides (the whole matrix factorized on every rank: bitwise the
-  /// same on repeated runs).
+  /// kept for all right-hand sides.
   enum class SolverMethod
   {
     cg_amg,
@@ -191,7 +190,6 @@ namespace cairn::fem
     ElasticFarField(MPI_Comm                         comm,
                     const ElasticFarFieldParameters &prm,
                     std::ostream                    &out = std::cout);
-    ~ElasticFarField();
 
     /// Mesh, dofs, constraints, sparsity pattern.
     void
@@ -332,10 +330,8 @@ namespace cairn::fem
     LA::MPI::Vector                unit_rhs_; ///< lambda = 1
     LA::MPI::Vector                solution_; ///< ghosted
     std::unique_ptr<LA::MPI::PreconditionAMG> preconditioner_;
-    /// The direct solver (elastic_far_field.cc): a MUMPS Cholesky factorization of the whole
-    /// matrix on every rank, kept for all right-hand sides.
-    class DirectSolver;
-    std::unique_ptr<DirectSolver> direct_;
+    dealii::SolverControl                      direct_control_;
+    std::unique_ptr<dealii::PETScWrappers::SparseDirectMUMPS> direct_;
 
     dealii::SymmetricTensor<2, dim> sigma0_; ///< tension positive
     double                          lame_lambda_;
