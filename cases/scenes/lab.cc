@@ -6,7 +6,10 @@
 //   uniaxial:  platens at a set strain rate, no lateral walls;
 //   biaxial:   the same with servo side walls holding a confining stress;
 //   brazilian: a disc cut from the specimen, diametral compression between two platens,
-//              tensile strength 2 F_peak / (pi D t).
+//              tensile strength 2 F_peak / (pi D t);
+//   creep:     uniaxial loading up to a set stress, then that stress held by servo platens
+//              while physical time advances by creep steps (dem/creep.h): strain and cracks
+//              against time in creep.csv (viscoelastic contacts creep, bonds do not).
 // Strains come from the least-squares affine fit of the ball displacements in the
 // measurement region (the central 80 % of the specimen), stresses from the platen forces and
 // from the Love-Weber average in the same region. Compression positive in all outputs.
@@ -14,11 +17,14 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <chrono>
 #include <functional>
+#include <sstream>
 
 #include "cases/driver/checkpoint.h"
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
+#include "dem/creep.h"
 #include "dem/error.h"
 #include "dem/lab/genesis.h"
 #include "dem/lab/moduli.h"
@@ -143,6 +149,7 @@ namespace cairn
         specimen_block(specimen_).declare(prm);
         bond_block(bonds_).declare(prm);
         test_block().declare(prm);
+        creep_block().declare(prm);
       }
 
       void parse_parameters(dealii::ParameterHandler &prm) override
@@ -151,12 +158,16 @@ namespace cairn
         specimen_block(specimen_).parse(prm);
         bond_block(bonds_).parse(prm);
         test_block().parse(prm);
+        creep_block().parse(prm);
         dem::check_bond_settings(bonds_.law, bonds_.strengths, bonds_.gap, bonds_.contact);
         require_positive("Test/platen speed", speed_);
         require_non_negative("Test/confinement", confine_);
         require_positive("Test/maximum strain", max_strain_);
         if (!(post_peak_ > 0 && post_peak_ < 1))
           throw InputError("Test/post-peak fraction: must be in (0, 1)");
+        require_positive("Test/creep stress", creep_stress_);
+        require_positive("Creep/duration", creep_duration_);
+        dem::CreepStepper check(creep_); // one-line InputError for a bad Creep/ entry
         if (!specimen_.load_from.empty() && !std::filesystem::exists(specimen_.load_from))
           throw InputError("Specimen/load from: no such file " + specimen_.load_from);
       }
@@ -209,6 +220,8 @@ namespace cairn
           for (const auto &b : sim.gather_balls())
             state.x0.push_back(b.x);
         load(ctx, sim, progress, state);
+        if (type_ == "creep")
+          hold(ctx, sim, state, summary);
         report(ctx, sim, state, summary);
       }
 
@@ -219,7 +232,9 @@ namespace cairn
         using dealii::Patterns::Double;
         ParameterBlock b("Test");
         b.add("type", type_, "uniaxial",
-              dealii::Patterns::Selection("uniaxial|biaxial|brazilian"), "");
+              dealii::Patterns::Selection("uniaxial|biaxial|brazilian|creep"),
+              "creep: uniaxial loading to Test/creep stress, then that stress held for "
+              "Creep/duration of physical time.");
         b.add("platen speed", speed_, "0.05", Double(),
               "Speed of each platen toward the other (m/s).");
         b.add("confinement", confine_, "1e6", Double(),
@@ -229,6 +244,38 @@ namespace cairn
         b.add("maximum strain", max_strain_, "0.02", Double(),
               "Stop at this axial strain (platens) in any case.");
         b.add("record interval", every_, "500", dealii::Patterns::Integer(1), "steps");
+        b.add("creep stress", creep_stress_, "100e6", Double(),
+              "Axial stress the creep test loads to and then holds (Pa).");
+        return b;
+      }
+
+      /// The Creep entries: the hold's duration and the creep stepper's settings.
+      ParameterBlock creep_block()
+      {
+        using dealii::Patterns::Double;
+        using dealii::Patterns::Integer;
+        ParameterBlock b("Creep");
+        b.add("duration", creep_duration_, "2592000", Double(),
+              "Physical time the creep test holds its stress (s).");
+        b.add("initial step", creep_.initial_step, "1", Double(), "First creep step (s).");
+        b.add("minimum step", creep_.minimum_step, "0", Double(), "s");
+        b.add("maximum step", creep_.maximum_step, "1e12", Double(), "s");
+        b.add("growth", creep_.growth, "2", Double(),
+              "Largest growth factor of the step from one creep step to the next.");
+        b.add("force change tolerance", creep_.force_change_tolerance, "1e-2", Double(),
+              "Largest change of a contact or bond force over a creep step, over the mean "
+              "force: above it the next step is halved.");
+        b.add("maximum drop", creep_.maximum_drop, "0.5", Double(),
+              "Largest relative drop of a contact's force in a creep step: the step is halved "
+              "until it is below.");
+        b.add("crack budget", creep_.crack_budget, "10", Integer(0),
+              "Bonds broken per creep step above which the next one is halved.");
+        b.add("equilibrium ratio", creep_.equilibrium_ratio, "1e-5", Double(),
+              "Unbalanced-force ratio of the equilibrium after a creep step.");
+        b.add("check interval", creep_.check_interval, "100", Integer(1),
+              "Explicit steps between checks of the ratio.");
+        b.add("maximum equilibrium steps", creep_.maximum_equilibrium_steps, "200000",
+              Integer(1), "Per creep step.");
         return b;
       }
 
@@ -426,7 +473,6 @@ namespace cairn
       void load(const RunContext &ctx, dem::Simulation &sim, Progress &progress,
                 LabState &state) const
       {
-        const bool   root     = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
         const bool   resuming = ctx.checkpoint && ctx.checkpoint->resuming();
         const double W0 = state.W0, H0 = state.H0;
         // The measurement region: the central 80 % of the specimen.
@@ -462,27 +508,7 @@ namespace cairn
             const double F = 0.5 * (walls[0].normal_force() + walls[1].normal_force());
             const double sigma =
               type_ == "brazilian" ? 2 * F / (M_PI * state.D) : F / W0; // Pa, unit thickness
-            // Affine fit of the ball displacements in the measurement region.
-            const auto all = sim.gather_balls();
-            double     ex = 0, ey = 0;
-            if (root)
-              {
-                std::vector<double> px, ux, py, uy;
-                for (std::size_t k = 0; k < all.size() && k < state.x0.size(); ++k)
-                  {
-                    const Vec2 &p = state.x0[k];
-                    if (p.x() < mlo.x() || p.x() > mhi.x() || p.y() < mlo.y() || p.y() > mhi.y())
-                      continue;
-                    px.push_back(p.x());
-                    ux.push_back(all[k].x.x() - p.x());
-                    py.push_back(p.y());
-                    uy.push_back(all[k].x.y() - p.y());
-                  }
-                ex = slope(px, ux);
-                ey = slope(py, uy);
-              }
-            double e[2] = {ex, ey};
-            MPI_Bcast(e, 2, MPI_DOUBLE, 0, ctx.comm);
+            const Vec2 e = affine_strain(ctx, sim, state, mlo, mhi);
             const Eigen::Matrix2d lw     = sim.average_stress(mlo, mhi);
             const auto           &d      = sim.diagnostics();
             const double          eps_pl = (H0 - H) / H0;
@@ -510,7 +536,10 @@ namespace cairn
                 state.peak_force = F;
                 state.peak_index = state.s_ax.size() - 1;
               }
-            progress.update(sim, std::min(1.0, eps_pl / max_strain_));
+            progress.update(sim, type_ == "creep" ? std::min(1.0, sigma / creep_stress_) :
+                                                    std::min(1.0, eps_pl / max_strain_));
+            if (type_ == "creep" && sigma >= creep_stress_)
+              break;
             // Past the peak: the stress has fallen below the set fraction of it after cracking
             // began in earnest, at least 0.5 % of the bonds broken (a macro-crack across the
             // specimen breaks about D / 2R of them, ~1 %): neither the early fluctuations of a
@@ -528,6 +557,146 @@ namespace cairn
           }
         vtk.write(sim);
         bond_vtk.write(sim);
+      }
+
+      /// The axial (y) and lateral (x) strains of the measurement region [mlo, mhi] (extension
+      /// positive), from the least-squares affine fit of the ball displacements since the
+      /// bonds were installed (gathered on rank 0, broadcast).
+      static Vec2 affine_strain(const RunContext &ctx, const dem::Simulation &sim,
+                                const LabState &state, const Vec2 &mlo, const Vec2 &mhi)
+      {
+        const auto all = sim.gather_balls();
+        double     e[2] = {0, 0};
+        if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
+          {
+            std::vector<double> px, ux, py, uy;
+            for (std::size_t k = 0; k < all.size() && k < state.x0.size(); ++k)
+              {
+                const Vec2 &p = state.x0[k];
+                if (p.x() < mlo.x() || p.x() > mhi.x() || p.y() < mlo.y() || p.y() > mhi.y())
+                  continue;
+                px.push_back(p.x());
+                ux.push_back(all[k].x.x() - p.x());
+                py.push_back(p.y());
+                uy.push_back(all[k].x.y() - p.y());
+              }
+            e[0] = slope(px, ux);
+            e[1] = slope(py, uy);
+          }
+        MPI_Bcast(e, 2, MPI_DOUBLE, 0, ctx.comm);
+        return Vec2(e[0], e[1]);
+      }
+
+      /// Phase 4b (creep test): the platens become servo walls holding Test/creep stress, and
+      /// physical time advances by creep steps, each followed by equilibrium (dem/creep.h),
+      /// for Creep/duration or until the platens pass Test/maximum strain (creep rupture).
+      /// A row of creep.csv after each creep step; strain and cracks against log time in
+      /// creep.svg; the hold's figures in the summary.
+      void hold(const RunContext &ctx, dem::Simulation &sim, LabState &state,
+                Summary &summary) const
+      {
+        const bool   root = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
+        const double W0 = state.W0, H0 = state.H0;
+        const Vec2   mlo = state.c - 0.4 * Vec2(W0, H0), mhi = state.c + 0.4 * Vec2(W0, H0);
+        auto        &walls = sim.walls();
+        for (int k = 0; k < 2; ++k)
+          {
+            walls[k].servo        = true;
+            walls[k].velocity     = Vec2::Zero();
+            walls[k].target_force = creep_stress_ * W0;
+            walls[k].max_speed    = 1e-4 * specimen_.genesis.rmin / sim.time_step();
+          }
+        dem::CreepStepper stepper(creep_);
+        bool              converged = true;
+        stepper.equilibrate(sim, converged);
+        const double t0 = sim.time();
+        CsvWriter    csv(ctx.output_dir / "creep.csv",
+                      {"time_s", "creep_step_s", "axial_strain_platens", "axial_strain",
+                       "lateral_strain", "volumetric_strain", "axial_stress_MPa",
+                       "cracks_tension", "cracks_shear", "explicit_steps", "unbalanced_ratio"},
+                      ctx.comm);
+        std::vector<double> t_log, e_ax, e_vol, cracks;
+        double              e_ax0 = 0, rupture = -1, deviation = 0;
+        auto record = [&](double t, double dt, double ratio) {
+          const double H      = walls[1].p0.y() - walls[0].p0.y();
+          const double eps_pl = (H0 - H) / H0;
+          const double F      = 0.5 * (walls[0].normal_force() + walls[1].normal_force());
+          const Vec2   e      = affine_strain(ctx, sim, state, mlo, mhi);
+          const auto  &d      = sim.diagnostics();
+          deviation = std::max(deviation, std::abs(F / W0 / creep_stress_ - 1));
+          csv.row({t, dt, eps_pl, -e.y(), -e.x(), -e.x() - e.y(), F / W0 / 1e6,
+                   double(d.cracks_tension), double(d.cracks_shear),
+                   double(stepper.state().explicit_steps), ratio});
+          if (t > 0)
+            {
+              t_log.push_back(t);
+              e_ax.push_back(-e.y());
+              e_vol.push_back(-e.x() - e.y());
+              cracks.push_back(double(d.cracks_tension + d.cracks_shear));
+            }
+          else
+            e_ax0 = -e.y();
+          return eps_pl;
+        };
+        record(0.0, 0.0, sim.diagnostics().unbalanced_ratio);
+        const long cracks0 = sim.diagnostics().cracks_tension + sim.diagnostics().cracks_shear;
+        ctx.pcout << "lab: creep at " << creep_stress_ / 1e6 << " MPa for " << creep_duration_
+                  << " s, axial strain " << e_ax0 << " at its start" << std::endl;
+        const auto start = std::chrono::steady_clock::now();
+        auto       last  = start;
+        while (sim.time() - t0 < creep_duration_)
+          {
+            const dem::CreepStepReport r = stepper.step(sim, creep_duration_ - (sim.time() - t0));
+            converged = converged && r.converged;
+            const double eps_pl = record(sim.time() - t0, r.step, r.ratio);
+            const auto   now    = std::chrono::steady_clock::now();
+            const bool   done   = !(sim.time() - t0 < creep_duration_);
+            if (eps_pl > max_strain_)
+              rupture = sim.time() - t0;
+            if (std::chrono::duration<double>(now - last).count() >= dem_.progress_interval_s ||
+                done || rupture >= 0)
+              {
+                const double frac = std::log1p(sim.time() - t0) / std::log1p(creep_duration_);
+                ctx.pcout << "  " << dem::progress_line(r) << ", axial strain "
+                          << e_ax.back() << ", " << std::lround(100 * frac) << " % of log time"
+                          << std::endl;
+                last = now;
+              }
+            if (rupture >= 0)
+              break;
+          }
+        const auto &d = sim.diagnostics();
+        summary.set("creep_stress_MPa", creep_stress_ / 1e6);
+        summary.set("creep_duration_s", sim.time() - t0);
+        summary.set("creep_axial_strain_start", e_ax0);
+        summary.set("creep_axial_strain_end", e_ax.empty() ? e_ax0 : e_ax.back());
+        summary.set("creep_strain_ratio", e_ax.empty() || e_ax0 == 0 ? 1.0 : e_ax.back() / e_ax0);
+        summary.set("creep_stress_max_deviation", deviation);
+        summary.set("creep_cracks", d.cracks_tension + d.cracks_shear - cracks0);
+        summary.set("creep_steps", static_cast<long>(stepper.state().creep_steps));
+        summary.set("creep_explicit_steps", static_cast<long>(stepper.state().explicit_steps));
+        summary.set("creep_equilibria_converged", converged ? 1L : 0L);
+        summary.set("creep_rupture_time_s", rupture);
+        summary.set("creep_wall_s",
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                      .count());
+        if (rupture >= 0)
+          ctx.pcout << "lab: creep rupture after " << rupture << " s (platen strain above "
+                    << max_strain_ << ")" << std::endl;
+        if (root && !t_log.empty())
+          {
+            std::ostringstream title;
+            title.precision(3);
+            title << "creep at " << creep_stress_ / 1e6 << " MPa: strain against time";
+            PlotAxes axes{title.str(),
+                          "time (s)", "strain (-)"};
+            axes.log_x = true;
+            write_svg_plot(ctx.output_dir / "creep.svg", axes,
+                           {{"axial", t_log, e_ax}, {"volumetric", t_log, e_vol, false, true}});
+            write_svg_plot(ctx.output_dir / "creep_cracks.svg",
+                           {"creep: cracks against time", "time (s)", "cracks", true, false},
+                           {{"cracks", t_log, cracks}});
+          }
       }
 
       /// Phase 5: the moduli, strengths and cracks in the summary; cracks.csv, balls.csv and
@@ -667,6 +836,8 @@ namespace cairn
       BondSettings     bonds_;
       std::string      type_;
       double           speed_ = 0, confine_ = 0, post_peak_ = 0, max_strain_ = 0;
+      double           creep_stress_ = 0, creep_duration_ = 0;
+      dem::CreepParameters creep_;
       unsigned int     every_ = 500;
     };
   } // namespace

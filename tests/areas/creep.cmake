@@ -49,3 +49,35 @@ cairn_case(creep_error_table_splitting verification/creep.prm
   CHECK "not homogeneous" "table_error_reference[0] < 1e-4"
         "table_error_reference[3] > 2*table_error_reference[1]"
         "table_error_reference[4] > table_error_reference[2]")
+
+# The lab's creep test (cases/lab/creep.prm) on an 8 x 16 m specimen held at 20 MPa (half
+# the UCS, no bond breaks) for 10 days, ten retardation times. The contacts' chains all have
+# K_k = K_m: a contact alone ends exactly twice as compliant; the parallel bonds and their
+# moments do not creep. For a linear network under a constant load, softening every element by
+# at most a factor 2 makes it at most 2x as compliant and never stiffer (monotonicity of an
+# elastic network in its stiffnesses, applied to the relaxed state): the specimen's strain ratio
+# lies in (1, 2]. The lower side is checked at 1 + 1e-3, above the equilibrium noise (the linear
+# run below moves by 2e-5); a friction slip could in principle exceed 2, hence no cracks and
+# the upper side as measured on the relaxed network. The servo platens hold the stress within
+# 1 % (measured 2e-5) at every record.
+set(_lab_creep_small "Specimen/width=8" "Specimen/height=16" "Creep/duration=864000"
+    "Test/creep stress=20e6")
+# The Kelvin run makes and saves the specimen; the other two load it (the same packing).
+set(_lab_creep_spec ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_creep_specimen.bin)
+cairn_case(lab_creep_kelvin_bounds lab/creep.prm SET ${_lab_creep_small}
+  "Specimen/save to=${_lab_creep_spec}"
+  CHECK "creep_cracks == 0" "creep_equilibria_converged" "creep_stress_max_deviation < 1e-2"
+        "1 + 1e-3 < creep_strain_ratio <= 2" "creep_rupture_time_s < 0")
+# Burgers adds the Maxwell dashpot (C_m/K_m = 100 days): after 10 days a contact alone is
+# 1 + 1 + 0.1 = 2.1 times as compliant, the bound here.
+cairn_case(lab_creep_burgers_bounds lab/creep.prm SET ${_lab_creep_small} "Contact/model=burgers"
+  "Specimen/load from=${_lab_creep_spec}"
+  CHECK "creep_cracks == 0" "creep_equilibria_converged" "creep_stress_max_deviation < 1e-2"
+        "1 + 1e-3 < creep_strain_ratio <= 2.1")
+# Linear contacts do not creep: the held specimen keeps its strain over the 10 days to 1e-3
+# (the residual of each equilibrium, unbalanced ratio 1e-5, moves it by ~1e-5).
+cairn_case(lab_creep_linear_none lab/creep.prm SET ${_lab_creep_small} "Contact/model=linear"
+  "Specimen/load from=${_lab_creep_spec}"
+  CHECK "creep_equilibria_converged" "abs(creep_strain_ratio - 1) < 1e-3")
+set_tests_properties(lab_creep_burgers_bounds.run lab_creep_linear_none.run PROPERTIES
+  FIXTURES_REQUIRED lab_creep_kelvin_bounds)
