@@ -19,6 +19,7 @@
 #include <deal.II/lac/petsc_solver.h>
 
 #include <petscsys.h>
+#include <petscvec.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparsity_tools.h>
 
@@ -46,6 +47,11 @@ namespace cairn::fem
   {
     constexpr double pi = 3.14159265358979323846;
 
+    const std::string direct_failure =
+      "far field: the direct solve (MUMPS) failed: the stiffness matrix is singular or "
+      "indefinite (check Material/Young's modulus > 0, Poisson's ratio < 0.5 and that the "
+      "boundary holds the body)";
+
     [[noreturn]] void
     input_error(const std::string &path, const std::string &what)
     {
@@ -58,6 +64,33 @@ namespace cairn::fem
       std::ostringstream s;
       s << v;
       return s.str();
+    }
+
+    /// This rank's owned entries of a non-ghosted vector.
+    std::vector<double>
+    owned_values(const LA::MPI::Vector &v)
+    {
+      const PetscScalar *a;
+      PetscInt           n;
+      VecGetLocalSize(v, &n);
+      VecGetArrayRead(v, &a);
+      std::vector<double> out(a, a + n);
+      VecRestoreArrayRead(v, &a);
+      return out;
+    }
+
+    /// v_i = w_i (or v_i += w_i) over this rank's owned entries of a non-ghosted vector.
+    void
+    set_owned_values(LA::MPI::Vector &v, const std::vector<double> &w, const bool add)
+    {
+      PetscScalar *a;
+      PetscInt     n;
+      VecGetLocalSize(v, &n);
+      AssertThrow(static_cast<std::size_t>(n) == w.size(), ExcInternalError());
+      VecGetArray(v, &a);
+      for (PetscInt i = 0; i < n; ++i)
+        a[i] = add ? a[i] + w[i] : w[i];
+      VecRestoreArray(v, &a);
     }
   } // namespace
 
@@ -496,15 +529,47 @@ namespace cairn::fem
       }
     constraints_.close();
 
-    DynamicSparsityPattern dsp(locally_relevant_);
-    DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
-    SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_, comm_,
-                                               locally_relevant_);
-    system_matrix_.reinit(locally_owned_, locally_owned_, dsp, comm_);
-    unit_rhs_.reinit(locally_owned_, comm_);
-    solution_.reinit(locally_owned_, locally_relevant_, comm_);
     preconditioner_.reset();
     direct_.reset();
+    if (prm_.solver_method == SolverMethod::direct)
+      {
+        // The rank-independent numbering of the direct solve: the owned cells by CellId,
+        // the constrained dofs (all of the form u_i = 0 here: pins, rollers, no hanging
+        // nodes on a globally refined mesh).
+        std::vector<CanonicalDirectSolver::CellKey>   cells;
+        std::vector<CanonicalDirectSolver::size_type> cell_dofs, fixed;
+        std::vector<types::global_dof_index>          dofs(fe_.n_dofs_per_cell());
+        for (const auto &cell : dof_handler_.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              cells.push_back(cell->id().template to_binary<dim>());
+              cell->get_dof_indices(dofs);
+              cell_dofs.insert(cell_dofs.end(), dofs.begin(), dofs.end());
+            }
+        for (const types::global_dof_index i : locally_relevant_)
+          if (constraints_.is_constrained(i))
+            {
+              const auto *entries = constraints_.get_constraint_entries(i);
+              AssertThrow((entries == nullptr || entries->empty()) &&
+                            constraints_.get_inhomogeneity(i) == 0.,
+                          ExcMessage("far field: the direct solve supports only "
+                                     "constraints u_i = 0"));
+              fixed.push_back(i);
+            }
+        direct_ = std::make_unique<CanonicalDirectSolver>(comm_);
+        direct_->reinit(cells, cell_dofs, fe_.n_dofs_per_cell(), dof_handler_.n_dofs(),
+                        locally_owned_, fixed);
+      }
+    else
+      {
+        DynamicSparsityPattern dsp(locally_relevant_);
+        DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
+        SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_, comm_,
+                                                   locally_relevant_);
+        system_matrix_.reinit(locally_owned_, locally_owned_, dsp, comm_);
+      }
+    unit_rhs_.reinit(locally_owned_, comm_);
+    solution_.reinit(locally_owned_, locally_relevant_, comm_);
     rpe_.reset();
 
     pcout_ << "far field: " << triangulation_.n_global_active_cells()
@@ -531,8 +596,14 @@ namespace cairn::fem
     AssertThrow(prm_.pin_corners || springs_ || prm_.outer_boundary == OuterBoundary::rollers,
                 ExcMessage("far field: without corner pins and without point springs the "
                            "traction-loaded body is free to move (singular)"));
-    system_matrix_ = 0.;
-    unit_rhs_      = 0.;
+    // The direct solve gets every contribution as it is, summed in a rank-independent
+    // order (CanonicalDirectSolver); CG-AMG assembles into the distributed matrix.
+    const bool direct = static_cast<bool>(direct_);
+    std::vector<CanonicalDirectSolver::MatrixEntry> matrix_entries;
+    std::vector<CanonicalDirectSolver::VectorEntry> rhs_entries;
+    if (!direct)
+      system_matrix_ = 0.;
+    unit_rhs_ = 0.;
 
     const QGauss<dim>     quad(prm_.degree + 1);
     const QGauss<dim - 1> face_quad(prm_.degree + 1);
@@ -626,11 +697,28 @@ namespace cairn::fem
                   }
               }
           cell->get_dof_indices(dofs);
-          constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs,
-                                                  system_matrix_, unit_rhs_);
+          if (direct)
+            for (unsigned int i = 0; i < n; ++i)
+              {
+                if (constraints_.is_constrained(dofs[i]))
+                  continue;
+                for (unsigned int j = 0; j < n; ++j)
+                  if (!constraints_.is_constrained(dofs[j]))
+                    matrix_entries.push_back({dofs[i], dofs[j], cell_matrix(i, j)});
+                if (cell_rhs(i) != 0.)
+                  rhs_entries.push_back({dofs[i], cell_rhs(i)});
+              }
+          else
+            constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs,
+                                                    system_matrix_, unit_rhs_);
         }
-    system_matrix_.compress(VectorOperation::add);
-    unit_rhs_.compress(VectorOperation::add);
+    if (direct)
+      set_owned_values(unit_rhs_, direct_->sum(rhs_entries), false);
+    else
+      {
+        system_matrix_.compress(VectorOperation::add);
+        unit_rhs_.compress(VectorOperation::add);
+      }
 
     if (springs_)
       {
@@ -654,6 +742,7 @@ namespace cairn::fem
                 &triangulation_, cell_data.cells[c].first,
                 cell_data.cells[c].second, &dof_handler_);
               cell_matrix = 0.;
+              cell->get_dof_indices(dofs);
               for (unsigned int p = cell_data.reference_point_ptrs[c];
                    p < cell_data.reference_point_ptrs[c + 1]; ++p)
                 {
@@ -663,15 +752,24 @@ namespace cairn::fem
                     for (unsigned int j = 0; j < n; ++j)
                       if (fe_.system_to_component_index(i).first ==
                           fe_.system_to_component_index(j).first)
-                        cell_matrix(i, j) += k[p] * phi[i] * phi[j];
+                        {
+                          // Direct: one contribution per point (the order of the points
+                          // in a cell depends on the ranks that passed them).
+                          if (!direct)
+                            cell_matrix(i, j) += k[p] * phi[i] * phi[j];
+                          else if (!constraints_.is_constrained(dofs[i]) &&
+                                   !constraints_.is_constrained(dofs[j]))
+                            matrix_entries.push_back({dofs[i], dofs[j], k[p] * phi[i] * phi[j]});
+                        }
                 }
-              cell->get_dof_indices(dofs);
-              constraints_.distribute_local_to_global(cell_matrix, dofs,
-                                                      system_matrix_);
+              if (!direct)
+                constraints_.distribute_local_to_global(cell_matrix, dofs,
+                                                        system_matrix_);
             }
         };
         rpe.template process_and_evaluate<double>(spring_k_, buffer, fn);
-        system_matrix_.compress(VectorOperation::add);
+        if (!direct)
+          system_matrix_.compress(VectorOperation::add);
       }
 
     Timer tp;
@@ -689,16 +787,8 @@ namespace cairn::fem
         preconditioner_ = std::make_unique<LA::MPI::PreconditionAMG>();
         preconditioner_->initialize(system_matrix_, data);
       }
-    else
-      {
-        // The factorization happens at the first solve and is kept by the
-        // solver object for all later right-hand sides.
-        direct_ = std::make_unique<PETScWrappers::SparseDirectMUMPS>(
-          direct_control_, comm_);
-        direct_->set_symmetric_mode(true);
-        LA::MPI::Vector x = make_rhs();
-        direct_->solve(system_matrix_, x, unit_rhs_);
-      }
+    else if (!direct_->factorize(matrix_entries))
+      throw SolveError(direct_failure);
     preconditioner_seconds_ = tp.wall_time();
   }
 
@@ -740,16 +830,11 @@ namespace cairn::fem
       x                       = 0.;
       if (norm > 0. && direct_)
         {
-          try
-            {
-              direct_->solve(system_matrix_, x, rhs);
-            }
-          catch (const std::exception &)
-            {
-              failure = "far field: the direct solve (MUMPS) failed: the stiffness matrix is "
-                        "singular or indefinite (check Material/Young's modulus > 0, Poisson's "
-                        "ratio < 0.5 and that the boundary holds the body)";
-            }
+          std::vector<double> xo;
+          if (direct_->solve(owned_values(rhs), xo))
+            set_owned_values(x, xo, false);
+          else
+            failure = direct_failure;
           stats.iterations = 1;
         }
       else if (norm > 0.)
@@ -945,6 +1030,9 @@ namespace cairn::fem
     Vector<double>                       cell_rhs(n);
     std::vector<types::global_dof_index> dofs(n);
     std::vector<Tensor<1, dim>>          buffer;
+    // Direct: one contribution per point and dof, summed in a rank-independent order.
+    const bool                                      direct = static_cast<bool>(direct_);
+    std::vector<CanonicalDirectSolver::VectorEntry> entries;
     const auto fn = [&](const ArrayView<const Tensor<1, dim>> &values,
                         const typename Utilities::MPI::RemotePointEvaluation<
                           dim>::CellData &cell_data) {
@@ -953,22 +1041,30 @@ namespace cairn::fem
           typename DoFHandler<dim>::active_cell_iterator cell(
             &triangulation_, cell_data.cells[c].first,
             cell_data.cells[c].second, &dof_handler_);
+          cell->get_dof_indices(dofs);
           cell_rhs = 0.;
           for (unsigned int p = cell_data.reference_point_ptrs[c];
                p < cell_data.reference_point_ptrs[c + 1]; ++p)
             for (unsigned int i = 0; i < n; ++i)
               {
                 const unsigned int comp = fe_.system_to_component_index(i).first;
-                cell_rhs(i) +=
+                const double       v =
                   values[p][comp] *
                   fe_.shape_value(i, cell_data.reference_point_values[p]);
+                if (!direct)
+                  cell_rhs(i) += v;
+                else if (v != 0. && !constraints_.is_constrained(dofs[i]))
+                  entries.push_back({dofs[i], v});
               }
-          cell->get_dof_indices(dofs);
-          constraints_.distribute_local_to_global(cell_rhs, dofs, rhs);
+          if (!direct)
+            constraints_.distribute_local_to_global(cell_rhs, dofs, rhs);
         }
     };
     rpe.template process_and_evaluate<Tensor<1, dim>>(forces, buffer, fn);
-    rhs.compress(VectorOperation::add);
+    if (direct)
+      set_owned_values(rhs, direct_->sum(entries), true);
+    else
+      rhs.compress(VectorOperation::add);
   }
 
   template <int dim>

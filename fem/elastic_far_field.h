@@ -21,6 +21,8 @@
 #include <deal.II/lac/petsc_solver.h>
 #include <deal.II/lac/solver_control.h>
 
+#include "canonical_direct_solver.h"
+
 #include <mpi.h>
 
 #include <functional>
@@ -330,8 +332,9 @@ namespace cairn::fem
     LA::MPI::Vector                unit_rhs_; ///< lambda = 1
     LA::MPI::Vector                solution_; ///< ghosted
     std::unique_ptr<LA::MPI::PreconditionAMG> preconditioner_;
-    dealii::SolverControl                      direct_control_;
-    std::unique_ptr<dealii::PETScWrappers::SparseDirectMUMPS> direct_;
+    /// Solver/method = direct: assembly and solve in a rank-independent order (the same
+    /// bits on any rank count and on every run).
+    std::unique_ptr<CanonicalDirectSolver> direct_;
 
     dealii::SymmetricTensor<2, dim> sigma0_; ///< tension positive
     double                          lame_lambda_;

@@ -1,5 +1,5 @@
 # GoogleTest unit tests of cairn_fem, with a main that starts MPI (and PETSc).
-add_executable(test_fem test_main.cc test_elastic_far_field.cc)
+add_executable(test_fem test_main.cc test_elastic_far_field.cc test_far_field_repeat.cc)
 DEAL_II_SETUP_TARGET(test_fem)
 target_link_libraries(test_fem cairn_fem GTest::gtest)
 
