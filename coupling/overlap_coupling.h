@@ -24,11 +24,12 @@ namespace cairn::coupling
     /// balls at a prescribed displacement); no blend, connect() is not called. Empty: the band.
     std::function<bool(const dem::Vec2 &)> boundary;
     /// The far-field displacements handed to the particles (anchors, predictor moves) are
-    /// rounded to this grid (m): the direct solver rounds differently on another number of
-    /// ranks, and a bonded zone that cracks amplifies 1e-16 into a different crack pattern;
-    /// rounded, the DEM sees the same numbers on any rank count (unless a value falls within
-    /// round-off of a grid point, about 1e-8 per value). 1e-10 m: a tie force of k x 1e-10,
-    /// 1e-6 of a contact force here. 0 = off.
+    /// rounded to this grid (m). The direct solve is the same on any rank count
+    /// (fem/canonical_direct_solver.h), CG with BoomerAMG is not, and a bonded zone that
+    /// cracks amplifies 1e-16 into a different crack pattern; rounded, the DEM sees the same
+    /// numbers on any rank count with either solver (unless a value falls within round-off
+    /// of a grid point, about 1e-8 per value). 1e-10 m: a tie force of k x 1e-10, 1e-6 of a
+    /// contact force here. 0 = off.
     double quantum = 1e-10;
     /// The balls come from a checkpoint and carry their ties: keep them (tether fields).
     bool restored = false;

@@ -52,19 +52,12 @@ set_tests_properties(fuzz.prm_bounded PROPERTIES PROCESSORS 2 TIMEOUT 600
 # kept velocities put back by ball id, not by slot: the restart's rebuild renumbers the balls).
 # The far field's own results in summary.json (the elastic reference of the same box,
 # elastic_box_convergence_*, and the far-field stress in the band, in_situ_band_stress_*) are
-# not DEM state: on 2 ranks they can differ in the last 1-2 bits between two runs, resumed or
-# not (2 of 10 uninterrupted runs; more often with other tests beside them; seen in CI on
-# in_situ_band_stress_scatter in tunnel_sigterm_2ranks). The cause lies in the
-# parallel far field (its direct solve or its point evaluation across ranks, not pinned down),
-# and the DEM does not see it (the displacements reach the balls rounded to 1e-10 m). So they
-# are compared to 1e-12 relative (round-off 1e-16 times a condition number up to 1e4),
-# everything else bitwise.
+# compared bitwise like everything else: the direct solve is the same on every run and rank
+# count (fem/canonical_direct_solver.h).
 set(_krt ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/kill_and_resume.py
          --cairn $<TARGET_FILE:cairn> --mpiexec ${MPIEXEC_EXECUTABLE}
          --case ${CMAKE_SOURCE_DIR}/cases/tunnel.prm --files cracks.csv,stages.csv
          --ignore peak_memory_bytes --ignore bytes_per_ball
-         --rtol elastic_box_convergence_crown_m=1e-12 --rtol elastic_box_convergence_sidewall_m=1e-12
-         --rtol in_situ_band_stress_error=1e-12 --rtol in_situ_band_stress_scatter=1e-12
          --set "Tunnel/zone radius=18" --set "Tunnel/stages=3" --set "Tunnel/sigma_c=26.6e6"
          --set "Bonds/tensile strength mean=12e6" --set "Bonds/shear strength mean=12e6"
          --set "Specimen/floaters=remove")
@@ -84,6 +77,25 @@ set_tests_properties(checkpoint.tunnel_kill_1rank checkpoint.tunnel_sigterm_1ran
   PASS_REGULAR_EXPRESSION "bitwise identical: True" FAIL_REGULAR_EXPRESSION "FAIL")
 set_tests_properties(checkpoint.tunnel_kill_2ranks checkpoint.tunnel_sigterm_2ranks PROPERTIES
   PROCESSORS 2)
+# The small failing tunnel of tests/areas/tunnel.cmake (tunnel_small_*: 18 m zone, ~150
+# cracks): 2 ranks twice, and 1 rank against 2 ranks, give summary.json files equal in every
+# number (the far field's elastic_box_convergence_* and in_situ_band_stress_* included) but
+# the wall time and the memory (and the rank count, 1 against 2). Tolerance: none (bitwise):
+# the particles are rank-independent (dem/forces.h) and the far field's direct solve sums
+# every contribution in a rank-independent order and factorizes on one rank.
+set(_same_summary ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare_summaries.py)
+add_test(NAME reproducibility.tunnel_2ranks_twice_summary
+  COMMAND ${_same_summary} ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_small_2ranks/summary.json
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_small_2ranks_repeat/summary.json
+          --all -wall_s -peak_memory_bytes -bytes_per_ball)
+set_tests_properties(reproducibility.tunnel_2ranks_twice_summary PROPERTIES
+  FIXTURES_REQUIRED "tunnel_small_2ranks;tunnel_small_2ranks_repeat")
+add_test(NAME reproducibility.tunnel_1_vs_2_ranks_summary
+  COMMAND ${_same_summary} ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_small_1rank/summary.json
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_small_2ranks/summary.json
+          --all -wall_s -peak_memory_bytes -bytes_per_ball -ranks)
+set_tests_properties(reproducibility.tunnel_1_vs_2_ranks_summary PROPERTIES
+  FIXTURES_REQUIRED "tunnel_small_1rank;tunnel_small_2ranks")
 # Kill and resume: the small lab specimen (about 400 balls and 760 bonds) in uniaxial compression, run
 # uninterrupted, then again with checkpoints and killed (SIGKILL to the launcher and every
 # process below it) at a random moment after the first checkpoint (the seed is printed), then
