@@ -188,33 +188,53 @@ namespace cairn
 
   ParameterBlock specimen_block(SpecimenSettings &s, const SpecimenDefaults &d)
   {
-    dem::SpecimenParameters &g = s.genesis;
+    const bool               tiled = d.entries == SpecimenDefaults::Entries::tiled_cell;
+    dem::SpecimenParameters &g     = s.genesis;
     ParameterBlock           b("Specimen");
-    b.add("width", g.width, d.width, Double(), "m");
-    b.add("height", g.height, d.height, Double(), "m");
+    if (!tiled)
+      {
+        b.add("width", g.width, d.width, Double(), "m");
+        b.add("height", g.height, d.height, Double(), "m");
+      }
     b.add("minimum radius", g.rmin, d.minimum_radius, Double(), "m");
-    b.add("maximum radius", g.rmax, d.maximum_radius, Double(), "m (R_max/R_min = 1.66)");
+    b.add("maximum radius", g.rmax, d.maximum_radius, Double(),
+          d.radius_note.empty() ? "m" : "m (" + d.radius_note + ")");
     b.add("density", g.density, d.density, Double(), "kg/m^3");
     b.add("porosity", g.porosity, d.porosity, Double(), "2D target porosity");
     b.add("isotropic stress", g.isotropic_stress, d.isotropic_stress, Double(),
           "Mean stress installed by scaling the radii before bonding (Pa).");
     b.add("seed", g.seed, d.seed, Integer(0), "");
-    b.add("stress tolerance", g.stress_tolerance, "0.05", Double(),
-          "Genesis ends when the mean stress is within this fraction of the isotropic "
-          "stress ...");
-    b.add("ratio tolerance", g.ratio_tolerance, "5e-3", Double(),
-          "... and the unbalanced-force ratio is below this.");
+    if (!tiled)
+      {
+        b.add("stress tolerance", g.stress_tolerance, "0.05", Double(),
+              "Genesis ends when the mean stress is within this fraction of the isotropic "
+              "stress ...");
+        b.add("ratio tolerance", g.ratio_tolerance, "5e-3", Double(),
+              "... and the unbalanced-force ratio is below this.");
+      }
     b.add("maximum steps", g.max_steps, d.maximum_steps, Integer(1), "Limit of the genesis steps.");
     b.add_flag("floaters", g.keep_floaters, d.floaters, Selection("remove|keep"),
                "balls with fewer than 3 contacts after the growth rounds: removed, or "
                "kept and grown at the end until each touches its cage (then bonded)",
                "keep");
+    if (tiled)
+      {
+        // The cell is the genesis' container: its errors name Specimen/cell size.
+        b.add("cell size", s.cell_size, d.cell_size, Double(0),
+              "Side of the square periodic genesis cell that is tiled over the zone (m).");
+        b.after_parse([&s] {
+          s.container      = "periodic";
+          s.genesis.width  = s.genesis.height = s.cell_size;
+          s.genesis.width_parameter = s.genesis.height_parameter = "Specimen/cell size";
+        });
+        return b;
+      }
     b.add("genesis", s.container, "walls", Selection("walls|periodic"),
           "walls: the PFC container with servo walls; periodic: a doubly "
           "periodic cell (no walls) copied side by side to cover the specimen, "
           "which is then cut out (balls wholly inside), the way large "
           "assemblies such as the tunnel's are made.");
-    b.add("cell size", s.cell_size, "0", Double(0),
+    b.add("cell size", s.cell_size, d.cell_size, Double(0),
           "Side of the square periodic cell (m); 0 = the specimen width.");
     b.add("load from", s.load_from, "", dealii::Patterns::Anything(),
           "A specimen file written by `save to`; empty = make one.");

@@ -90,14 +90,22 @@ namespace cairn
     std::string             load_from, save_to;  ///< specimen files; empty = none
   };
 
-  /// A scene's defaults for the Specimen entries; these are the lab's, the Lac du Bonnet
-  /// granite specimen of Potyondy & Cundall (2004), REFERENCE.md 5.
+  /// A scene's defaults for the Specimen entries, and which of them it has; these are the
+  /// lab's, the Lac du Bonnet granite specimen of Potyondy & Cundall (2004), REFERENCE.md 5.
   struct SpecimenDefaults
   {
+    enum class Entries
+    {
+      specimen,  ///< a specimen of its own width and height: walled or periodic genesis, files
+      tiled_cell ///< a square periodic cell of side `cell size`, tiled over a scene's zone
+    };
+    Entries     entries = Entries::specimen;
     std::string width = "0.0317", height = "0.0634";
     std::string minimum_radius = "0.27e-3", maximum_radius = "0.4482e-3";
+    std::string radius_note = "R_max/R_min = 1.66"; ///< on the default radii, in the doc
     std::string density = "2630", porosity = "0.16", isotropic_stress = "0.1e6";
     std::string seed = "1", maximum_steps = "400000", floaters = "remove";
+    std::string cell_size = "0";
   };
 
   /// The Specimen entries, read into `s` (the block keeps a reference to it). A scene builds

@@ -1,5 +1,8 @@
 #include "parameter_block.h"
 
+#include <algorithm>
+#include <stdexcept>
+
 namespace cairn
 {
   ParameterBlock::ParameterBlock(const std::string &path)
@@ -81,6 +84,16 @@ namespace cairn
   ParameterBlock &ParameterBlock::after_parse(std::function<void()> finish)
   {
     finish_.push_back(std::move(finish));
+    return *this;
+  }
+
+  ParameterBlock &ParameterBlock::without(const std::string &name)
+  {
+    const auto it = std::find_if(entries_.begin(), entries_.end(),
+                                 [&name](const Entry &e) { return e.name == name; });
+    if (it == entries_.end())
+      throw std::logic_error("ParameterBlock::without: no entry \"" + name + "\"");
+    entries_.erase(it);
     return *this;
   }
 

@@ -62,6 +62,10 @@ namespace cairn
     /// entries).
     ParameterBlock &after_parse(std::function<void()> finish);
 
+    /// Leaves out the entry `name`, for a scene that has only part of a shared block: the
+    /// entry is neither declared nor read, its variable keeps the value it had.
+    ParameterBlock &without(const std::string &name);
+
     void declare(dealii::ParameterHandler &prm) const;
     void parse(dealii::ParameterHandler &prm) const;
 

@@ -105,7 +105,8 @@ namespace cairn::tunnel
           for (const auto &b : packing.balls)
             sim_.add_ball(b);
           sim_.setup();
-          state_.n_bonds = p.bonds_in_situ ? 0 : sim_.install_bonds(p.bond, p.strength, p.gap);
+          state_.n_bonds =
+            p.bonds_in_situ ? 0 : sim_.install_bonds(p.bonds.law, p.bonds.strengths, p.bonds.gap);
         }
       const auto [kn, ks] = pair_stiffness(p, g_.rmean);
       cpl_.emplace(sim_, overlap_parameters(p, g_, kn, resuming_));
@@ -152,7 +153,8 @@ namespace cairn::tunnel
     void Procedure::install_bonds_in_situ()
     {
       // Bonds at the in-situ state (zero force), then the bonded zone's constants from a probe.
-      state_.n_bonds              = sim_.install_bonds(prm_.bond, prm_.strength, prm_.gap);
+      const BondSettings &bonds = prm_.bonds;
+      state_.n_bonds = sim_.install_bonds(bonds.law, bonds.strengths, bonds.gap);
       const coupling::Lame unbonded = state_.in_situ.lame;
       const auto probe = coupling::probe_constants(*zone_, g_.r_meas, state_.in_situ);
       ctx_.pcout << "tunnel: " << state_.n_bonds << " bonds installed at the in-situ stress; "
@@ -219,7 +221,7 @@ namespace cairn::tunnel
     /// has them and rebuilds the wall balls' positions); the predictor of the stages.
     void Procedure::excavate()
     {
-      const double a = prm_.radius, rmax = prm_.specimen.rmax;
+      const double a = prm_.radius, rmax = prm_.specimen.genesis.rmax;
       if (!resuming_)
         {
           state_.opening = coupling::excavate(sim_, a, 3 * rmax, 4 * rmax);

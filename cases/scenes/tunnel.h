@@ -29,13 +29,11 @@ namespace cairn::tunnel
   /// Every setting of the tunnel scene (Contact, Specimen, Bonds, Tunnel), parsed and checked.
   struct Parameters
   {
-    DemConfig               dem;
-    std::string             packing; ///< random | lattice
-    dem::SpecimenParameters specimen;
-    dem::ParallelBondLaw    bond;
-    dem::BondStrengths      strength;
-    double                  gap           = 0;
-    bool                    bonds_in_situ = false; ///< Bonds/install at = in-situ
+    DemConfig        dem;
+    std::string      packing; ///< random | lattice
+    SpecimenSettings specimen; ///< a periodic cell tiled over the zone
+    BondSettings     bonds;    ///< parallel bonds
+    bool             bonds_in_situ = false; ///< Bonds/install at = in-situ
 
     double radius = 0, sigma_c = 0, sigma_max_over_sigma_c = 0, stress_ratio = 0,
            sigma1_angle = 0; ///< a (m), UCS (Pa), sigma1/sigma3, degrees
@@ -62,6 +60,12 @@ namespace cairn::tunnel
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);
+
+  private:
+    /// The Specimen and Bonds entries (the shared blocks and the tunnel's own), read into
+    /// these members.
+    std::vector<ParameterBlock> dem_blocks();
+    bool                        unbreakable_ = false; ///< Bonds/unbreakable
   };
 
   /// The radii of a run and its in-situ stress (tension positive).

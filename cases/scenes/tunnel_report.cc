@@ -212,7 +212,7 @@ namespace cairn::tunnel
     const coupling::WallStress ws{
       sim, [&ks](double r, double th) { return ks.polar_stress(r, th).sigma_theta; }, z.all,
       state.porosity, ctx.comm};
-    const double r0 = a + 2 * p.specimen.rmax, r1 = r0 + 4 * g.rmean;
+    const double r0 = a + 2 * p.specimen.genesis.rmax, r1 = r0 + 4 * g.rmean;
     std::tie(z.st_crown, z.st_crown_k) = ws.balls(z.theta_max, r0, r1);
     std::tie(z.st_side, z.st_side_k)   = ws.balls(z.theta_max - M_PI / 2, r0, r1);
     sigma_theta_profile(ws, z.theta_max);

@@ -14,6 +14,72 @@ namespace cairn::tunnel
 {
   using dem::Vec2;
 
+  namespace
+  {
+    /// The seed's material (Wang et al. 2009): radii in [0.16, 0.24] m, a periodic cell of
+    /// 8 m tiled over the zone, the floaters kept.
+    SpecimenDefaults specimen_defaults()
+    {
+      SpecimenDefaults d;
+      d.entries        = SpecimenDefaults::Entries::tiled_cell;
+      d.minimum_radius = "0.16";
+      d.maximum_radius = "0.24";
+      d.radius_note    = "mean 0.2 m as the seed; a spread avoids a crystal";
+      d.density        = "2700";
+      d.porosity       = "0.16";
+      d.cell_size      = "8";
+      d.maximum_steps  = "200000";
+      d.floaters       = "keep";
+      return d;
+    }
+
+    /// Seed Table 2's parallel bonds: Ebar_c = E_c = 20 GPa, kbar_n/kbar_s = 1; strengths of
+    /// 30 MPa with a narrow spread.
+    BondDefaults bond_defaults()
+    {
+      BondDefaults d;
+      d.modulus               = "20e9";
+      d.stiffness_ratio       = "1";
+      d.tensile_strength_mean = "30e6";
+      d.tensile_strength_std  = "0.3e6";
+      d.shear_strength_mean   = "30e6";
+      d.shear_strength_std    = "0.3e6";
+      d.gap                   = "1e-4";
+      return d;
+    }
+  } // namespace
+
+  std::vector<ParameterBlock> Parameters::dem_blocks()
+  {
+    std::vector<ParameterBlock> blocks;
+    blocks.push_back(specimen_block(specimen, specimen_defaults()));
+    ParameterBlock own_specimen("Specimen");
+    own_specimen.add("packing", packing, "random", dealii::Patterns::Selection("random|lattice"),
+                     "random: periodic-cell genesis tiled over the zone; lattice: "
+                     "hexagonal lattice of equal touching discs (coupling tests).");
+    blocks.push_back(own_specimen);
+    // Parallel bonds only: the tunnel has no Bonds/type.
+    blocks.push_back(bond_block(bonds, bond_defaults()).without("type"));
+    ParameterBlock own_bonds("Bonds");
+    own_bonds.add("unbreakable", unbreakable_, "false", dealii::Patterns::Bool(),
+                  "Elastic tests: bonds never break.");
+    own_bonds.add_flag("install at", bonds_in_situ, "genesis",
+                       dealii::Patterns::Selection("genesis|in-situ"),
+                       "genesis: at the packing's small isotropic stress, before the "
+                       "in-situ stress is applied (PFC's order; the bonds then carry their "
+                       "share of the in-situ stress as a pre-compression); in-situ: once the "
+                       "zone carries the in-situ stress (rock cemented under its overburden: "
+                       "the bonds carry only what the excavation adds; the far field gets "
+                       "the bonded zone's constants from a probe strain).",
+                       "in-situ");
+    own_bonds.after_parse([this] {
+      if (unbreakable_)
+        bonds.strengths.tensile_mean = bonds.strengths.shear_mean = 1e300;
+    });
+    blocks.push_back(own_bonds);
+    return blocks;
+  }
+
   void Parameters::declare(dealii::ParameterHandler &prm)
   {
     // Seed Table 2: E_c = 20 GPa (k_n = t E_c), k_n/k_s = 1, friction 0.5; Kelvin springs
@@ -21,45 +87,9 @@ namespace cairn::tunnel
     DemDefaults d = seed_table2_defaults();
     d.kelvin_ck   = 1e6;
     declare_dem_parameters(prm, d);
-    prm.enter_subsection("Specimen");
-    prm.declare_entry("packing", "random", dealii::Patterns::Selection("random|lattice"),
-                      "random: periodic-cell genesis tiled over the zone; lattice: "
-                      "hexagonal lattice of equal touching discs (coupling tests).");
-    prm.declare_entry("minimum radius", "0.16", dealii::Patterns::Double(), "m");
-    prm.declare_entry("maximum radius", "0.24", dealii::Patterns::Double(),
-                      "m (mean 0.2 m as the seed; a spread avoids a crystal)");
-    prm.declare_entry("density", "2700", dealii::Patterns::Double(), "kg/m^3");
-    prm.declare_entry("porosity", "0.16", dealii::Patterns::Double(), "");
-    prm.declare_entry("isotropic stress", "0.1e6", dealii::Patterns::Double(), "Pa");
-    prm.declare_entry("cell size", "8", dealii::Patterns::Double(),
-                      "Side of the periodic genesis cell that is tiled (m).");
-    prm.declare_entry("seed", "1", dealii::Patterns::Integer(0), "");
-    prm.declare_entry("maximum steps", "200000", dealii::Patterns::Integer(1), "genesis");
-    prm.declare_entry("floaters", "keep", dealii::Patterns::Selection("remove|keep"),
-                      "the cell's balls with fewer than 3 contacts after the growth rounds: "
-                      "kept and grown at the end until each touches its cage (P&C's "
-                      "elimination, no holes), or removed");
-    prm.leave_subsection();
-    prm.enter_subsection("Bonds");
-    prm.declare_entry("modulus", "20e9", dealii::Patterns::Double(), "Ebar_c (Pa)");
-    prm.declare_entry("stiffness ratio", "1", dealii::Patterns::Double(), "kbar_n/kbar_s");
-    prm.declare_entry("radius multiplier", "1", dealii::Patterns::Double(), "lambda");
-    prm.declare_entry("tensile strength mean", "30e6", dealii::Patterns::Double(), "Pa");
-    prm.declare_entry("tensile strength std", "0.3e6", dealii::Patterns::Double(), "Pa");
-    prm.declare_entry("shear strength mean", "30e6", dealii::Patterns::Double(), "Pa");
-    prm.declare_entry("shear strength std", "0.3e6", dealii::Patterns::Double(), "Pa");
-    prm.declare_entry("unbreakable", "false", dealii::Patterns::Bool(),
-                      "Elastic tests: bonds never break.");
-    prm.declare_entry("gap", "1e-4", dealii::Patterns::Double(), "m");
-    prm.declare_entry("seed", "11", dealii::Patterns::Integer(0), "");
-    prm.declare_entry("install at", "genesis", dealii::Patterns::Selection("genesis|in-situ"),
-                      "genesis: at the packing's small isotropic stress, before the "
-                      "in-situ stress is applied (PFC's order; the bonds then carry their "
-                      "share of the in-situ stress as a pre-compression); in-situ: once the "
-                      "zone carries the in-situ stress (rock cemented under its overburden: "
-                      "the bonds carry only what the excavation adds; the far field gets "
-                      "the bonded zone's constants from a probe strain).");
-    prm.leave_subsection();
+    Parameters p;
+    for (const auto &b : p.dem_blocks())
+      b.declare(prm);
     prm.enter_subsection("Tunnel");
     prm.declare_entry("radius", "13", dealii::Patterns::Double(), "a (m)");
     prm.declare_entry("sigma_c", "0", dealii::Patterns::Double(),
@@ -111,33 +141,8 @@ namespace cairn::tunnel
   void Parameters::parse(dealii::ParameterHandler &prm)
   {
     dem = parse_dem_parameters(prm);
-    prm.enter_subsection("Specimen");
-    packing                   = prm.get("packing");
-    specimen.rmin             = prm.get_double("minimum radius");
-    specimen.rmax             = prm.get_double("maximum radius");
-    specimen.density          = prm.get_double("density");
-    specimen.porosity         = prm.get_double("porosity");
-    specimen.isotropic_stress = prm.get_double("isotropic stress");
-    specimen.width = specimen.height = prm.get_double("cell size");
-    specimen.width_parameter = specimen.height_parameter = "Specimen/cell size";
-    specimen.seed                                         = prm.get_integer("seed");
-    specimen.max_steps                                    = prm.get_integer("maximum steps");
-    specimen.keep_floaters                                = prm.get("floaters") == "keep";
-    prm.leave_subsection();
-    prm.enter_subsection("Bonds");
-    bond.modulus           = prm.get_double("modulus");
-    bond.stiffness_ratio   = prm.get_double("stiffness ratio");
-    bond.radius_multiplier = prm.get_double("radius multiplier");
-    strength.tensile_mean  = prm.get_double("tensile strength mean");
-    strength.tensile_std   = prm.get_double("tensile strength std");
-    strength.shear_mean    = prm.get_double("shear strength mean");
-    strength.shear_std     = prm.get_double("shear strength std");
-    strength.seed          = prm.get_integer("seed");
-    if (prm.get_bool("unbreakable"))
-      strength.tensile_mean = strength.shear_mean = 1e300;
-    gap           = prm.get_double("gap");
-    bonds_in_situ = prm.get("install at") == "in-situ";
-    prm.leave_subsection();
+    for (const auto &b : dem_blocks())
+      b.parse(prm);
     prm.enter_subsection("Tunnel");
     radius                 = prm.get_double("radius");
     sigma_c                = prm.get_double("sigma_c");
@@ -162,7 +167,7 @@ namespace cairn::tunnel
     failure_density        = prm.get_double("failure density");
     prm.leave_subsection();
     if (sigma_c == 0)
-      sigma_c = specimen.keep_floaters ? default_sigma_c : default_sigma_c_holes;
+      sigma_c = specimen.genesis.keep_floaters ? default_sigma_c : default_sigma_c_holes;
     require_positive("Tunnel/radius", radius);
     require_positive("Tunnel/sigma_c", sigma_c);
     require_positive("Tunnel/sigma_max over sigma_c", sigma_max_over_sigma_c);
@@ -186,10 +191,10 @@ namespace cairn::tunnel
                        "steps nor the quiet steps (" +
                        std::to_string(std::max(min_stage_steps, quiet_steps)) + "), got " +
                        std::to_string(max_stage_steps));
-    require_positive("Specimen/minimum radius", specimen.rmin);
-    if (!(specimen.rmax >= specimen.rmin))
+    require_positive("Specimen/minimum radius", specimen.genesis.rmin);
+    if (!(specimen.genesis.rmax >= specimen.genesis.rmin))
       throw InputError("Specimen/maximum radius: must not be below the minimum radius");
-    dem::check_bond_settings(bond, strength, gap);
+    dem::check_bond_settings(bonds.law, bonds.strengths, bonds.gap);
     // sigma_max = 3 sigma1 - sigma3 = (3 k0 - 1) sigma3.
     sigma3 = sigma_max_over_sigma_c * sigma_c / (3 * stress_ratio - 1);
     sigma1 = stress_ratio * sigma3;
@@ -201,9 +206,9 @@ namespace cairn::tunnel
     const bool        full = p.full_particle_model();
     Geometry          g;
     g.sigma0   = coupling::in_situ_stress(p.sigma1, p.sigma3, p.sigma1_angle);
-    g.rmean    = 0.5 * (p.specimen.rmin + p.specimen.rmax);
+    g.rmean    = 0.5 * (p.specimen.genesis.rmin + p.specimen.genesis.rmax);
     g.box_half = 0.5 * p.far_field.width; // full particle model: boundary balls in the
-    g.t_bound  = 4 * p.specimen.rmax;     // box's outer 2 x 2 R_max
+    g.t_bound  = 4 * p.specimen.genesis.rmax;     // box's outer 2 x 2 R_max
     const coupling::PreAnalysis pre =
       full || p.zone_radius > 0 ?
         coupling::PreAnalysis{p.zone_radius, false} :
@@ -229,8 +234,8 @@ namespace cairn::tunnel
     // The packing: balls with centres in the disc r <= r_out + 2 R_max, so that every
     // contact with its middle inside the band (weight > 0) exists: missing partners at the
     // edge would push the band outward by about (R/W) sigma (measured: 2.5 % of the stress).
-    g.r_pack = full ? g.box_half : g.r_out + 2 * p.specimen.rmax;
-    g.r_meas = g.r_in - 2 * p.specimen.rmax; // mean stress over r < r_meas
+    g.r_pack = full ? g.box_half : g.r_out + 2 * p.specimen.genesis.rmax;
+    g.r_meas = g.r_in - 2 * p.specimen.genesis.rmax; // mean stress over r < r_meas
     if (!full && !(g.box_half > g.r_pack))
       {
         std::ostringstream m;
@@ -245,7 +250,7 @@ namespace cairn::tunnel
   /// The particle zone's domain: the packing's disc (or box) and a margin.
   dem::Domain zone_domain(const Parameters &p, const Geometry &g)
   {
-    const double ext = g.r_pack + 4 * p.specimen.rmax;
+    const double ext = g.r_pack + 4 * p.specimen.genesis.rmax;
     dem::Domain  domain;
     domain.lo = Vec2(-ext, -ext);
     domain.hi = Vec2(ext, ext);
@@ -257,7 +262,7 @@ namespace cairn::tunnel
   Packing make_packing(const RunContext &ctx, const Parameters &p, const Geometry &g,
                        Progress &progress)
   {
-    const dem::SpecimenParameters &sp   = p.specimen;
+    const dem::SpecimenParameters &sp   = p.specimen.genesis;
     const double                   half = g.box_half, r_pack = g.r_pack;
     const bool                     full = p.full_particle_model();
     auto in_pack = [&](const Vec2 &x) {
@@ -296,7 +301,7 @@ namespace cairn::tunnel
 
   std::pair<double, double> pair_stiffness(const Parameters &p, const double r)
   {
-    const auto   sec = p.bond.section(r, r);
+    const auto   sec = p.bonds.law.section(r, r);
     const double kn  = std::visit([](const auto &l) { return l.normal_stiffness(); }, p.dem.ball_law);
     const double ks  = std::visit([](const auto &l) { return l.shear_stiffness(); }, p.dem.ball_law);
     return {kn + sec.kn * sec.area, ks + sec.ks * sec.area};

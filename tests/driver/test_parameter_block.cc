@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -119,4 +120,22 @@ TEST(ParameterBlock, LeavesItsSubsectionWhenAReaderThrows)
   throwing.declare(prm);
   EXPECT_THROW(throwing.parse(prm), std::runtime_error);
   EXPECT_EQ(prm.get("top"), "1"); // back at the top level
+}
+
+TEST(ParameterBlock, WithoutLeavesAnEntryOut)
+{
+  dealii::ParameterHandler prm;
+  Values                   v;
+  v.x = 7; // what the variable held before
+  ParameterBlock b = block(v);
+  b.without("x");
+  b.declare(prm);
+  std::ostringstream printed;
+  prm.print_parameters(printed, dealii::ParameterHandler::ShortPRM);
+  EXPECT_EQ(printed.str().find("set x "), std::string::npos) << printed.str(); // not declared
+  EXPECT_NE(printed.str().find("set n "), std::string::npos) << printed.str(); // the others are
+  b.parse(prm);
+  EXPECT_EQ(v.x, 7); // not read: kept
+  EXPECT_EQ(v.n, -3);
+  EXPECT_THROW(b.without("no such entry"), std::logic_error);
 }
