@@ -5,6 +5,7 @@
 file(GLOB CAIRN_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.cc)
 add_library(cairn_cases OBJECT
   driver/checkpoint.cc
+  driver/creep_parameters.cc
   driver/dem_parameters.cc
   driver/driver.cc
   driver/output.cc

@@ -31,6 +31,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cases/driver/creep_parameters.h"
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
 #include "dem/creep.h"
@@ -97,50 +98,9 @@ namespace cairn
         d.kelvin_ck = 4e8 * 86400; // retardation time C_k/K_k = 1 day
         d.friction  = 10;          // no slip
         declare_dem_parameters(prm, d);
-        prm.enter_subsection("Assembly");
-        prm.declare_entry("columns", "10", dealii::Patterns::Integer(2),
-                          "Columns of the lattice (even: the box is periodic in x).");
-        prm.declare_entry("rows", "10", dealii::Patterns::Integer(2), "Balls per column.");
-        prm.declare_entry("radius", "0.01", dealii::Patterns::Double(), "m");
-        prm.declare_entry("density", "2650", dealii::Patterns::Double(), "kg/m^3");
-        prm.declare_entry("vertical stress", "1500", dealii::Patterns::Double(),
-                          "p (Pa, unit thickness): force p 2R down on every top-row ball.");
-        prm.declare_entry("ramp steps", "5000", dealii::Patterns::Integer(100),
-                          "Explicit steps over which the loads grow to their value.");
-        prm.leave_subsection();
-        prm.enter_subsection("Creep");
-        prm.declare_entry("duration", "1728000", dealii::Patterns::Double(),
-                          "Physical time of the creep phase (s).");
-        prm.declare_entry("initial step", "864", dealii::Patterns::Double(), "s");
-        prm.declare_entry("minimum step", "0", dealii::Patterns::Double(), "s");
-        prm.declare_entry("maximum step", "1e12", dealii::Patterns::Double(), "s");
-        prm.declare_entry("growth", "2", dealii::Patterns::Double(),
-                          "Largest growth factor of the step from one creep step to the next.");
-        prm.declare_entry("force change tolerance", "1e-2", dealii::Patterns::Double(),
-                          "Largest change of a contact force over a creep step, over the mean "
-                          "force: above it the next step is halved.");
-        prm.declare_entry("maximum drop", "0.5", dealii::Patterns::Double(),
-                          "Largest relative drop of a contact's force, |K_m du_c| of its two "
-                          "chains over |(f_n, f_s)|, in a creep step: the step is halved until "
-                          "it is below.");
-        prm.declare_entry("crack budget", "10", dealii::Patterns::Integer(0),
-                          "Bonds broken per creep step above which the next one is halved.");
-        prm.declare_entry("equilibrium ratio", "1e-7", dealii::Patterns::Double(),
-                          "Unbalanced-force ratio of the equilibrium after a creep step.");
-        prm.declare_entry("check interval", "100", dealii::Patterns::Integer(1),
-                          "Explicit steps between checks of the ratio.");
-        prm.declare_entry("maximum equilibrium steps", "2000000", dealii::Patterns::Integer(1),
-                          "");
-        prm.declare_entry("samples", "10", dealii::Patterns::Integer(1),
-                          "Times k duration/samples at which the runs of the error table are "
-                          "compared (their creep steps are cut to land on them).");
-        prm.declare_entry("error table steps", "",
-                          dealii::Patterns::List(dealii::Patterns::Double(), 0),
-                          "Fixed creep steps, in retardation times C_k/K_k of the normal "
-                          "chain, of the error table; empty: no table.");
-        prm.declare_entry("error table reference step", "0.01", dealii::Patterns::Double(),
-                          "Fixed creep step of the table's reference run (retardation times).");
-        prm.leave_subsection();
+        assembly_block().declare(prm);
+        creep_block(creep_).declare(prm);
+        table_block().declare(prm);
       }
 
       void parse_parameters(dealii::ParameterHandler &prm) override
@@ -149,43 +109,18 @@ namespace cairn
         if (std::holds_alternative<dem::LinearLaw>(dem_.ball_law))
           throw InputError("Contact/model: this scene is about creep: kelvin or burgers, got "
                            "linear");
-        prm.enter_subsection("Assembly");
-        cols_    = prm.get_integer("columns");
-        rows_    = prm.get_integer("rows");
-        R_       = prm.get_double("radius");
-        rho_     = prm.get_double("density");
-        p_       = prm.get_double("vertical stress");
-        ramp_    = prm.get_integer("ramp steps");
-        prm.leave_subsection();
+        assembly_block().parse(prm);
         if (cols_ % 2)
           throw InputError("Assembly/columns: must be even (periodic in x), got " +
                            std::to_string(cols_));
         require_positive("Assembly/radius", R_);
         require_positive("Assembly/density", rho_);
         require_positive("Assembly/vertical stress", p_);
-        prm.enter_subsection("Creep");
-        duration_                     = prm.get_double("duration");
-        creep_.initial_step           = prm.get_double("initial step");
-        creep_.minimum_step           = prm.get_double("minimum step");
-        creep_.maximum_step           = prm.get_double("maximum step");
-        creep_.growth                 = prm.get_double("growth");
-        creep_.force_change_tolerance = prm.get_double("force change tolerance");
-        creep_.maximum_drop           = prm.get_double("maximum drop");
-        creep_.crack_budget           = prm.get_integer("crack budget");
-        creep_.equilibrium_ratio      = prm.get_double("equilibrium ratio");
-        creep_.check_interval         = prm.get_integer("check interval");
-        creep_.maximum_equilibrium_steps = prm.get_integer("maximum equilibrium steps");
-        samples_                      = prm.get_integer("samples");
-        table_.clear();
-        for (const auto &s : dealii::Utilities::split_string_list(prm.get("error table steps")))
-          table_.push_back(dealii::Utilities::string_to_double(s));
-        reference_step_ = prm.get_double("error table reference step");
-        prm.leave_subsection();
-        require_positive("Creep/duration", duration_);
+        creep_block(creep_).parse(prm);
+        table_block().parse(prm);
         for (const double s : table_)
           require_positive("Creep/error table steps", s);
         require_positive("Creep/error table reference step", reference_step_);
-        dem::CreepStepper check(creep_); // one-line InputError for a bad Creep/ entry
       }
 
       void run(const RunContext &ctx, Summary &summary) override
@@ -201,7 +136,7 @@ namespace cairn
                           {"t_s", "step_s", "ratio_strain", "ratio_middle", "closed_form",
                            "force_change", "unbalanced_ratio", "explicit_steps", "cracks"},
                           ctx.comm);
-        const CreepRun main = simulate(ctx, creep_, {}, &history, true);
+        const CreepRun main = simulate(ctx, creep_.stepper, {}, &history, true);
         const double   g_end = main.t.empty() ? 1.0 : closed_form(main.t.back(), main.t0);
         ctx.pcout << "creep_assembly: " << (homogeneous_ ? "same" : "different")
                   << " chain shapes; instantaneous strain eps " << main.eyy0 << ", middle displacement "
@@ -255,6 +190,43 @@ namespace cairn
       }
 
     private:
+      ParameterBlock assembly_block()
+      {
+        using dealii::Patterns::Double;
+        using dealii::Patterns::Integer;
+        ParameterBlock b("Assembly");
+        b.add("columns", cols_, "10", Integer(2),
+              "Columns of the lattice (even: the box is periodic in x).");
+        b.add("rows", rows_, "10", Integer(2), "Balls per column.");
+        b.add("radius", R_, "0.01", Double(), "m");
+        b.add("density", rho_, "2650", Double(), "kg/m^3");
+        b.add("vertical stress", p_, "1500", Double(),
+              "p (Pa, unit thickness): force p 2R down on every top-row ball.");
+        b.add("ramp steps", ramp_, "5000", Integer(100),
+              "Explicit steps over which the loads grow to their value.");
+        return b;
+      }
+
+      /// The scene's own Creep entries: the error table's runs.
+      ParameterBlock table_block()
+      {
+        ParameterBlock b("Creep");
+        b.add("samples", samples_, "10", dealii::Patterns::Integer(1),
+              "Times k duration/samples at which the runs of the error table are "
+              "compared (their creep steps are cut to land on them).");
+        b.add_text("error table steps", "", dealii::Patterns::List(dealii::Patterns::Double(), 0),
+                   "Fixed creep steps, in retardation times C_k/K_k of the normal "
+                   "chain, of the error table; empty: no table.",
+                   [this](const std::string &text) {
+                     table_.clear();
+                     for (const auto &s : dealii::Utilities::split_string_list(text))
+                       table_.push_back(dealii::Utilities::string_to_double(s));
+                   });
+        b.add("error table reference step", reference_step_, "0.01", dealii::Patterns::Double(),
+              "Fixed creep step of the table's reference run (retardation times).");
+        return b;
+      }
+
       /// J(t)/J(t0) of the normal ball chain (REFERENCE.md 2.2), K_m J(t) = 1 + (K_m/K_k)(1 -
       /// exp(-K_k t/C_k)) + K_m t/C_m.
       double closed_form(double t, double t0) const
@@ -373,12 +345,12 @@ namespace cairn
         const auto start = std::chrono::steady_clock::now();
         auto       last  = start;
         std::size_t next_sample = 0;
-        while (sim.time() < duration_)
+        while (sim.time() < creep_.duration)
           {
             while (next_sample < sample_times.size() && sample_times[next_sample] <= sim.time())
               ++next_sample; // passed (the explicit steps overshoot a sample time slightly)
             const double target =
-              next_sample < sample_times.size() ? sample_times[next_sample] : duration_;
+              next_sample < sample_times.size() ? sample_times[next_sample] : creep_.duration;
             const dem::CreepStepReport r = stepper.step(sim, target - sim.time());
             run.converged = run.converged && r.converged;
             double eyy, emid;
@@ -389,7 +361,7 @@ namespace cairn
             run.ratio_mid.push_back(emid / run.emid0);
             run.max_error_yy = std::max(run.max_error_yy, std::abs(eyy / run.eyy0 / g - 1));
             run.max_error_mid = std::max(run.max_error_mid, std::abs(emid / run.emid0 / g - 1));
-            if (sim.time() < duration_)
+            if (sim.time() < creep_.duration)
               {
                 run.min_step = std::min(run.min_step, r.step);
                 run.max_step = std::max(run.max_step, r.step);
@@ -408,7 +380,7 @@ namespace cairn
             const auto now = std::chrono::steady_clock::now();
             if (verbose && (std::chrono::duration<double>(now - last).count() >=
                               dem_.progress_interval_s ||
-                            !(sim.time() < duration_)))
+                            !(sim.time() < creep_.duration)))
               {
                 ctx.pcout << "  " << dem::progress_line(r) << std::endl;
                 last = now;
@@ -432,9 +404,9 @@ namespace cairn
         const double        tr = shape_of(chains(dem_.ball_law).normal).retardation;
         std::vector<double> samples;
         for (long k = 1; k <= samples_; ++k)
-          samples.push_back(duration_ * k / samples_);
+          samples.push_back(creep_.duration * k / samples_);
         auto fixed = [&](double step_over_tr) {
-          dem::CreepParameters cp = creep_;
+          dem::CreepParameters cp = creep_.stepper;
           cp.initial_step = cp.minimum_step = cp.maximum_step = step_over_tr * tr;
           cp.growth                                           = 1;
           return simulate(ctx, cp, samples, nullptr, false);
@@ -495,10 +467,10 @@ namespace cairn
       }
 
       DemConfig            dem_;
-      dem::CreepParameters creep_;
+      CreepSettings        creep_;
       long                 cols_ = 0, rows_ = 0, samples_ = 0;
       std::uint64_t        ramp_ = 0;
-      double               R_ = 0, rho_ = 0, p_ = 0, duration_ = 0;
+      double               R_ = 0, rho_ = 0, p_ = 0;
       std::vector<double>  table_;
       double               reference_step_ = 0;
       bool                 homogeneous_    = false;
