@@ -66,55 +66,91 @@ namespace cairn
 
       void run(const RunContext &ctx, Summary &summary) override
       {
-        const double th = angle_ * M_PI / 180, g = dem_.sim.gravity.norm();
-        const double mu = std::get<dem::LinearLaw>(dem_.wall_law).mu;
-        const double kn = std::get<dem::LinearLaw>(dem_.wall_law).kn;
-        const dem::Vec2 down(std::cos(th), -std::sin(th)); // downhill along the wall
-        const double length = 0.5 * g * duration_ * duration_ + 10 * radius_;
+        const Slope     slope = make_slope();
         dem::Wall       wall;
-        wall.p0 = -2 * radius_ * down;
-        wall.p1 = (length + 2 * radius_) * down;
-        const dem::Vec2 normal = wall.inward_normal();
-        auto ball = dem::Simulation::make_ball(0, dem::Vec2::Zero(), radius_, density_);
-        const double overlap0 = ball.mass * g * std::cos(th) / kn;
-        ball.x                = (radius_ - overlap0) * normal;
-        if (fix_)
-          ball.fixity |= dem::dof_rotation;
-        dem::Domain domain;
-        domain.lo = dem::Vec2(-4 * radius_, -length - 4 * radius_);
-        domain.hi = dem::Vec2(length + 4 * radius_, 4 * radius_);
-        dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
+        wall.p0 = -2 * radius_ * slope.down;
+        wall.p1 = (slope.length + 2 * radius_) * slope.down;
+        const auto      ball = place_disc(slope, wall.inward_normal());
+        dem::Simulation sim(ctx.comm, domain(slope), dem_.sim, dem_.ball_law, dem_.wall_law);
         sim.add_wall(wall);
         sim.add_ball(ball);
         sim.setup();
+        const Reference ref = reference(slope);
+        const Descent   descent = descend(ctx, sim, ball.x, slope, ref);
+        report(ctx, summary, sim, slope, ref, descent);
+      }
 
-        // The reference.
-        double a_ref;
-        std::string regime;
+    private:
+      /// The wall's inclination, the wall law's constants and the length the disc can travel.
+      struct Slope
+      {
+        double    th, g, mu, kn;
+        dem::Vec2 down; ///< downhill along the wall
+        double    length;
+      };
+      Slope make_slope() const
+      {
+        Slope s;
+        s.th     = angle_ * M_PI / 180;
+        s.g      = dem_.sim.gravity.norm();
+        s.mu     = std::get<dem::LinearLaw>(dem_.wall_law).mu;
+        s.kn     = std::get<dem::LinearLaw>(dem_.wall_law).kn;
+        s.down   = dem::Vec2(std::cos(s.th), -std::sin(s.th));
+        s.length = 0.5 * s.g * duration_ * duration_ + 10 * radius_;
+        return s;
+      }
+
+      /// The disc at rest on the wall with its static overlap m g cos(theta) / k_n.
+      dem::Balls::Record place_disc(const Slope &s, const dem::Vec2 &normal) const
+      {
+        auto ball = dem::Simulation::make_ball(0, dem::Vec2::Zero(), radius_, density_);
+        const double overlap0 = ball.mass * s.g * std::cos(s.th) / s.kn;
+        ball.x                = (radius_ - overlap0) * normal;
         if (fix_)
-          {
-            regime = std::tan(th) < mu ? "stick" : "slide";
-            a_ref  = std::tan(th) < mu ? 0 : g * (std::sin(th) - mu * std::cos(th));
-          }
-        else if (mu >= std::tan(th) / 3)
-          {
-            regime = "roll";
-            a_ref  = 2.0 / 3.0 * g * std::sin(th);
-          }
-        else
-          {
-            regime = "slide and spin";
-            a_ref  = g * (std::sin(th) - mu * std::cos(th));
-          }
+          ball.fixity |= dem::dof_rotation;
+        return ball;
+      }
 
+      dem::Domain domain(const Slope &s) const
+      {
+        dem::Domain domain;
+        domain.lo = dem::Vec2(-4 * radius_, -s.length - 4 * radius_);
+        domain.hi = dem::Vec2(s.length + 4 * radius_, 4 * radius_);
+        return domain;
+      }
+
+      /// The rigid disc's regime and acceleration (the references at the top of this file).
+      struct Reference
+      {
+        std::string regime;
+        double      a;
+      };
+      Reference reference(const Slope &s) const
+      {
+        const double th = s.th, g = s.g, mu = s.mu;
+        if (fix_)
+          return {std::tan(th) < mu ? "stick" : "slide",
+                  std::tan(th) < mu ? 0 : g * (std::sin(th) - mu * std::cos(th))};
+        if (mu >= std::tan(th) / 3)
+          return {"roll", 2.0 / 3.0 * g * std::sin(th)};
+        return {"slide and spin", g * (std::sin(th) - mu * std::cos(th))};
+      }
+
+      /// The run: the downhill displacement s(t) sampled for the plot, and the normal
+      /// equations of the least-squares fit s = c0 + c1 t + c2 t^2 over all steps.
+      struct Descent
+      {
+        std::vector<double> ts, ss, sa; ///< t, s and the analytic a t^2 / 2 of the samples
+        double              M[3][3] = {}, rhs[3] = {};
+      };
+      Descent descend(const RunContext &ctx, dem::Simulation &sim, const dem::Vec2 &x0,
+                      const Slope &slope, const Reference &ref) const
+      {
         CsvWriter history(ctx.output_dir / "history.csv",
                           {"t", "downhill_m", "downhill_analytic_m", "omega"}, ctx.comm);
         const std::uint64_t steps = std::ceil(duration_ / sim.time_step());
         const std::uint64_t every = std::max<std::uint64_t>(1, steps / 400);
-        std::vector<double> ts, ss, sa;
-        // Least squares of s = c0 + c1 t + c2 t^2 over all steps (normal equations).
-        double M[3][3] = {}, rhs[3] = {};
-        const dem::Vec2 x0 = ball.x;
+        Descent             d;
         for (std::uint64_t k = 0; k < steps; ++k)
           {
             sim.cycle(1);
@@ -122,27 +158,32 @@ namespace cairn
             double     s = 0, w = 0;
             if (!all.empty())
               {
-                s = (all[0].x - x0).dot(down);
+                s = (all[0].x - x0).dot(slope.down);
                 w = all[0].omega;
               }
             MPI_Bcast(&s, 1, MPI_DOUBLE, 0, ctx.comm);
             const double t = sim.time(), p[3] = {1, t, t * t};
             for (int i = 0; i < 3; ++i)
               {
-                rhs[i] += p[i] * s;
+                d.rhs[i] += p[i] * s;
                 for (int j = 0; j < 3; ++j)
-                  M[i][j] += p[i] * p[j];
+                  d.M[i][j] += p[i] * p[j];
               }
             if (k % every == 0)
               {
-                history.row({t, s, 0.5 * a_ref * t * t, w});
-                ts.push_back(t);
-                ss.push_back(s);
-                sa.push_back(0.5 * a_ref * t * t);
+                history.row({t, s, 0.5 * ref.a * t * t, w});
+                d.ts.push_back(t);
+                d.ss.push_back(s);
+                d.sa.push_back(0.5 * ref.a * t * t);
               }
           }
-        // Solve the 3x3 system by Cramer's rule.
-        auto det3 = [](double A[3][3]) {
+        return d;
+      }
+
+      /// a = 2 c2 of the least-squares fit, the 3x3 normal equations solved by Cramer's rule.
+      static double fitted_acceleration(const Descent &d)
+      {
+        auto det3 = [](const double A[3][3]) {
           return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
                  A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
                  A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
@@ -150,24 +191,30 @@ namespace cairn
         double A2[3][3];
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j)
-            A2[i][j] = j == 2 ? rhs[i] : M[i][j];
-        const double a = 2 * det3(A2) / det3(M);
-        const double err = std::abs(a - a_ref) / (g * std::sin(th) > 0 ? g * std::sin(th) : g);
-        ctx.pcout << "incline: " << regime << ", a = " << a << " m/s^2 (analytic " << a_ref
+            A2[i][j] = j == 2 ? d.rhs[i] : d.M[i][j];
+        return 2 * det3(A2) / det3(d.M);
+      }
+
+      void report(const RunContext &ctx, Summary &summary, const dem::Simulation &sim,
+                  const Slope &slope, const Reference &ref, const Descent &d) const
+      {
+        const double g = slope.g, th = slope.th;
+        const double a   = fitted_acceleration(d);
+        const double err = std::abs(a - ref.a) / (g * std::sin(th) > 0 ? g * std::sin(th) : g);
+        ctx.pcout << "incline: " << ref.regime << ", a = " << a << " m/s^2 (analytic " << ref.a
                   << "), error " << err << " of g sin(theta)" << std::endl;
-        summary.set("regime", regime);
+        summary.set("regime", ref.regime);
         summary.set("acceleration_m_s2", a);
-        summary.set("acceleration_analytic_m_s2", a_ref);
+        summary.set("acceleration_analytic_m_s2", ref.a);
         summary.set("acceleration_error_over_g_sin_theta", err);
         summary.set("time_step_s", sim.time_step());
         if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
           write_svg_plot(ctx.output_dir / "downhill.svg",
-                         {"Disc on an incline (" + regime + ")", "t (s)",
+                         {"Disc on an incline (" + ref.regime + ")", "t (s)",
                           "downhill displacement (m)"},
-                         {{"cairn", ts, ss}, {"analytic", ts, sa, false, true}});
+                         {{"cairn", d.ts, d.ss}, {"analytic", d.ts, d.sa, false, true}});
       }
 
-    private:
       DemConfig dem_;
       double    angle_ = 0, radius_ = 0, density_ = 0, duration_ = 0;
       bool      fix_ = false;

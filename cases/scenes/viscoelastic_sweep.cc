@@ -93,16 +93,31 @@ namespace cairn
 
       void run(const RunContext &ctx, Summary &summary) override
       {
-        const double tau = ck_ / (km_ + kk_);
-        const dem::KelvinParameters p{km_, kk_, ck_};
-        struct Row
-        {
-          double ratio, dt;
-          long   steps;
-          double err[2], ns[2], ns_linear;
-        };
-        std::vector<Row> rows;
+        const double     tau      = ck_ / (km_ + kk_);
         double           checksum = 0;
+        const auto       rows     = sweep(ctx, tau, checksum);
+        const Order      order    = trapezoidal_order(rows);
+        const Table      table    = write_table(ctx, rows);
+        write_plot(ctx, table);
+        report(ctx, summary, tau, order, rows, table, checksum);
+      }
+
+    private:
+      /// One dt/tau of the sweep: the error of each integrator (trapezoidal, exponential) and
+      /// the cost of an update, with the linear law's for comparison.
+      struct Row
+      {
+        double ratio, dt;
+        long   steps;
+        double err[2], ns[2], ns_linear;
+      };
+
+      /// The relaxation error and the timings at every dt/tau; the timings' forces are summed
+      /// into `checksum`.
+      std::vector<Row> sweep(const RunContext &ctx, double tau, double &checksum) const
+      {
+        const dem::KelvinParameters  p{km_, kk_, ck_};
+        std::vector<Row>             rows;
         const ViscoelasticIntegrator integ[2] = {ViscoelasticIntegrator::trapezoidal,
                                                  ViscoelasticIntegrator::exponential};
         for (const double ratio : ratios_)
@@ -128,9 +143,19 @@ namespace cairn
                       << row.ns[0] << ", " << row.ns[1] << ", linear " << row.ns_linear
                       << std::endl;
           }
+        return rows;
+      }
 
-        // Order: least-squares slope of log(error) against log(dt/tau) over the small steps,
-        // where the trapezoidal error is in its asymptotic range, e ~ (dt/tau)^2/12.
+      /// The trapezoidal order and the number of points it is fitted to.
+      struct Order
+      {
+        double order;
+        int    points;
+      };
+      /// Least-squares slope of log(error) against log(dt/tau) over the small steps, where the
+      /// trapezoidal error is in its asymptotic range, e ~ (dt/tau)^2/12.
+      Order trapezoidal_order(const std::vector<Row> &rows) const
+      {
         double sx = 0, sy = 0, sxx = 0, sxy = 0;
         int    n  = 0;
         for (const auto &r : rows)
@@ -139,68 +164,86 @@ namespace cairn
               const double x = std::log(r.ratio), y = std::log(r.err[0]);
               sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
             }
-        const double order = n >= 2 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : std::nan("");
+        return {n >= 2 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : std::nan(""), n};
+      }
 
+      /// The columns of the plot, the largest errors and the best timings.
+      struct Table
+      {
+        std::vector<double> x, et, ee; ///< dt/tau, trapezoidal and exponential errors
+        double              exp_max = 0, trap_max = 0;
+        double              best[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}; ///< ns: trap., exp., linear
+      };
+      /// sweep.csv, one line per dt/tau.
+      Table write_table(const RunContext &ctx, const std::vector<Row> &rows) const
+      {
         CsvWriter csv(ctx.output_dir / "sweep.csv",
                       {"dt_over_tau", "dt_s", "steps", "error_trapezoidal", "error_exponential",
                        "ns_per_update_trapezoidal", "ns_per_update_exponential",
                        "ns_per_update_linear"},
                       ctx.comm);
-        std::vector<double> x, et, ee;
-        double exp_max = 0, trap_max = 0;
+        Table t;
         // Timings: the best over the rows (the machine may be shared; the cost of an update
         // does not depend on dt, the coefficients are precomputed).
-        double best[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL};
         for (const auto &r : rows)
           {
             csv.row({r.ratio, r.dt, double(r.steps), r.err[0], r.err[1], r.ns[0], r.ns[1],
                      r.ns_linear});
-            x.push_back(r.ratio);
-            et.push_back(r.err[0]);
+            t.x.push_back(r.ratio);
+            t.et.push_back(r.err[0]);
             // An error of exactly 0 (possible for the exact update) is drawn at 1e-17.
-            ee.push_back(std::max(r.err[1], 1e-17));
-            exp_max  = std::max(exp_max, r.err[1]);
-            trap_max = std::max(trap_max, r.err[0]);
-            best[0]  = std::min(best[0], r.ns[0]);
-            best[1]  = std::min(best[1], r.ns[1]);
-            best[2]  = std::min(best[2], r.ns_linear);
+            t.ee.push_back(std::max(r.err[1], 1e-17));
+            t.exp_max  = std::max(t.exp_max, r.err[1]);
+            t.trap_max = std::max(t.trap_max, r.err[0]);
+            t.best[0]  = std::min(t.best[0], r.ns[0]);
+            t.best[1]  = std::min(t.best[1], r.ns[1]);
+            t.best[2]  = std::min(t.best[2], r.ns_linear);
           }
-        if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
-          {
-            std::vector<double> ref;
-            for (const double r : x)
-              ref.push_back(r * r / 12 * km_ / (km_ + kk_));
-            write_svg_plot(ctx.output_dir / "sweep.svg",
-                           {"Kelvin relaxation: max relative error over 5 tau", "dt / tau",
-                            "max relative error", true, true},
-                           {{"trapezoidal (REFERENCE 2.1)", x, et, true},
-                            {"exponential (REFERENCE 2.3)", x, ee, true},
-                            {"(dt/tau)^2/12 K_m/(K_m+K_k)", x, ref, false, true}});
-          }
+        return t;
+      }
+
+      /// sweep.svg: both errors against dt/tau with the trapezoidal rule's leading term.
+      void write_plot(const RunContext &ctx, const Table &t) const
+      {
+        if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) != 0)
+          return;
+        std::vector<double> ref;
+        for (const double r : t.x)
+          ref.push_back(r * r / 12 * km_ / (km_ + kk_));
+        write_svg_plot(ctx.output_dir / "sweep.svg",
+                       {"Kelvin relaxation: max relative error over 5 tau", "dt / tau",
+                        "max relative error", true, true},
+                       {{"trapezoidal (REFERENCE 2.1)", t.x, t.et, true},
+                        {"exponential (REFERENCE 2.3)", t.x, t.ee, true},
+                        {"(dt/tau)^2/12 K_m/(K_m+K_k)", t.x, ref, false, true}});
+      }
+
+      void report(const RunContext &ctx, Summary &summary, double tau, const Order &order,
+                  const std::vector<Row> &rows, const Table &t, double checksum) const
+      {
         summary.set("tau_s", tau);
-        summary.set("trapezoidal_order", order);
-        summary.set("trapezoidal_order_points", n);
-        summary.set("trapezoidal_max_error", trap_max);
-        summary.set("exponential_max_error", exp_max);
-        summary.set("dt_over_tau", x);
-        summary.set("error_trapezoidal", et);
+        summary.set("trapezoidal_order", order.order);
+        summary.set("trapezoidal_order_points", order.points);
+        summary.set("trapezoidal_max_error", t.trap_max);
+        summary.set("exponential_max_error", t.exp_max);
+        summary.set("dt_over_tau", t.x);
+        summary.set("error_trapezoidal", t.et);
         std::vector<double> eraw;
         for (const auto &r : rows)
           eraw.push_back(r.err[1]);
         summary.set("error_exponential", eraw);
         if (seconds_ > 0)
           {
-            summary.set("ns_per_update_trapezoidal", best[0]);
-            summary.set("ns_per_update_exponential", best[1]);
-            summary.set("ns_per_update_linear", best[2]);
+            summary.set("ns_per_update_trapezoidal", t.best[0]);
+            summary.set("ns_per_update_exponential", t.best[1]);
+            summary.set("ns_per_update_linear", t.best[2]);
             summary.set("timing_states", states_);
             summary.set("timing_checksum", checksum);
           }
-        ctx.pcout << "viscoelastic_sweep: trapezoidal order " << order
-                  << ", exponential max error " << exp_max << std::endl;
+        ctx.pcout << "viscoelastic_sweep: trapezoidal order " << order.order
+                  << ", exponential max error " << t.exp_max << std::endl;
       }
 
-    private:
       /// Closed form of REFERENCE.md 2.2 (the same for the shear chain, its own u0).
       double relaxation(double u0, double t) const
       {
