@@ -77,6 +77,14 @@ function(cairn_bad_input name pattern)
 endfunction()
 
 set(_cmp ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare_summaries.py)
+# cairn_compare_runs(NAME RUN_A RUN_B KEY ...): compares the summary.json of the cairn_case
+# runs RUN_A and RUN_B on the keys (KEY or KEY:relative tolerance), after both have run.
+function(cairn_compare_runs name run_a run_b)
+  add_test(NAME ${name}
+    COMMAND ${_cmp} ${CMAKE_CURRENT_BINARY_DIR}/runs/${run_a}/summary.json
+            ${CMAKE_CURRENT_BINARY_DIR}/runs/${run_b}/summary.json ${ARGN})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${run_a};${run_b}")
+endfunction()
 # Case files several areas use.
 set(_c ${CMAKE_SOURCE_DIR}/cases/verification/collision.prm)
 set(_i ${CMAKE_SOURCE_DIR}/cases/verification/incline.prm)

@@ -4,7 +4,8 @@
 # ranks (the measures gather on rank 0 and broadcast, the supports are gathered on every rank).
 if(TARGET cairn_fem)
   file(GLOB CAIRN_COUPLING_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cc)
-  add_executable(test_coupling ${CAIRN_COUPLING_TESTS})
+  # The GoogleTest main that starts MPI is the fem tests' (tests/fem/test_main.cc).
+  add_executable(test_coupling ${CAIRN_COUPLING_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/fem/test_main.cc)
   DEAL_II_SETUP_TARGET(test_coupling)
   target_link_libraries(test_coupling cairn_coupling GTest::gtest)
   add_test(NAME coupling.unit.np1 COMMAND test_coupling)

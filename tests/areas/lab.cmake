@@ -101,21 +101,10 @@ cairn_case(lab_seed_periodic lab/seed_uniaxial.prm
   CHECK "genesis == 'periodic'" "porosity < 0.21" "ucs_MPa > 0" "cracks_tension > 0"
         "bonds_installed > 1.5*balls")
 # The same seed and specimen on 1 and 2 ranks: the same cracks (the run is bitwise identical).
-add_test(NAME lab_uniaxial.ranks_agree
-  COMMAND ${_cmp} ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_1rank/summary.json
-          ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_2ranks/summary.json
-          cracks_tension cracks_shear ucs_MPa)
-set_tests_properties(lab_uniaxial.ranks_agree PROPERTIES
-  FIXTURES_REQUIRED "lab_uniaxial_1rank;lab_uniaxial_2ranks")
-add_test(NAME lab_contact_bonds.ranks_agree
-  COMMAND ${_cmp} ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_contact_bonds_1rank/summary.json
-          ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_contact_bonds_2ranks/summary.json
-          cracks_tension cracks_shear ucs_MPa)
-set_tests_properties(lab_contact_bonds.ranks_agree PROPERTIES
-  FIXTURES_REQUIRED "lab_contact_bonds_1rank;lab_contact_bonds_2ranks")
+cairn_compare_runs(lab_uniaxial.ranks_agree lab_uniaxial_1rank lab_uniaxial_2ranks
+  cracks_tension cracks_shear ucs_MPa)
+cairn_compare_runs(lab_contact_bonds.ranks_agree lab_contact_bonds_1rank lab_contact_bonds_2ranks
+  cracks_tension cracks_shear ucs_MPa)
 # Loading rate: halving the platen speed changes the peak by less than 2 %.
-add_test(NAME lab_uniaxial.loading_rate
-  COMMAND ${_cmp} ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_1rank/summary.json
-          ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_half_speed/summary.json ucs_MPa:0.02)
-set_tests_properties(lab_uniaxial.loading_rate PROPERTIES
-  FIXTURES_REQUIRED "lab_uniaxial_1rank;lab_uniaxial_half_speed")
+cairn_compare_runs(lab_uniaxial.loading_rate lab_uniaxial_1rank lab_uniaxial_half_speed
+  ucs_MPa:0.02)

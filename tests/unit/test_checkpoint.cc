@@ -11,26 +11,15 @@
 
 #include "dem/random.h"
 #include "dem/simulation.h"
+#include "fixtures.h"
 
 using namespace cairn;
 using namespace cairn::dem;
+using namespace cairn::dem::test;
 
 namespace
 {
-  Domain box(double h)
-  {
-    Domain d;
-    d.lo = Vec2(-h, -h);
-    d.hi = Vec2(h, h);
-    return d;
-  }
-  LinearLaw linear(double k)
-  {
-    LinearLaw l;
-    l.kn = l.ks = k;
-    l.mu        = 0.5;
-    return l;
-  }
+  LinearLaw linear(double k) { return linear_law(k, k, 0.5); }
 
   /// The message of the GuardError that `f` throws ("" if none).
   template <typename F>
@@ -61,16 +50,11 @@ namespace
           b.omega = rng.uniform(-5, 5);
           sim.add_ball(b);
         }
-    Wall floor, lid, left, right;
-    floor.p0 = Vec2(-0.75, -0.75), floor.p1 = Vec2(0.75, -0.75);
-    lid.p0 = Vec2(0.75, 0.75), lid.p1 = Vec2(-0.75, 0.75);
-    left.p0 = Vec2(-0.75, 0.75), left.p1 = Vec2(-0.75, -0.75);
-    right.p0 = Vec2(0.75, -0.75), right.p1 = Vec2(0.75, 0.75);
-    lid.servo        = true;
-    lid.target_force = 2e4;
-    lid.max_speed    = 0.5;
-    for (const auto &w : {floor, lid, left, right})
-      sim.add_wall(w);
+    SquareWalls walls      = square_walls(0.75);
+    walls.lid.servo        = true;
+    walls.lid.target_force = 2e4;
+    walls.lid.max_speed    = 0.5;
+    add_walls(sim, walls);
   }
 
   SimulationParameters gas_parameters()

@@ -13,8 +13,10 @@
 
 #include "dem/error.h"
 #include "dem/simulation.h"
+#include "fixtures.h"
 
 using namespace cairn::dem;
+using namespace cairn::dem::test;
 
 namespace
 {
@@ -40,25 +42,13 @@ namespace
   /// Two balls overlapping by u0, bonded; b moves with vb, both spin with omega.
   BondRun run(const Vec2 &vb, double omega, long max_steps)
   {
-    Domain d;
-    d.lo = Vec2(-2, -2);
-    d.hi = Vec2(2, 2);
-    SimulationParameters p;
-    p.local_damping = 0;
-    p.time_step     = dt;
-    LinearLaw law;
-    law.kn = kn;
-    law.ks = ks;
-    law.mu = mu;
-    Simulation sim(MPI_COMM_WORLD, d, p, law, law);
-    auto a = Simulation::make_ball(0, Vec2(-R + u0 / 2, 0), R, 2700);
-    auto b = Simulation::make_ball(1, Vec2(R - u0 / 2, 0), R, 2700);
-    a.fixity = b.fixity = dof_all;
-    a.omega = b.omega = omega;
-    b.v               = vb;
-    sim.add_ball(a);
-    sim.add_ball(b);
-    sim.setup();
+    const LinearLaw law = linear_law(kn, ks, mu);
+    Simulation      sim(MPI_COMM_WORLD, box(2), undamped(dt), law, law);
+    BallPair        pair = ball_pair(R, -u0);
+    pair.a.fixity = pair.b.fixity = dof_all;
+    pair.a.omega = pair.b.omega = omega;
+    pair.b.v                    = vb;
+    add_pair(sim, pair);
     BondStrengths s;
     s.tensile_mean = sigma_c;
     s.shear_mean   = tau_c;
@@ -133,18 +123,10 @@ TEST(ContactBond, CarriesShearBeyondFrictionAndBreaksAtTheShearStrength)
 
 TEST(ContactBond, NeedsTheLinearContactLaw)
 {
-  Domain d;
-  d.lo = Vec2(-2, -2);
-  d.hi = Vec2(2, 2);
-  SimulationParameters p;
-  p.local_damping = 0;
-  p.time_step     = dt;
   const KelvinParameters k{1e8, 1e8, 1e6};
   const KelvinLaw        law(k, k, mu, ViscoelasticIntegrator::exponential);
-  Simulation sim(MPI_COMM_WORLD, d, p, law, law);
-  sim.add_ball(Simulation::make_ball(0, Vec2(-R, 0), R, 2700));
-  sim.add_ball(Simulation::make_ball(1, Vec2(R, 0), R, 2700));
-  sim.setup();
+  Simulation             sim(MPI_COMM_WORLD, box(2), undamped(dt), law, law);
+  add_pair(sim, ball_pair(R, 0)); // touching
   BondStrengths s;
   try
     {

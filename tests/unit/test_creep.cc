@@ -9,6 +9,7 @@
 
 #include "dem/creep.h"
 #include "dem/simulation.h"
+#include "fixtures.h"
 
 using namespace cairn::dem;
 
@@ -130,12 +131,9 @@ TEST(Creep, BallOnAWallCreepsAsItsTwoChains)
   // only in the transient after each creep step: below 1e-7 of the creep.
   SimulationParameters p;
   p.local_damping = 0.7;
-  Domain d;
-  d.lo = Vec2(-1, -1);
-  d.hi = Vec2(1, 1);
   const KelvinParameters n{1e7, 5e6, 5e14}, s{5e6, 1e7, 2e14}; // t_r 1e8 s, 2e7 s
   const KelvinLaw law(n, s, 10.0, ViscoelasticIntegrator::exponential);
-  Simulation      sim(MPI_COMM_WORLD, d, p, law, law);
+  Simulation      sim(MPI_COMM_WORLD, test::box(1), p, law, law);
   Wall            floor;
   floor.p0 = Vec2(-1, 0);
   floor.p1 = Vec2(1, 0);

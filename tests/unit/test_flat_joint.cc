@@ -288,6 +288,7 @@ TEST(FlatJoint, SlitFractionInstallsElementsUnbonded)
 // on several ranks); two cracks at (x_c, +-0.1), each 0.2 m long. (c) The interface is then
 // gone and the pair, apart, a plain contact: no force.
 #include "dem/simulation.h"
+#include "fixtures.h"
 
 #include <mpi.h>
 
@@ -297,23 +298,11 @@ TEST(FlatJoint, InTheEngineReplacesTheContactAndCracksPerElement)
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   const double coarse = size > 1 ? 100.0 : 1.0;
   constexpr double Rb = 0.2, u0 = 1e-5, dt = 1e-5, sigma_b = 1e6;
-  Domain d;
-  d.lo = Vec2(-2, -2);
-  d.hi = Vec2(2, 2);
-  SimulationParameters p;
-  p.local_damping = 0;
-  p.time_step     = dt;
-  LinearLaw contact;
-  contact.kn = 1e9;
-  contact.ks = 5e8;
-  contact.mu = 0.5;
-  Simulation sim(MPI_COMM_WORLD, d, p, contact, contact);
-  auto a = Simulation::make_ball(0, Vec2(-Rb + u0 / 2, 0), Rb, 2700);
-  auto b = Simulation::make_ball(1, Vec2(Rb - u0 / 2, 0), Rb, 2700);
-  a.fixity = b.fixity = dof_all;
-  sim.add_ball(a);
-  sim.add_ball(b);
-  sim.setup();
+  const LinearLaw contact = test::linear_law(1e9, 5e8, 0.5);
+  Simulation      sim(MPI_COMM_WORLD, test::box(2), test::undamped(dt), contact, contact);
+  test::BallPair  pair = test::ball_pair(Rb, -u0);
+  pair.a.fixity = pair.b.fixity = dof_all;
+  test::add_pair(sim, pair);
   FlatJointLaw fj;
   fj.modulus         = 2e9;
   fj.stiffness_ratio = 2;

@@ -14,18 +14,13 @@
 
 #include "dem/random.h"
 #include "dem/simulation.h"
+#include "fixtures.h"
 
 using namespace cairn::dem;
+using namespace cairn::dem::test;
 
 namespace
 {
-  Domain box()
-  {
-    Domain d;
-    d.lo = Vec2(-1, -1);
-    d.hi = Vec2(1, 1);
-    return d;
-  }
 
   SimulationParameters parameters()
   {
@@ -36,14 +31,7 @@ namespace
     return p;
   }
 
-  LinearLaw contact()
-  {
-    LinearLaw l;
-    l.kn = 1e6;
-    l.ks = 5e5;
-    l.mu = 0.5;
-    return l;
-  }
+  LinearLaw contact() { return linear_law(1e6, 5e5, 0.5); }
 
   /// 10 x 10 touching balls of radius 0.05 m, random velocities, four walls; flat joints.
   void build(Simulation &sim)
@@ -59,13 +47,7 @@ namespace
           b.omega = rng.uniform(-0.5, 0.5);
           sim.add_ball(b);
         }
-    Wall floor, lid, left, right;
-    floor.p0 = Vec2(-0.75, -0.75), floor.p1 = Vec2(0.75, -0.75);
-    lid.p0 = Vec2(0.75, 0.75), lid.p1 = Vec2(-0.75, 0.75);
-    left.p0 = Vec2(-0.75, 0.75), left.p1 = Vec2(-0.75, -0.75);
-    right.p0 = Vec2(0.75, -0.75), right.p1 = Vec2(0.75, 0.75);
-    for (const auto &w : {floor, lid, left, right})
-      sim.add_wall(w);
+    add_walls(sim, square_walls(0.75));
   }
 
   void bond(Simulation &sim)
@@ -90,18 +72,18 @@ namespace
 TEST(FlatJoint, CheckpointResumeIsBitwiseIdentical)
 {
   const auto p = parameters();
-  Simulation whole(MPI_COMM_WORLD, box(), p, contact(), contact());
+  Simulation whole(MPI_COMM_WORLD, box(1), p, contact(), contact());
   build(whole);
   whole.setup();
   bond(whole);
-  Simulation first(MPI_COMM_WORLD, box(), p, contact(), contact());
+  Simulation first(MPI_COMM_WORLD, box(1), p, contact(), contact());
   build(first);
   first.setup();
   bond(first);
   first.cycle(40);
   std::stringstream file;
   first.write_checkpoint(file);
-  Simulation second(MPI_COMM_WORLD, box(), p, contact(), contact());
+  Simulation second(MPI_COMM_WORLD, box(1), p, contact(), contact());
   for (const auto &w : first.walls())
     second.add_wall(w);
   int rank;

@@ -10,8 +10,10 @@
 #include <cmath>
 
 #include "dem/simulation.h"
+#include "fixtures.h"
 
 using namespace cairn::dem;
+using namespace cairn::dem::test;
 
 namespace
 {
@@ -26,26 +28,14 @@ namespace
   /// Two bonded balls; b gets velocity vb and spins omega_b, a spins omega_a.
   Result run(const Vec2 &vb, double omega_a, double omega_b, long max_steps)
   {
-    Domain d;
-    d.lo = Vec2(-2, -2);
-    d.hi = Vec2(2, 2);
-    SimulationParameters p;
-    p.local_damping = 0;
-    p.time_step     = dt;
-    LinearLaw law;
-    law.kn = 1e8;
-    law.ks = 1e8;
-    law.mu = 0.5;
-    Simulation sim(MPI_COMM_WORLD, d, p, law, law);
-    auto a = Simulation::make_ball(0, Vec2(-R - gap / 2, 0), R, 2700);
-    auto b = Simulation::make_ball(1, Vec2(R + gap / 2, 0), R, 2700);
-    a.fixity = b.fixity = dof_all;
-    a.omega             = omega_a;
-    b.v                 = vb;
-    b.omega             = omega_b;
-    sim.add_ball(a);
-    sim.add_ball(b);
-    sim.setup();
+    const LinearLaw law = linear_law(1e8, 1e8, 0.5);
+    Simulation      sim(MPI_COMM_WORLD, box(2), undamped(dt), law, law);
+    BallPair        pair = ball_pair(R, gap);
+    pair.a.fixity = pair.b.fixity = dof_all;
+    pair.a.omega                  = omega_a;
+    pair.b.v                      = vb;
+    pair.b.omega                  = omega_b;
+    add_pair(sim, pair);
     ParallelBondLaw bond;
     bond.modulus           = E;
     bond.stiffness_ratio   = 2.0;
@@ -130,24 +120,15 @@ TEST(ParallelBond, MeanPairForceOfTheUnbalancedRatioCountsTheBond)
   // Two bonded balls pulled apart by +-F (external forces), local damping to rest: the bond
   // carries F and the balls no longer touch, so the only pair force is the bond's. The ratio's
   // mean force between pairs must be F (before bonds were counted it was 0 and the ratio 1).
-  Domain d;
-  d.lo = Vec2(-2, -2);
-  d.hi = Vec2(2, 2);
   SimulationParameters p;
-  p.local_damping = 0.7;
-  LinearLaw law;
-  law.kn = 1e8;
-  law.ks = 1e8;
-  law.mu = 0.5;
-  Simulation sim(MPI_COMM_WORLD, d, p, law, law);
-  const double F = 1e5; // N: stretches the bond by F / (kbar_n A) = 5e-6 m
-  auto a = Simulation::make_ball(0, Vec2(-R - gap / 2, 0), R, 2700);
-  auto b = Simulation::make_ball(1, Vec2(R + gap / 2, 0), R, 2700);
-  a.f_ext = Vec2(-F, 0);
-  b.f_ext = Vec2(F, 0);
-  sim.add_ball(a);
-  sim.add_ball(b);
-  sim.setup();
+  p.local_damping     = 0.7;
+  const LinearLaw law = linear_law(1e8, 1e8, 0.5);
+  Simulation      sim(MPI_COMM_WORLD, box(2), p, law, law);
+  const double    F    = 1e5; // N: stretches the bond by F / (kbar_n A) = 5e-6 m
+  BallPair        pair = ball_pair(R, gap);
+  pair.a.f_ext         = Vec2(-F, 0);
+  pair.b.f_ext         = Vec2(F, 0);
+  add_pair(sim, pair);
   ParallelBondLaw bond;
   bond.modulus           = E;
   bond.stiffness_ratio   = 2.0;

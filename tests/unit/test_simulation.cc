@@ -8,28 +8,11 @@
 
 #include "dem/error.h"
 #include "dem/simulation.h"
+#include "fixtures.h"
 
 using namespace cairn;
 using namespace cairn::dem;
-
-namespace
-{
-  Domain box(double h)
-  {
-    Domain d;
-    d.lo = Vec2(-h, -h);
-    d.hi = Vec2(h, h);
-    return d;
-  }
-  LinearLaw law(double kn, double ks, double mu)
-  {
-    LinearLaw l;
-    l.kn = kn;
-    l.ks = ks;
-    l.mu = mu;
-    return l;
-  }
-} // namespace
+using namespace cairn::dem::test;
 
 TEST(Simulation, FreeFlightIsExactUnderGravity)
 {
@@ -39,7 +22,7 @@ TEST(Simulation, FreeFlightIsExactUnderGravity)
   p.gravity       = Vec2(0, -9.81);
   p.local_damping = 0;
   p.time_step     = 1e-4;
-  Simulation sim(MPI_COMM_WORLD, box(10), p, law(1e6, 1e6, 0.5), law(1e6, 1e6, 0.5));
+  Simulation sim(MPI_COMM_WORLD, box(10), p, linear_law(1e6, 1e6, 0.5), linear_law(1e6, 1e6, 0.5));
   auto b = Simulation::make_ball(0, Vec2(0, 5), 0.1, 1000);
   b.v    = Vec2(1, 0);
   sim.add_ball(b);
@@ -65,7 +48,7 @@ TEST(Simulation, CriticalStepIsPfcEstimate)
   // Two touching equal balls: each has one contact, k = k_n + k_s; sqrt(m/k) against
   // sqrt(I / (k_s R^2)) = sqrt(m/(2 k_s)): the smaller one.
   SimulationParameters p;
-  Simulation sim(MPI_COMM_WORLD, box(10), p, law(4e6, 1e6, 0.5), law(4e6, 1e6, 0.5));
+  Simulation sim(MPI_COMM_WORLD, box(10), p, linear_law(4e6, 1e6, 0.5), linear_law(4e6, 1e6, 0.5));
   sim.add_ball(Simulation::make_ball(0, Vec2(0, 0), 0.1, 1000));
   sim.add_ball(Simulation::make_ball(1, Vec2(0.199, 0), 0.1, 1000));
   sim.setup();
@@ -79,24 +62,26 @@ TEST(Simulation, RefusesWhatAUserGetsWrong)
 {
   SimulationParameters p;
   {
-    Simulation sim(MPI_COMM_WORLD, box(1), p, law(1e6, 1e6, 0.5), law(1e6, 1e6, 0.5));
+    Simulation sim(MPI_COMM_WORLD, box(1), p, linear_law(1e6, 1e6, 0.5), linear_law(1e6, 1e6, 0.5));
     EXPECT_THROW(sim.setup(), InputError); // no balls
   }
   {
-    Simulation sim(MPI_COMM_WORLD, box(1), p, law(1e6, 1e6, 0.5), law(1e6, 1e6, 0.5));
+    Simulation sim(MPI_COMM_WORLD, box(1), p, linear_law(1e6, 1e6, 0.5), linear_law(1e6, 1e6, 0.5));
     sim.add_ball(Simulation::make_ball(0, Vec2(5, 0), 0.1, 1000));
     EXPECT_THROW(sim.setup(), InputError); // outside the domain
   }
   {
     SimulationParameters q;
     q.time_step = 1.0;
-    Simulation sim(MPI_COMM_WORLD, box(1), q, law(1e6, 1e6, 0.5), law(1e6, 1e6, 0.5));
+    Simulation sim(MPI_COMM_WORLD, box(1), q, linear_law(1e6, 1e6, 0.5), linear_law(1e6, 1e6, 0.5));
     sim.add_ball(Simulation::make_ball(0, Vec2(0, 0), 0.1, 1000));
     EXPECT_THROW(sim.setup(), InputError); // step above the critical one
   }
   SimulationParameters bad;
   bad.local_damping = 1.2;
-  EXPECT_THROW(Simulation(MPI_COMM_WORLD, box(1), bad, law(1, 1, 0), law(1, 1, 0)), InputError);
+  EXPECT_THROW(
+    Simulation(MPI_COMM_WORLD, box(1), bad, linear_law(1, 1, 0), linear_law(1, 1, 0)),
+    InputError);
 }
 
 TEST(Simulation, RemovalKeepingHistoryRemovesExactlyThePredicatesBalls)
@@ -110,7 +95,7 @@ TEST(Simulation, RemovalKeepingHistoryRemovesExactlyThePredicatesBalls)
   // tunnel scene checks its removal itself.)
   SimulationParameters p;
   p.time_step = 1e-4;
-  Simulation sim(MPI_COMM_WORLD, box(10), p, law(1e6, 1e6, 0.5), law(1e6, 1e6, 0.5));
+  Simulation sim(MPI_COMM_WORLD, box(10), p, linear_law(1e6, 1e6, 0.5), linear_law(1e6, 1e6, 0.5));
   BallId id = 0;
   for (int i = 0; i < 40; ++i)
     for (int j = 0; j < 40; ++j)
@@ -148,7 +133,7 @@ TEST(Simulation, DisplaceAndRefreshKeepEachBallsVelocityAcrossAMigration)
   SimulationParameters p;
   p.time_step     = 1e-3;
   p.local_damping = 0;
-  Simulation sim(MPI_COMM_WORLD, box(10), p, law(1e6, 1e6, 0.5), law(1e6, 1e6, 0.5));
+  Simulation sim(MPI_COMM_WORLD, box(10), p, linear_law(1e6, 1e6, 0.5), linear_law(1e6, 1e6, 0.5));
   auto vel = [](BallId id) { return Vec2(0.01 * double(id), -0.02 * double(id % 7)); };
   auto spin = [](BallId id) { return 0.1 * double(id % 5) - 0.2; };
   BallId id = 0;
@@ -202,7 +187,8 @@ TEST(Simulation, BallStressOfAUniformlyCompressedLatticeDoesNotAliasWithTheRegio
   SimulationParameters p;
   p.local_damping = 0;
   p.time_step     = 1e-6;
-  Simulation sim(MPI_COMM_WORLD, box(3), p, law(kn, 0.5 * kn, 0.5), law(kn, 0.5 * kn, 0.5));
+  Simulation sim(MPI_COMM_WORLD, box(3), p, linear_law(kn, 0.5 * kn, 0.5),
+                 linear_law(kn, 0.5 * kn, 0.5));
   BallId id = 0;
   for (int k = -10; k <= 10; ++k)
     for (int i = -10; i <= 10; ++i)
