@@ -4,6 +4,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <charconv>
+#include <cmath>
 #include <ostream>
 #include <sstream>
 #include <type_traits>
@@ -223,20 +224,50 @@ namespace cairn
     return b;
   }
 
+  std::string bond_type_name(const BondType t)
+  {
+    switch (t)
+      {
+        case BondType::contact:
+          return "contact";
+        case BondType::flat_joint:
+          return "flat joint";
+        default:
+          return "parallel";
+      }
+  }
+
   ParameterBlock bond_block(BondSettings &s, const BondDefaults &d)
   {
     using Entries = BondDefaults::Entries;
-    ParameterBlock b("Bonds");
-    b.add_flag("type", s.contact, "parallel", Selection("parallel|contact"),
-               "parallel: Potyondy-Cundall parallel bonds (force and moment); contact: "
-               "PFC's contact bonds (force only: the linear contact spring held in "
-               "tension and kept from slipping; modulus and stiffness ratio unused, "
-               "strengths over the section 2 lambda min(R) t).",
-               "contact");
+    ParameterBlock    b("Bonds");
+    const std::string doc =
+      "parallel: Potyondy-Cundall parallel bonds (force and moment); contact: "
+      "PFC's contact bonds (force only: the linear contact spring held in "
+      "tension and kept from slipping; modulus and stiffness ratio unused, "
+      "strengths over the section 2 lambda min(R) t).";
+    b.add_text("type", "parallel",
+               Selection(d.flat_joint ? "parallel|contact|flat joint" : "parallel|contact"),
+               d.flat_joint ?
+                 doc + " flat joint: flat-jointed contacts (Potyondy 2012, REFERENCE.md 7.2): "
+                       "an interface of length 2 lambda min(R) split into elements, each "
+                       "bonded (tensile strength, cohesion and friction angle) or not "
+                       "(compression and residual friction only); it replaces the contact "
+                       "between its balls. Modulus (E*), stiffness ratio (k*), radius "
+                       "multiplier and gap are the same entries." :
+                 doc,
+               [&s](const std::string &t) {
+                 s.type = t == "contact"    ? BondType::contact :
+                          t == "flat joint" ? BondType::flat_joint :
+                                              BondType::parallel;
+               });
     b.add("modulus", s.law.modulus, d.modulus, Double(),
           d.entries == Entries::one_strength ? "Ebar (Pa): kbar_n A = Ebar for equal balls (N/m)." :
                                                "Ebar_c (Pa)");
     b.add("stiffness ratio", s.law.stiffness_ratio, d.stiffness_ratio, Double(), "kbar_n/kbar_s");
+    if (d.flat_joint && d.entries != Entries::one_strength)
+      b.add("elements", s.joint.elements, "2", Integer(),
+            "Flat joint: elements N of an interface, 1 to 8 (2 to 4 typical; PFC's fj_elem).");
     if (d.entries == Entries::one_strength)
       {
         // One strength for tension and shear: read as the tensile one, copied to the shear.
@@ -261,8 +292,67 @@ namespace cairn
         b.add("shear strength std", s.strengths.shear_std, d.shear_strength_std, Double(), "Pa");
         b.add("gap", s.gap, d.gap, Double(), "Bonds join balls closer than R_a + R_b + gap (m).");
         b.add("seed", s.strengths.seed, d.seed, Integer(0), "");
+        if (d.flat_joint)
+          {
+            b.add("cohesion mean", s.cohesion_mean, d.cohesion_mean, Double(),
+                  "Flat joint: cohesion c_b of a bonded element, mean (Pa; PFC's fj_coh). "
+                  "Its tensile strength sigma_b is the tensile strength mean and std.");
+            b.add("cohesion std", s.cohesion_std, d.cohesion_std, Double(), "Pa");
+            b.add_text("friction angle", "0", Double(),
+                       "Flat joint: friction angle phi_b of a bonded element's shear strength "
+                       "c_b + sigma_n tan(phi_b) (degrees, in [0, 90); PFC's fj_fa).",
+                       [&s](const std::string &t) {
+                         s.joint.friction_angle = std::stod(t) * M_PI / 180;
+                       });
+            b.add("residual friction", s.joint.friction, "0.5", Double(),
+                  "Flat joint: friction coefficient mu of a broken or slit element "
+                  "(PFC's fj_fric).");
+            b.add("slit fraction", s.joint.slit_fraction, "0", Double(),
+                  "Flat joint: probability that an element is installed unbonded, in [0, 1] "
+                  "(Potyondy 2012's slit fraction).");
+            // The flat joints' shear strengths are the cohesion entries.
+            b.after_parse([&s] {
+              if (s.type == BondType::flat_joint)
+                {
+                  s.strengths.shear_mean = s.cohesion_mean;
+                  s.strengths.shear_std  = s.cohesion_std;
+                }
+            });
+          }
       }
+    // Modulus, stiffness ratio and radius multiplier of the flat joints: the same entries.
+    b.after_parse([&s] {
+      s.joint.modulus           = s.law.modulus;
+      s.joint.stiffness_ratio   = s.law.stiffness_ratio;
+      s.joint.radius_multiplier = s.law.radius_multiplier;
+    });
     return b;
+  }
+
+  void check_bond_settings(const BondSettings &s)
+  {
+    switch (s.type)
+      {
+        case BondType::flat_joint:
+          require_non_negative("Bonds/cohesion mean", s.cohesion_mean);
+          require_non_negative("Bonds/cohesion std", s.cohesion_std);
+          dem::check_bond_settings(s.joint, s.strengths, s.gap);
+          break;
+        default:
+          dem::check_bond_settings(s.law, s.strengths, s.gap, s.contact());
+      }
+  }
+
+  long install_bonds(dem::Simulation &sim, const BondSettings &s,
+                     const dem::BondStrengths &strengths, const double gap)
+  {
+    switch (s.type)
+      {
+        case BondType::flat_joint:
+          return sim.install_bonds(s.joint, strengths, gap);
+        default:
+          return sim.install_bonds(s.law, strengths, gap, s.contact());
+      }
   }
 
   std::string format_default(double v)

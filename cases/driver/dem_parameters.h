@@ -5,6 +5,7 @@
 #include <ostream>
 #include <string>
 
+#include "dem/bond/flat_joint.h"
 #include "dem/bond/parallel_bond.h"
 #include "dem/contact/models.h"
 #include "dem/lab/genesis.h"
@@ -104,13 +105,34 @@ namespace cairn
   /// the block with the same defaults to declare and to parse.
   ParameterBlock specimen_block(SpecimenSettings &s, const SpecimenDefaults &d = {});
 
+  /// Bonds/type, resolved at parse time.
+  enum class BondType
+  {
+    parallel, ///< Potyondy-Cundall parallel bonds (ParallelBondLaw)
+    contact,  ///< PFC's contact bonds (ContactBondLaw)
+    flat_joint ///< flat-jointed contacts (FlatJointLaw, Potyondy 2012)
+  };
+
+  /// The text of Bonds/type for `t` (as in the parameter file and summary.json).
+  std::string bond_type_name(BondType t);
+
   /// The subsection Bonds: the bond model, its stiffness and its strengths.
   struct BondSettings
   {
-    bool                 contact = false; ///< Bonds/type: contact bonds, else parallel bonds
+    BondType             type = BondType::parallel;
+    /// Parallel bonds; contact bonds take its radius multiplier only.
     dem::ParallelBondLaw law;
+    /// Flat joints: modulus, stiffness ratio and radius multiplier are the same entries as
+    /// the parallel bond's (copied from `law` after parsing), the rest their own.
+    dem::FlatJointLaw    joint;
+    /// Parallel and contact bonds: tensile and shear strengths. Flat joints: tensile = sigma_b
+    /// and shear = the cohesion c_b of the bonded elements (Bonds/cohesion mean, std).
     dem::BondStrengths   strengths;
     double               gap = 0; ///< bonds join balls closer than R_a + R_b + gap (m)
+    /// Bonds/cohesion mean, std as read (Pa): the flat joints' shear strengths.
+    double               cohesion_mean = 0, cohesion_std = 0;
+
+    bool contact() const { return type == BondType::contact; }
   };
 
   /// A scene's defaults for the Bonds entries, and which of them it has; these are the lab's
@@ -119,15 +141,22 @@ namespace cairn
   {
     enum class Entries
     {
-      stiffness,    ///< type, modulus, stiffness ratio (elastic lattices)
-      one_strength, ///< those, one strength for tension and shear (mean, std) and its seed
-      all           ///< those, radius multiplier, tensile and shear strengths, gap, seed
+      stiffness,    ///< type, modulus, stiffness ratio, elements (elastic lattices)
+      one_strength, ///< type, modulus, stiffness ratio, one strength for tension and shear
+                    ///< (mean, std) and its seed
+      all           ///< those of stiffness, radius multiplier, tensile and shear strengths,
+                    ///< the flat joints' cohesion, friction angle, residual friction and slit
+                    ///< fraction, gap, seed
     };
     Entries     entries         = Entries::all;
+    /// Whether Bonds/type offers flat joints (a scene that installs them through
+    /// install_bonds(sim, settings, ...)).
+    bool        flat_joint      = true;
     std::string modulus         = "62e9";
     std::string stiffness_ratio = "2.5";
     std::string tensile_strength_mean = "157e6", tensile_strength_std = "36e6";
     std::string shear_strength_mean = "157e6", shear_strength_std = "36e6";
+    std::string cohesion_mean = "157e6", cohesion_std = "36e6";
     std::string strength_mean = "157e6", strength_std = "36e6"; ///< Entries::one_strength
     std::string gap = "1e-6", seed = "11";
   };
@@ -135,6 +164,20 @@ namespace cairn
   /// The Bonds entries, read into `s` (the block keeps a reference to it). A scene builds the
   /// block with the same defaults to declare and to parse: `d.entries` says which exist.
   ParameterBlock bond_block(BondSettings &s, const BondDefaults &d = {});
+
+  /// One-line InputError naming the Bonds/ parameter for settings the bond type cannot use
+  /// (dem::check_bond_settings of its law, and the flat joints' cohesion).
+  void check_bond_settings(const BondSettings &s);
+
+  /// Installs the bonds of `s.type` (strengths and gap as given, for scenes that override
+  /// them) between the balls closer than R_a + R_b + gap; returns their number (all ranks).
+  long install_bonds(dem::Simulation &sim, const BondSettings &s,
+                     const dem::BondStrengths &strengths, double gap);
+  /// The same with the strengths and gap of `s`.
+  inline long install_bonds(dem::Simulation &sim, const BondSettings &s)
+  {
+    return install_bonds(sim, s, s.strengths, s.gap);
+  }
 
   /// Reads "a, b" into a 2-vector; InputError naming `name` otherwise.
   dem::Vec2 parse_vec2(const std::string &name, const std::string &text);

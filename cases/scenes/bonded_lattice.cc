@@ -10,7 +10,10 @@
 // The strain is compressive so that the contacts (no tension) act together with the bonds.
 // With `Bonds/type = contact` the pairs are held by contact bonds instead (PFC's contact-bond
 // model: the contact springs themselves, in tension too): k_n, k_s are the contact's alone,
-// and the strain may be tensile (an unbonded lattice would come apart).
+// and the strain may be tensile (an unbonded lattice would come apart). With
+// `Bonds/type = flat joint` each pair is a flat-jointed interface (REFERENCE.md 7.2), which
+// replaces the contact: under a uniform strain (no relative rotation) its elements' normal and
+// shear stresses add up to k_n = E* / 2R x 2 lambda R and k_s = k_n / k* per pair, in tension too.
 #include <deal.II/base/mpi.h>
 
 #include <cmath>
@@ -66,12 +69,17 @@ namespace cairn
         bonds_block().parse(prm);
         require_positive("Lattice/radius", R_);
         require_positive("Lattice/density", rho_);
-        if (bonds_.contact ? !(strain_ != 0 && std::abs(strain_) < 1e-2)
-                           : !(strain_ < 0 && strain_ > -1e-2))
-          throw InputError(bonds_.contact
+        // Parallel bonds act beside the contacts, which carry no tension; contact bonds and
+        // flat joints hold the pair in tension too.
+        const bool tension = bonds_.type != BondType::parallel;
+        if (tension ? !(strain_ != 0 && std::abs(strain_) < 1e-2)
+                    : !(strain_ < 0 && strain_ > -1e-2))
+          throw InputError(tension
                              ? "Lattice/strain: must be small and nonzero, in (-1e-2, 1e-2)"
                              : "Lattice/strain: must be a small compression in (-1e-2, 0) "
-                               "(the contacts carry no tension; contact bonds do)");
+                               "(the contacts carry no tension; contact bonds and flat joints "
+                               "do)");
+        check_bond_settings(bonds_);
         if (ny_ % 2)
           throw InputError("Lattice/rows: must be even");
       }
@@ -101,7 +109,7 @@ namespace cairn
         sim.setup();
         dem::BondStrengths unbreakable;
         unbreakable.tensile_mean = unbreakable.shear_mean = 1e300;
-        const long bonds = sim.install_bonds(bonds_.law, unbreakable, 1e-9 * R_, bonds_.contact);
+        const long bonds = install_bonds(sim, bonds_, unbreakable, 1e-9 * R_);
 
         // Ramp: the driven balls move with v_x = (eps/T)(x - x_c), then stop.
         const double T = ramp_ * sim.time_step();
@@ -150,9 +158,20 @@ namespace cairn
         const double mu  = 0.5 * (l2m - lam);
         const double E   = 4 * mu * (lam + mu) / (lam + 2 * mu), nu = lam / (lam + 2 * mu);
         // Closed form.
-        const auto   sec = bonds_.law.section(R_, R_);
-        const double kn  = law.kn + (bonds_.contact ? 0.0 : sec.kn * sec.area);
-        const double ks  = law.ks + (bonds_.contact ? 0.0 : sec.ks * sec.area);
+        double kn = law.kn, ks = law.ks; // contact bonds: the contact springs alone
+        if (bonds_.type == BondType::parallel)
+          {
+            const auto sec = bonds_.law.section(R_, R_);
+            kn += sec.kn * sec.area;
+            ks += sec.ks * sec.area;
+          }
+        if (bonds_.type == BondType::flat_joint)
+          {
+            // The interface replaces the contact: its stresses over its length 2 Rbar.
+            const auto sec = bonds_.joint.section(R_, R_);
+            kn = sec.kn * 2 * sec.rbar;
+            ks = sec.ks * 2 * sec.rbar;
+          }
         const double lam_ref = std::sqrt(3.0) / 4 * (kn - ks), mu_ref = std::sqrt(3.0) / 4 * (kn + ks);
         const double E_ref  = 4 * mu_ref * (lam_ref + mu_ref) / (lam_ref + 2 * mu_ref);
         const double nu_ref = lam_ref / (lam_ref + 2 * mu_ref);

@@ -117,6 +117,7 @@ namespace cairn
     {
       BondDefaults d;
       d.entries         = BondDefaults::Entries::one_strength;
+      d.flat_joint      = false;
       d.modulus         = modulus;
       d.stiffness_ratio = ratio;
       d.strength_mean   = strength;
@@ -234,7 +235,7 @@ namespace cairn
         out.dt_before_bonds = sim.critical_time_step();
         // bonds only between the touching balls of the lower rows (the others have gaps)
         out.bonds =
-          sim.install_bonds(bonds_.law, bonds_.strengths, 1e-9 * block_.radius, bonds_.contact);
+          sim.install_bonds(bonds_.law, bonds_.strengths, 1e-9 * block_.radius, bonds_.contact());
         out.dt0     = sim.time_step();
         out.dt_crit = sim.critical_time_step();
         if (check_estimate)
@@ -488,7 +489,7 @@ namespace cairn
         add_platens(sim, block_, speed_, speed_);
         sim.setup();
         const long bonds0 =
-          sim.install_bonds(bonds_.law, bonds_.strengths, 1e-9 * block_.radius, bonds_.contact);
+          sim.install_bonds(bonds_.law, bonds_.strengths, 1e-9 * block_.radius, bonds_.contact());
         ctx.pcout << "hard_avalanche: " << sim.total_balls() << " balls, " << bonds0
                   << " bonds, dt = " << sim.time_step() << " s" << std::endl;
         sim.cycle(1);

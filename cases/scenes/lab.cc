@@ -1,7 +1,7 @@
 // Virtual laboratory tests on a bonded-particle specimen (Potyondy & Cundall 2004):
 // specimen genesis (with linear contacts of the Contact stiffnesses whatever the model, as
 // the tunnel's: every contact model is tested on the same packing) or a saved specimen,
-// parallel bonds installed at the isotropic stress,
+// bonds (Bonds/type: parallel, contact or flat joint) installed at the isotropic stress,
 // then one of
 //   uniaxial:  platens at a set strain rate, no lateral walls;
 //   biaxial:   the same with servo side walls holding a confining stress;
@@ -151,7 +151,7 @@ namespace cairn
         specimen_block(specimen_).parse(prm);
         bond_block(bonds_).parse(prm);
         test_block().parse(prm);
-        dem::check_bond_settings(bonds_.law, bonds_.strengths, bonds_.gap, bonds_.contact);
+        check_bond_settings(bonds_);
         require_positive("Test/platen speed", speed_);
         require_non_negative("Test/confinement", confine_);
         require_positive("Test/maximum strain", max_strain_);
@@ -200,8 +200,7 @@ namespace cairn
             if (seat)
               seat_platens(ctx, sim, progress, state);
             state.c       = 0.5 * (state.lo + state.hi);
-            state.n_bonds = sim.install_bonds(bonds_.law, bonds_.strengths, bonds_.gap,
-                                              bonds_.contact);
+            state.n_bonds = install_bonds(sim, bonds_);
           }
         ctx.pcout << "lab: " << type_ << " test, " << sim.total_balls() << " balls, "
                   << state.n_bonds << " bonds, dt = " << sim.time_step() << " s" << std::endl;
@@ -572,7 +571,7 @@ namespace cairn
         summary.set("test", type_);
         summary.set("balls", sim.total_balls());
         summary.set("bonds_installed", state.n_bonds);
-        summary.set("bond_type", bonds_.contact ? "contact" : "parallel");
+        summary.set("bond_type", bond_type_name(bonds_.type));
         summary.set("porosity", state.porosity);
         summary.set("specimen_porosity", state.specimen_porosity);
         summary.set("interior_porosity", state.interior_porosity);

@@ -54,6 +54,18 @@ cairn_bad_input(lab_bond_stiffness_ratio "Bonds/stiffness ratio: must be positiv
   --set "Bonds/stiffness ratio=-1")
 cairn_bad_input(lab_shear_strength_std "Bonds/shear strength std: must not be negative" ${_lab}
   --set "Bonds/shear strength std=-5")
+# Flat joints (Bonds/type = flat joint): an interface of 0 elements, or more than the state
+# holds (8), and a slit fraction that is not a probability.
+cairn_bad_input(lab_flat_joint_elements "Bonds/elements: must be between 1 and 8, got 0" ${_lab}
+  --set "Bonds/type=flat joint" --set "Bonds/elements=0")
+cairn_bad_input(lab_flat_joint_elements_above "Bonds/elements: must be between 1 and 8, got 9"
+  ${_lab} --set "Bonds/type=flat joint" --set "Bonds/elements=9")
+cairn_bad_input(lab_flat_joint_slit_fraction "Bonds/slit fraction: must be in [0, 1], got 1.5"
+  ${_lab} --set "Bonds/type=flat joint" --set "Bonds/slit fraction=1.5")
+cairn_bad_input(lab_flat_joint_friction_angle "Bonds/friction angle: must be in [0, 90) degrees"
+  ${_lab} --set "Bonds/type=flat joint" --set "Bonds/friction angle=95")
+cairn_bad_input(lab_flat_joint_cohesion "Bonds/cohesion mean: must not be negative" ${_lab}
+  --set "Bonds/type=flat joint" --set "Bonds/cohesion mean=-1")
 cairn_bad_input(lab_stress_tolerance "Specimen/stress tolerance: must be positive" ${_lab}
   --set "Specimen/stress tolerance=0")
 cairn_bad_input(lab_save_to_folder "Specimen/save to: cannot create the folder" ${_lab}
