@@ -47,6 +47,14 @@ namespace cairn
                           "an unbreakable parallel bond (lambda = 1) whose normal and shear "
                           "stiffness equal the contact's: Ebar_c = k_n (kbar_n A = Ebar_c / 2R "
                           "x 2R), kbar_n/kbar_s = k_n/k_s.");
+        prm.declare_entry("bond model", "parallel",
+                          dealii::Patterns::Selection("parallel|flat joint"),
+                          "The bonds of Lattice/bonded: parallel bonds beside the contacts, or "
+                          "flat joints (REFERENCE.md 7.2) of the same pair stiffness (E* = k_n, "
+                          "k* = k_n/k_s, lambda = 1, unbreakable elements), which replace the "
+                          "contacts of their pairs.");
+        prm.declare_entry("flat joint elements", "2", dealii::Patterns::Integer(),
+                          "Elements of a flat joint (Lattice/bond model = flat joint).");
         prm.declare_entry("track energy", "false", dealii::Patterns::Bool(),
                           "Record kinetic and strain energy every history interval and "
                           "report the drift.");
@@ -67,12 +75,18 @@ namespace cairn
         seed_         = prm.get_integer("seed");
         energy_       = prm.get_bool("track energy");
         bonded_       = prm.get_bool("bonded");
+        flat_joint_   = prm.get("bond model") == "flat joint";
+        elements_     = prm.get_integer("flat joint elements");
         prm.leave_subsection();
         require_positive("Lattice/radius", radius_);
         require_positive("Lattice/spacing", spacing_);
         require_positive("Lattice/density", density_);
         require_non_negative("Lattice/perturbation", perturbation_);
         require_non_negative("Lattice/initial speed", speed_);
+        if (elements_ < 1 || elements_ > dem::FlatJointLaw::max_elements)
+          throw InputError("Lattice/flat joint elements: must be between 1 and " +
+                           std::to_string(dem::FlatJointLaw::max_elements) + ", got " +
+                           std::to_string(elements_));
         dem_.sim.track_energy = energy_;
       }
 
@@ -152,6 +166,15 @@ namespace cairn
           throw InputError("Lattice/bonded: needs positive normal and shear stiffness");
         dem::BondStrengths unbreakable;
         unbreakable.tensile_mean = unbreakable.shear_mean = 1e300;
+        if (flat_joint_)
+          {
+            // The interface's pair stiffness k_n 2 Rbar = E* / 2R x 2R = E*.
+            dem::FlatJointLaw joint;
+            joint.modulus         = law.modulus;
+            joint.stiffness_ratio = law.stiffness_ratio;
+            joint.elements        = elements_;
+            return sim.install_bonds(joint, unbreakable, 0.0);
+          }
         return sim.install_bonds(law, unbreakable, 0.0);
       }
 
@@ -216,6 +239,7 @@ namespace cairn
         summary.set("contacts", sim.diagnostics().contacts);
         summary.set("bonded", bonded_);
         summary.set("bonds", n_bonds);
+        summary.set("bond_model", bonded_ ? sim.bond_model_name() : std::string("none"));
         summary.set("bonds_intact", sim.diagnostics().bonds);
         summary.set("bond_updates_per_s", bond_rate);
         summary.set("list_builds", static_cast<long>(sim.rebuilds()));
@@ -255,7 +279,8 @@ namespace cairn
       std::uint64_t steps_ = 0;
       double        radius_ = 0, spacing_ = 0, perturbation_ = 0, speed_ = 0, density_ = 0;
       std::uint64_t seed_   = 1;
-      bool          energy_ = false, bonded_ = false;
+      bool          energy_ = false, bonded_ = false, flat_joint_ = false;
+      long          elements_ = 2;
     };
   } // namespace
 

@@ -126,3 +126,9 @@ cairn_case(kelvin_pile verification/kelvin_pile.prm
         "mean_overlap_ratio_final < mean_overlap_ratio_creep_high_floor*(1 + 2e-3)"
         "mean_overlap_ratio_final < mean_overlap_ratio_relaxed*(1 + 2e-3)"
         "mean_overlap_ratio_all_contacts_final > 1 + 0.5*(mean_overlap_ratio_relaxed - 1)")
+# The same with flat joints (Lattice/bond model = flat joint): one interface per touching pair,
+# none breaks or opens.
+cairn_case(lattice_flat_joint_smoke bench/lattice.prm
+  SET "Lattice/balls=2000" "Lattice/steps=200" "Lattice/bonded=true" "Lattice/bond model=flat joint"
+  CHECK "bonds == 3*balls" "bonds_intact == bonds" "bond_model == 'flat joint'"
+        "bond_updates_per_s > 0")
