@@ -119,3 +119,17 @@ add_test(NAME lab_uniaxial.loading_rate
           ${CMAKE_CURRENT_BINARY_DIR}/runs/lab_uniaxial_half_speed/summary.json ucs_MPa:0.02)
 set_tests_properties(lab_uniaxial.loading_rate PROPERTIES
   FIXTURES_REQUIRED "lab_uniaxial_1rank;lab_uniaxial_half_speed")
+# The flat-jointed granite (cases/lab/granite_uniaxial.prm, docs/lab_calibration.md) on the
+# calibration's 15.9 x 31.7 mm specimen, seed 1 (1024 balls), against the Lac du Bonnet
+# laboratory values it is calibrated to (REFERENCE.md 5), the moduli read as plane strain
+# (REFERENCE.md 3.4). Over the calibration's 5 seeds: UCS 205.6 +- 30 MPa (std 15 %; seeds
+# 176-249), E 69.9 +- 2.4 GPa (3.4 %), nu 0.274 +- 0.003. Tolerances: UCS 200 within 25 %
+# (1.7 std of one specimen's scatter around a mean 3 % above the target); E 69 GPa within
+# 10 % (3 std); nu 0.26 within 0.025 (the mean's measured offset 0.014 plus 3 std). Measured
+# on this seed: 206.1 MPa, 71.7 GPa, 0.278. The UCS/BTS target (>= 15) is not met (8.3), so
+# not checked.
+cairn_case(lab_granite_uniaxial lab/granite_uniaxial.prm
+  SET "Specimen/width=0.0159" "Specimen/height=0.0317"
+  CHECK "bond_type == 'flat joint'" "abs(ucs_MPa / 200 - 1) < 0.25"
+        "abs(youngs_modulus_plane_strain_GPa / 69 - 1) < 0.10"
+        "abs(poisson_ratio_plane_strain - 0.26) < 0.025" "cracks_tension > 0")
