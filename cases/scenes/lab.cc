@@ -1,7 +1,7 @@
 // Virtual laboratory tests on a bonded-particle specimen (Potyondy & Cundall 2004):
 // specimen genesis (with linear contacts of the Contact stiffnesses whatever the model, as
 // the tunnel's: every contact model is tested on the same packing) or a saved specimen,
-// parallel bonds installed at the isotropic stress,
+// bonds (Bonds/type: parallel, contact or flat joint) installed at the isotropic stress,
 // then one of
 //   uniaxial:  platens at a set strain rate, no lateral walls;
 //   biaxial:   the same with servo side walls holding a confining stress;
@@ -22,6 +22,7 @@
 #include <sstream>
 
 #include "cases/driver/checkpoint.h"
+#include "cases/driver/creep_parameters.h"
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
 #include "dem/creep.h"
@@ -149,7 +150,7 @@ namespace cairn
         specimen_block(specimen_).declare(prm);
         bond_block(bonds_).declare(prm);
         test_block().declare(prm);
-        creep_block().declare(prm);
+        creep_block(creep_, creep_defaults()).declare(prm);
       }
 
       void parse_parameters(dealii::ParameterHandler &prm) override
@@ -158,16 +159,14 @@ namespace cairn
         specimen_block(specimen_).parse(prm);
         bond_block(bonds_).parse(prm);
         test_block().parse(prm);
-        creep_block().parse(prm);
-        dem::check_bond_settings(bonds_.law, bonds_.strengths, bonds_.gap, bonds_.contact);
+        creep_block(creep_, creep_defaults()).parse(prm);
+        check_bond_settings(bonds_);
         require_positive("Test/platen speed", speed_);
         require_non_negative("Test/confinement", confine_);
         require_positive("Test/maximum strain", max_strain_);
         if (!(post_peak_ > 0 && post_peak_ < 1))
           throw InputError("Test/post-peak fraction: must be in (0, 1)");
         require_positive("Test/creep stress", creep_stress_);
-        require_positive("Creep/duration", creep_duration_);
-        dem::CreepStepper check(creep_); // one-line InputError for a bad Creep/ entry
         if (!specimen_.load_from.empty() && !std::filesystem::exists(specimen_.load_from))
           throw InputError("Specimen/load from: no such file " + specimen_.load_from);
       }
@@ -211,8 +210,7 @@ namespace cairn
             if (seat)
               seat_platens(ctx, sim, progress, state);
             state.c       = 0.5 * (state.lo + state.hi);
-            state.n_bonds = sim.install_bonds(bonds_.law, bonds_.strengths, bonds_.gap,
-                                              bonds_.contact);
+            state.n_bonds = install_bonds(sim, bonds_);
           }
         ctx.pcout << "lab: " << type_ << " test, " << sim.total_balls() << " balls, "
                   << state.n_bonds << " bonds, dt = " << sim.time_step() << " s" << std::endl;
@@ -249,34 +247,16 @@ namespace cairn
         return b;
       }
 
-      /// The Creep entries: the hold's duration and the creep stepper's settings.
-      ParameterBlock creep_block()
+      /// The Creep entries' defaults of the lab's creep test: a first step of 1 s, equilibria to
+      /// 1e-5 (a test of thousands of balls; the creep assembly's 1e-7 is for a closed form).
+      static CreepDefaults creep_defaults()
       {
-        using dealii::Patterns::Double;
-        using dealii::Patterns::Integer;
-        ParameterBlock b("Creep");
-        b.add("duration", creep_duration_, "2592000", Double(),
-              "Physical time the creep test holds its stress (s).");
-        b.add("initial step", creep_.initial_step, "1", Double(), "First creep step (s).");
-        b.add("minimum step", creep_.minimum_step, "0", Double(), "s");
-        b.add("maximum step", creep_.maximum_step, "1e12", Double(), "s");
-        b.add("growth", creep_.growth, "2", Double(),
-              "Largest growth factor of the step from one creep step to the next.");
-        b.add("force change tolerance", creep_.force_change_tolerance, "1e-2", Double(),
-              "Largest change of a contact or bond force over a creep step, over the mean "
-              "force: above it the next step is halved.");
-        b.add("maximum drop", creep_.maximum_drop, "0.5", Double(),
-              "Largest relative drop of a contact's force in a creep step: the step is halved "
-              "until it is below.");
-        b.add("crack budget", creep_.crack_budget, "10", Integer(0),
-              "Bonds broken per creep step above which the next one is halved.");
-        b.add("equilibrium ratio", creep_.equilibrium_ratio, "1e-5", Double(),
-              "Unbalanced-force ratio of the equilibrium after a creep step.");
-        b.add("check interval", creep_.check_interval, "100", Integer(1),
-              "Explicit steps between checks of the ratio.");
-        b.add("maximum equilibrium steps", creep_.maximum_equilibrium_steps, "200000",
-              Integer(1), "Per creep step.");
-        return b;
+        CreepDefaults d;
+        d.duration                  = "2592000";
+        d.initial_step              = "1";
+        d.equilibrium_ratio         = "1e-5";
+        d.maximum_equilibrium_steps = "200000";
+        return d;
       }
 
       /// Phase 1: the specimen, made by genesis or loaded (and saved if asked), its
@@ -606,7 +586,7 @@ namespace cairn
             walls[k].target_force = creep_stress_ * W0;
             walls[k].max_speed    = 1e-4 * specimen_.genesis.rmin / sim.time_step();
           }
-        dem::CreepStepper stepper(creep_);
+        dem::CreepStepper stepper(creep_.stepper);
         bool              converged = true;
         stepper.equilibrate(sim, converged);
         const double t0 = sim.time();
@@ -640,23 +620,23 @@ namespace cairn
         };
         record(0.0, 0.0, sim.diagnostics().unbalanced_ratio);
         const long cracks0 = sim.diagnostics().cracks_tension + sim.diagnostics().cracks_shear;
-        ctx.pcout << "lab: creep at " << creep_stress_ / 1e6 << " MPa for " << creep_duration_
+        ctx.pcout << "lab: creep at " << creep_stress_ / 1e6 << " MPa for " << creep_.duration
                   << " s, axial strain " << e_ax0 << " at its start" << std::endl;
         const auto start = std::chrono::steady_clock::now();
         auto       last  = start;
-        while (sim.time() - t0 < creep_duration_)
+        while (sim.time() - t0 < creep_.duration)
           {
-            const dem::CreepStepReport r = stepper.step(sim, creep_duration_ - (sim.time() - t0));
+            const dem::CreepStepReport r = stepper.step(sim, creep_.duration - (sim.time() - t0));
             converged = converged && r.converged;
             const double eps_pl = record(sim.time() - t0, r.step, r.ratio);
             const auto   now    = std::chrono::steady_clock::now();
-            const bool   done   = !(sim.time() - t0 < creep_duration_);
+            const bool   done   = !(sim.time() - t0 < creep_.duration);
             if (eps_pl > max_strain_)
               rupture = sim.time() - t0;
             if (std::chrono::duration<double>(now - last).count() >= dem_.progress_interval_s ||
                 done || rupture >= 0)
               {
-                const double frac = std::log1p(sim.time() - t0) / std::log1p(creep_duration_);
+                const double frac = std::log1p(sim.time() - t0) / std::log1p(creep_.duration);
                 ctx.pcout << "  " << dem::progress_line(r) << ", axial strain "
                           << e_ax.back() << ", " << std::lround(100 * frac) << " % of log time"
                           << std::endl;
@@ -741,7 +721,7 @@ namespace cairn
         summary.set("test", type_);
         summary.set("balls", sim.total_balls());
         summary.set("bonds_installed", state.n_bonds);
-        summary.set("bond_type", bonds_.contact ? "contact" : "parallel");
+        summary.set("bond_type", bond_type_name(bonds_.type));
         summary.set("porosity", state.porosity);
         summary.set("specimen_porosity", state.specimen_porosity);
         summary.set("interior_porosity", state.interior_porosity);
@@ -836,8 +816,8 @@ namespace cairn
       BondSettings     bonds_;
       std::string      type_;
       double           speed_ = 0, confine_ = 0, post_peak_ = 0, max_strain_ = 0;
-      double           creep_stress_ = 0, creep_duration_ = 0;
-      dem::CreepParameters creep_;
+      double           creep_stress_ = 0;
+      CreepSettings    creep_;
       unsigned int     every_ = 500;
     };
   } // namespace
