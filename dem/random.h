@@ -13,6 +13,8 @@ namespace cairn::dem
   {
   public:
     explicit Random(std::uint64_t seed) : s_(seed) {}
+    /// The stream's position: Random(state()) continues it exactly (checkpoints).
+    std::uint64_t state() const { return s_; }
     std::uint64_t next()
     {
       std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);

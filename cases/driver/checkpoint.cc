@@ -34,9 +34,10 @@ namespace cairn
   namespace
   {
     constexpr char          file_magic[8] = {'C', 'A', 'I', 'R', 'N', 'C', 'K', 'P'};
-    // Version 2 adds the writer's git revision after the parameters; version 1 files (no
-    // revision) are still read.
-    constexpr std::uint32_t file_version  = 2;
+    // Version 3: after the parameters the writer's git revision and the scene's phase.
+    // Version 2 (no phase) and 1 (no revision either) are still read: checkpoints of the
+    // scene's main loop.
+    constexpr std::uint32_t file_version  = 3;
 
     volatile std::sig_atomic_t stop_signal = 0;
     extern "C" void            on_stop_signal(int sig) { stop_signal = sig; }
@@ -88,6 +89,7 @@ namespace cairn
       std::uint64_t     step  = 0;
       std::string       scene, parameters;
       std::string       revision = "unknown (format 1)";
+      std::string       phase;
       std::vector<char> scene_bytes, sim_bytes;
     };
 
@@ -117,6 +119,8 @@ namespace cairn
           r.get(c.parameters);
           if (v >= 2)
             r.get(c.revision);
+          if (v >= 3)
+            r.get(c.phase);
           c.scene_bytes = r.get_bytes();
           c.sim_bytes   = r.get_bytes();
         }
@@ -193,6 +197,32 @@ namespace cairn
     return out;
   }
 
+  void Checkpointer::begin_phase(const std::string &phase)
+  {
+    if (phase == phase_)
+      return;
+    phase_     = phase;
+    last_step_ = 0;
+  }
+
+  dem::GenesisCheckpoints genesis_checkpoints(Checkpointer *checkpoint)
+  {
+    dem::GenesisCheckpoints g;
+    if (!checkpoint)
+      return g;
+    checkpoint->begin_phase("genesis");
+    g.safe_point = [checkpoint](const dem::Simulation &sim,
+                                const dem::GenesisCheckpoints::StateWriter &state) {
+      checkpoint->safe_point(sim, state);
+    };
+    if (checkpoint->resuming() && checkpoint->resumed_phase() == "genesis")
+      {
+        g.saved   = checkpoint->scene_bytes();
+        g.restore = [checkpoint](dem::Simulation &sim) { checkpoint->restore(sim); };
+      }
+    return g;
+  }
+
   void Checkpointer::install_signal_handlers()
   {
     std::signal(SIGTERM, on_stop_signal);
@@ -208,6 +238,7 @@ namespace cairn
       parameters_(parameters), last_time_(std::chrono::steady_clock::now())
   {
     MPI_Comm_rank(comm_, &rank_);
+    install_signal_handlers();
     if (resume_from.empty())
       return;
     resuming_ = true;
@@ -283,7 +314,9 @@ namespace cairn
       throw InputError(error);
     MPI_Bcast(&c.step, 1, MPI_UINT64_T, 0, comm_);
     broadcast(c.scene_bytes, comm_);
+    broadcast(c.phase, comm_);
     resumed_step_ = c.step;
+    resumed_phase_ = phase_ = c.phase;
     last_step_    = c.step;
     scene_bytes_  = std::move(c.scene_bytes);
     sim_bytes_    = std::move(c.sim_bytes); // rank 0 only
@@ -299,13 +332,6 @@ namespace cairn
 
   bool Checkpointer::due(const dem::Simulation &sim)
   {
-    // The handlers are installed when the scene reaches its first safe point: before it (the
-    // specimen genesis of `lab`) a signal ends the run as usual, there being nothing to save.
-    if (!handlers_installed_)
-      {
-        install_signal_handlers();
-        handlers_installed_ = true;
-      }
     int flags[2] = {stop_signal != 0, 0}, any[2];
     if (rank_ == 0)
       {
@@ -352,6 +378,7 @@ namespace cairn
         w.put(scene_);
         w.put(parameters_);
         w.put(std::string(CAIRN_GIT_REVISION));
+        w.put(phase_);
         w.put_bytes(scene.bytes());
         const std::string s = sim_out.str();
         w.put_bytes(std::vector<char>(s.begin(), s.end()));

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/lab/genesis.h"
 #include "dem/serialize.h"
 #include "dem/simulation.h"
 #include "parameter_block.h"
@@ -43,7 +44,8 @@ namespace cairn
    * before it `checkpoint.1.bin`.
    *
    * A file holds a header (magic "CAIRNCKP", version, rank count, step, scene, the parameters
-   * of the run, the git revision of the build that wrote it), the scene's own state (bytes the
+   * of the run, the git revision of the build that wrote it, the phase of the scene: "" for
+   * its main loop, "genesis" for its specimen genesis), the scene's own state (bytes the
    * scene writes: its loop variables, histories, the byte length of its CSV files...), the DEM
    * state (Simulation::write_checkpoint) and an FNV-1a checksum. Rank 0 writes it to
    * `checkpoint.bin.tmp`, fsyncs, renames the previous one to `checkpoint.1.bin` and the new
@@ -72,8 +74,20 @@ namespace cairn
     bool resuming() const { return resuming_; }
     /// Step of the checkpoint resumed from.
     std::uint64_t resumed_step() const { return resumed_step_; }
+    /// The phase of the checkpoint resumed from ("" or "genesis").
+    const std::string &resumed_phase() const { return resumed_phase_; }
+    /// Resuming a checkpoint written in the main loop of the scene (not in its genesis).
+    bool resuming_main() const { return resuming_ && resumed_phase_.empty(); }
+
+    /**
+     * The phase the next checkpoints belong to (written in their header): "genesis" for a
+     * specimen genesis, "" for what follows it. A phase other than the current one has a
+     * simulation of its own, whose steps count from 0: the interval of steps starts again.
+     */
+    void begin_phase(const std::string &phase);
     /// The scene's own bytes of the checkpoint (the same on every rank).
     dem::ByteReader scene_state() const { return dem::ByteReader(scene_bytes_); }
+    const std::vector<char> &scene_bytes() const { return scene_bytes_; }
     /// Restores the simulation (instead of setup()); the scene adds the same walls first.
     void restore(dem::Simulation &sim);
 
@@ -94,8 +108,8 @@ namespace cairn
     std::size_t           last_size() const { return last_size_; }
     int                   written() const { return written_; }
 
-    /// Installs the SIGTERM/SIGINT handler that requests a final checkpoint (done at the
-    /// first safe point).
+    /// Installs the SIGTERM/SIGINT handler that requests a final checkpoint at the next safe
+    /// point (done by the constructor: from the start of a run).
     static void install_signal_handlers();
 
   private:
@@ -104,6 +118,7 @@ namespace cairn
     std::filesystem::path                 dir_;
     CheckpointSettings                    settings_;
     std::string                           scene_, parameters_;
+    std::string                           phase_, resumed_phase_;
     bool                                  resuming_     = false;
     std::uint64_t                         resumed_step_ = 0;
     std::vector<char>                     scene_bytes_, sim_bytes_;
@@ -112,8 +127,15 @@ namespace cairn
     std::size_t                           last_size_ = 0;
     int                                   written_   = 0;
     bool                                  stop_requested_ = false;
-    bool                                  handlers_installed_ = false;
   };
+
+  /**
+   * @brief A specimen genesis' checkpoints through `checkpoint` (null: none): its safe points
+   * go to Checkpointer::safe_point with the genesis' state as the scene bytes, in the phase
+   * "genesis" (begun here); resuming a genesis checkpoint, the genesis continues from it.
+   * After the genesis the scene calls `checkpoint->begin_phase("")`.
+   */
+  dem::GenesisCheckpoints genesis_checkpoints(Checkpointer *checkpoint);
 
   /// The parameters (ShortPRM text) with the `Checkpoint` subsection and the entries named in
   /// `reading` ("Subsection/entry", Scene::reading_parameters()) left out: what must be equal

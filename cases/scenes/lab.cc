@@ -168,7 +168,8 @@ namespace cairn
       {
         Progress      progress(ctx.comm, dem_.progress_interval_s);
         Checkpointer *checkpoint = ctx.checkpoint;
-        const bool    resuming   = checkpoint && checkpoint->resuming();
+        // Resuming the loading; a checkpoint of the genesis resumes in prepare_specimen().
+        const bool    resuming   = checkpoint && checkpoint->resuming_main();
         LabState      state;
         std::vector<dem::Balls::Record> balls;
         if (resuming)
@@ -256,15 +257,24 @@ namespace cairn
           sp = dem::load_specimen(load);
         else
           {
-            ctx.pcout << "lab: specimen genesis ..." << std::endl;
+            // Checkpoints at the genesis' safe points (Checkpoint/interval, a signal).
+            const dem::GenesisCheckpoints genesis = genesis_checkpoints(ctx.checkpoint);
+            const dem::GenesisCheckpoints *hooks  = ctx.checkpoint ? &genesis : nullptr;
+            if (!genesis.saved.empty())
+              ctx.pcout << "lab: resuming the specimen genesis at step "
+                        << ctx.checkpoint->resumed_step() << std::endl;
+            else
+              ctx.pcout << "lab: specimen genesis ..." << std::endl;
             auto report = [&](const dem::Simulation &s, const char *phase) {
               progress.update(s, -1, phase);
             };
             if (specimen_.container == "periodic")
-              sp = periodic_specimen(ctx, report);
+              sp = periodic_specimen(ctx, report, hooks);
             else
               sp = dem::make_specimen(ctx.comm, specimen_.genesis, dem_.sim, dem_.genesis_law,
-                                      dem_.genesis_wall_law, report);
+                                      dem_.genesis_wall_law, report, hooks);
+            if (ctx.checkpoint)
+              ctx.checkpoint->begin_phase(""); // the test's own simulation from here
             ctx.pcout << "lab: " << sp.balls.size() << " balls, porosity " << sp.porosity << ", "
                       << sp.floaters_removed << " floaters removed"
                       << (specimen_.genesis.keep_floaters ?
@@ -427,7 +437,7 @@ namespace cairn
                 LabState &state) const
       {
         const bool   root     = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
-        const bool   resuming = ctx.checkpoint && ctx.checkpoint->resuming();
+        const bool   resuming = ctx.checkpoint && ctx.checkpoint->resuming_main();
         const double W0 = state.W0, H0 = state.H0;
         // The measurement region: the central 80 % of the specimen.
         const Vec2 mlo = state.c - 0.4 * Vec2(W0, H0), mhi = state.c + 0.4 * Vec2(W0, H0);
@@ -632,7 +642,8 @@ namespace cairn
       /// inside are kept (ids renumbered 0..n-1 in tiling order) and the box is the rectangle.
       dem::Specimen periodic_specimen(
         const RunContext &ctx,
-        const std::function<void(const dem::Simulation &, const char *)> &report) const
+        const std::function<void(const dem::Simulation &, const char *)> &report,
+        const dem::GenesisCheckpoints *hooks) const
       {
         const double            cell_size = specimen_.cell_size;
         dem::SpecimenParameters cp        = specimen_.genesis;
@@ -640,7 +651,7 @@ namespace cairn
         if (cell_size > 0)
           cp.width_parameter = cp.height_parameter = "Specimen/cell size";
         const dem::Specimen cell =
-          dem::make_periodic_specimen(ctx.comm, cp, dem_.sim, dem_.genesis_law, report);
+          dem::make_periodic_specimen(ctx.comm, cp, dem_.sim, dem_.genesis_law, report, hooks);
         ctx.pcout << "lab: periodic cell " << cp.width << " m, " << cell.balls.size()
                   << " balls, porosity " << cell.porosity << ", mean stress "
                   << cell.mean_stress / 1e6 << " MPa" << std::endl;

@@ -33,7 +33,7 @@ namespace cairn::tunnel
     public:
       Procedure(const RunContext &ctx, const Parameters &prm)
         : ctx_(ctx), prm_(prm), checkpoint_(ctx.checkpoint),
-          resuming_(checkpoint_ && checkpoint_->resuming()),
+          resuming_(checkpoint_ && checkpoint_->resuming_main()), // not a genesis checkpoint
           root_(dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0),
           progress_(ctx.comm, prm.dem.progress_interval_s), g_(make_geometry(prm, ctx.pcout)),
           sim_(ctx.comm, zone_domain(prm, g_), prm.dem.sim, prm.dem.ball_law, prm.dem.wall_law),
@@ -101,6 +101,8 @@ namespace cairn::tunnel
       else
         {
           const Packing packing = make_packing(ctx_, p, g_, progress_);
+          if (checkpoint_)
+            checkpoint_->begin_phase(""); // the zone's simulation from here
           state_.porosity       = packing.porosity;
           for (const auto &b : packing.balls)
             sim_.add_ball(b);

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include "cases/driver/checkpoint.h"
 #include "cases/driver/output.h"
 #include "cases/scenes/tunnel.h"
 #include "coupling/pre_analysis.h"
@@ -284,9 +285,12 @@ namespace cairn::tunnel
     ctx.pcout << "tunnel: genesis of a periodic cell " << sp.width << " m ..." << std::endl;
     // Genesis with linear contacts of the same stiffness whatever the model: linear and
     // Kelvin runs start from the same packing.
+    // Checkpoints at the genesis' safe points; a genesis checkpoint resumes here.
+    const dem::GenesisCheckpoints genesis = genesis_checkpoints(ctx.checkpoint);
     const dem::Specimen cell = dem::make_periodic_specimen(
       ctx.comm, sp, p.dem.sim, p.dem.genesis_law,
-      [&](const dem::Simulation &s, const char *phase) { progress.update(s, -1, phase); });
+      [&](const dem::Simulation &s, const char *phase) { progress.update(s, -1, phase); },
+      ctx.checkpoint ? &genesis : nullptr);
     balls = dem::tile_specimen(cell, Vec2(-r_pack, -r_pack), Vec2(r_pack, r_pack), in_pack);
     packing.porosity = cell.porosity;
     ctx.pcout << "tunnel: cell of " << cell.balls.size() << " balls, porosity "

@@ -212,20 +212,154 @@ namespace cairn::dem
         sim.add_ball(Simulation::make_ball(static_cast<BallId>(k), xs[k], rs[k], prm.density));
     }
 
+    /// The genesis' loops that hold safe points, in the order the genesis runs them.
+    enum class Phase : std::uint32_t
+    {
+      expansion,      ///< expand(): a radius-expansion stage
+      dissipation,    ///< expand(): a chunk letting the kinetic energy out
+      install,        ///< the first RadiusServo::install()
+      floaters,       ///< eliminate_floaters(): a chunk of a round
+      finish_install, ///< RadiusServo::finish(): its install()
+      settle_relax,   ///< RadiusServo::settle(): a chunk of relax()
+      settle_unload   ///< RadiusServo::settle(): a chunk of the quasi-static unloading
+    };
+
+    /**
+     * Where a genesis is and the variables its loops carry from chunk to chunk: what its
+     * checkpoints hold besides the simulation. `resuming` is true from the start of a resumed
+     * genesis until it reaches the safe point it was saved at: the code before that point is
+     * skipped (the phases before it, the iterations of its loops before it) and the variables
+     * are those saved.
+     */
+    struct Cursor
+    {
+      const GenesisCheckpoints *hooks    = nullptr;
+      bool                      resuming = false;
+      Phase                     phase    = Phase::expansion;
+      std::int64_t              loop = 0, round = 0; ///< the loop's iteration; floater round
+      std::uint64_t             random = 0;          ///< Random::state() after the placement
+      // RadiusServo
+      double                    gain = 0.25;
+      std::int32_t              last_sign = 0;
+      std::vector<double>       history; ///< p after each chunk of install() and relax()
+      // eliminate_floaters
+      std::vector<BallId>       r0_ids;
+      std::vector<double>       r0_radii;
+      std::int64_t              floaters_removed = 0;
+      // RadiusServo::finish and settle
+      std::uint64_t             finish_start = 0, finish_max = 0;
+      double                    up = 0, scale = 1, scale_jammed = 0;
+
+      explicit Cursor(const GenesisCheckpoints *h) : hooks(h)
+      {
+        if (!h || h->saved.empty())
+          return;
+        ByteReader r(h->saved);
+        phase = static_cast<Phase>(r.get<std::uint32_t>());
+        r.get(loop);
+        r.get(round);
+        r.get(random);
+        r.get(gain);
+        r.get(last_sign);
+        r.get(history);
+        r.get(r0_ids);
+        r.get(r0_radii);
+        r.get(floaters_removed);
+        r.get(finish_start);
+        r.get(finish_max);
+        r.get(up);
+        r.get(scale);
+        r.get(scale_jammed);
+        resuming = true;
+      }
+
+      void write(ByteWriter &w) const
+      {
+        w.put(static_cast<std::uint32_t>(phase));
+        w.put(loop);
+        w.put(round);
+        w.put(random);
+        w.put(gain);
+        w.put(last_sign);
+        w.put(history);
+        w.put(r0_ids);
+        w.put(r0_radii);
+        w.put(floaters_removed);
+        w.put(finish_start);
+        w.put(finish_max);
+        w.put(up);
+        w.put(scale);
+        w.put(scale_jammed);
+      }
+
+      /// A safe point at iteration `i` of phase `p`'s loop (collective).
+      void safe_point(const Simulation &sim, Phase p, std::int64_t i)
+      {
+        phase = p;
+        loop  = i;
+        if (hooks && hooks->safe_point)
+          hooks->safe_point(sim, [this](ByteWriter &w) { write(w); });
+      }
+
+      /// Resuming and saved after phase p: p is skipped.
+      bool past(Phase p) const { return resuming && phase > p; }
+      /// Resuming and saved in phase p: the caller continues after iteration `loop` of its
+      /// loop, and the run is no longer before its safe point.
+      bool resume_in(Phase p)
+      {
+        if (!(resuming && phase == p))
+          return false;
+        resuming = false;
+        return true;
+      }
+    };
+
+    /**
+     * The genesis' simulation at its start: the balls placed at random (the random stream
+     * seeded by Specimen/seed), the walls added (`add_walls`) and setup(); resuming, the walls
+     * added and the simulation and the random stream restored from the checkpoint instead.
+     */
+    void start(Simulation &sim, const SpecimenParameters &prm, long n, double initial,
+               bool periodic, Cursor &cursor, const std::function<void()> &add_walls)
+    {
+      Random rng(cursor.resuming ? cursor.random : prm.seed);
+      if (!cursor.resuming)
+        place_balls(sim, prm, n, initial, periodic, rng);
+      cursor.random = rng.state(); // no draws after the placement so far
+      add_walls();
+      if (cursor.resuming)
+        cursor.hooks->restore(sim);
+      else
+        sim.setup();
+    }
+
     /// Radius expansion by 1/initial in 20 stages, each relaxed for 400 steps, then the kinetic
     /// energy is let out (the box fixed).
     void expand(Simulation &sim, double initial,
-                const std::function<void(const Simulation &, const char *)> &progress)
+                const std::function<void(const Simulation &, const char *)> &progress,
+                Cursor &cursor)
     {
       const int stages = 20;
-      for (int s = 0; s < stages; ++s)
+      if (cursor.past(Phase::dissipation))
+        return;
+      int s = 0;
+      if (cursor.past(Phase::expansion))
+        s = stages;
+      else if (cursor.resume_in(Phase::expansion))
+        s = static_cast<int>(cursor.loop) + 1;
+      for (; s < stages; ++s)
         {
           sim.scale_radii(std::pow(1.0 / initial, 1.0 / stages));
           sim.cycle(400);
           progress(sim, "expansion");
+          cursor.safe_point(sim, Phase::expansion, s);
         }
-      for (int k = 0; k < 100 && sim.diagnostics().unbalanced_ratio > 1e-2; ++k)
-        sim.cycle(200);
+      int k = cursor.resume_in(Phase::dissipation) ? static_cast<int>(cursor.loop) + 1 : 0;
+      for (; k < 100 && sim.diagnostics().unbalanced_ratio > 1e-2; ++k)
+        {
+          sim.cycle(200);
+          cursor.safe_point(sim, Phase::dissipation, k);
+        }
     }
 
     long count_floaters(const Simulation &sim, int min_contacts)
@@ -402,61 +536,83 @@ namespace cairn::dem
     long eliminate_floaters(Simulation &sim, const SpecimenParameters &prm,
                             const std::function<Container()> &box,
                             double growth_cap, const std::function<void()> &hold,
-                            const std::function<void(const Simulation &, const char *)> &progress)
+                            const std::function<void(const Simulation &, const char *)> &progress,
+                            Cursor &cursor)
     {
+      if (cursor.past(Phase::floaters))
+        return cursor.floaters_removed;
       int rank;
       MPI_Comm_rank(sim.comm(), &rank);
-      std::map<BallId, double> r0;
-      {
-        const auto all = sim.gather_balls();
-        for (const auto &b : all)
-          r0[b.id] = b.radius;
-      }
-      for (int round = 0; round < 6; ++round)
+      const bool resumed = cursor.resume_in(Phase::floaters);
+      if (!resumed)
         {
-          const long floaters = count_floaters(sim, prm.min_contacts);
-          if (floaters == 0)
-            break;
-          std::vector<Growth> g;
-          if (rank == 0)
-            g = fill_cages(sim.gather_balls(), box(), prm.min_contacts, r0, growth_cap,
-                           sim.parameters().max_radius / 1.01);
-          else
-            sim.gather_balls();
-          unsigned long long n = g.size();
-          MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, sim.comm());
-          if (n == 0)
-            break;
-          g.resize(n);
-          MPI_Bcast(static_cast<void *>(g.data()), static_cast<int>(n * sizeof(Growth)), MPI_BYTE,
-                    0, sim.comm());
-          std::map<BallId, const Growth *> by_id;
-          for (const auto &e : g)
-            by_id[e.id] = &e;
-          auto &balls = sim.balls();
-          for (std::size_t i = 0; i < balls.n_owned; ++i)
-            if (const auto f = by_id.find(balls.id[i]); f != by_id.end())
-              {
-                balls.x[i] = f->second->x;
-                balls.v[i] = Vec2::Zero();
-              }
-          sim.scale_radii([&](const Balls::Record &b, int) {
-            const auto f = by_id.find(b.id);
-            return f != by_id.end() ? f->second->r / b.radius : 1.0;
-          });
-          for (int k = 0; k < 50; ++k)
+          // The radii at the start (rank 0's gathered balls; a checkpoint keeps them).
+          cursor.r0_ids.clear();
+          cursor.r0_radii.clear();
+          for (const auto &b : sim.gather_balls())
+            {
+              cursor.r0_ids.push_back(b.id);
+              cursor.r0_radii.push_back(b.radius);
+            }
+        }
+      std::map<BallId, double> r0;
+      for (std::size_t k = 0; k < cursor.r0_ids.size(); ++k)
+        r0[cursor.r0_ids[k]] = cursor.r0_radii[k];
+      // A resumed round continues after the chunk it was saved at.
+      int round = resumed ? static_cast<int>(cursor.round) : 0;
+      int k0    = resumed ? static_cast<int>(cursor.loop) + 1 : 0;
+      for (bool grown = resumed; round < 6; ++round, grown = false, k0 = 0)
+        {
+          if (!grown)
+            {
+              const long floaters = count_floaters(sim, prm.min_contacts);
+              if (floaters == 0)
+                break;
+              std::vector<Growth> g;
+              if (rank == 0)
+                g = fill_cages(sim.gather_balls(), box(), prm.min_contacts, r0, growth_cap,
+                               sim.parameters().max_radius / 1.01);
+              else
+                sim.gather_balls();
+              unsigned long long n = g.size();
+              MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, sim.comm());
+              if (n == 0)
+                break;
+              g.resize(n);
+              MPI_Bcast(static_cast<void *>(g.data()), static_cast<int>(n * sizeof(Growth)),
+                        MPI_BYTE, 0, sim.comm());
+              std::map<BallId, const Growth *> by_id;
+              for (const auto &e : g)
+                by_id[e.id] = &e;
+              auto &balls = sim.balls();
+              for (std::size_t i = 0; i < balls.n_owned; ++i)
+                if (const auto f = by_id.find(balls.id[i]); f != by_id.end())
+                  {
+                    balls.x[i] = f->second->x;
+                    balls.v[i] = Vec2::Zero();
+                  }
+              sim.scale_radii([&](const Balls::Record &b, int) {
+                const auto f = by_id.find(b.id);
+                return f != by_id.end() ? f->second->r / b.radius : 1.0;
+              });
+            }
+          for (int k = k0; k < 50; ++k)
             {
               hold();
               sim.cycle(200);
               progress(sim, "floaters");
               if (k >= 4 && sim.diagnostics().unbalanced_ratio < prm.ratio_tolerance)
                 break;
+              cursor.round = round;
+              cursor.safe_point(sim, Phase::floaters, k);
             }
         }
-      if (prm.keep_floaters)
-        return 0;
-      return sim.remove_balls(
-        [&](const Balls::Record &, int contacts) { return contacts < prm.min_contacts; });
+      cursor.floaters_removed =
+        prm.keep_floaters ?
+          0 :
+          sim.remove_balls(
+            [&](const Balls::Record &, int contacts) { return contacts < prm.min_contacts; });
+      return cursor.floaters_removed;
     }
 
     /**
@@ -538,12 +694,15 @@ namespace cairn::dem
       const SpecimenParameters     &prm;
       const ContactModel           &law;
       std::function<double()>       pressure;
-      double                        gain      = 0.25;
-      int                           last_sign = 0;
+      Cursor                       &cursor; ///< where the genesis is; the servo's state
+      double                       &gain;      ///< cursor.gain
+      std::int32_t                 &last_sign; ///< cursor.last_sign
+      std::vector<double>          &history;   ///< p after each chunk of install() and relax()
 
       RadiusServo(Simulation &s, const SpecimenParameters &p, const ContactModel &l,
-                  std::function<double()> measure)
-        : sim(s), prm(p), law(l), pressure(std::move(measure))
+                  std::function<double()> measure, Cursor &c)
+        : sim(s), prm(p), law(l), pressure(std::move(measure)), cursor(c), gain(c.gain),
+          last_sign(c.last_sign), history(c.history)
       {}
 
       /// The affine dp/de of the class comment, at the current contacts (0 if none): about an
@@ -583,8 +742,6 @@ namespace cairn::dem
         sim.scale_radii(1 + e);
       }
 
-      std::vector<double> history; ///< p after each chunk of install() and relax()
-
       /// Mean p over the last n chunks (the measured p of a packing near jamming fluctuates by
       /// tens of per cent from chunk to chunk, above all with one ball size).
       double recent_pressure(std::size_t n) const
@@ -605,10 +762,16 @@ namespace cairn::dem
                sim.diagnostics().unbalanced_ratio < prm.ratio_tolerance;
       }
 
-      /// Servo chunks of 200 steps until converged or max_steps.
+      /// Servo chunks of 200 steps until converged or max_steps; `phase`: which install()
+      /// of the genesis this is (its safe points). A resumed genesis saved after it skips it
+      /// (false: it had not converged, finish() went on to settle()).
       bool install(std::uint64_t max_steps,
-                   const std::function<void(const Simulation &, const char *)> &progress)
+                   const std::function<void(const Simulation &, const char *)> &progress,
+                   Phase phase)
       {
+        if (cursor.past(phase))
+          return false;
+        cursor.resume_in(phase); // the loop's state is the servo's
         while (sim.step() < max_steps)
           {
             step();
@@ -617,6 +780,7 @@ namespace cairn::dem
             progress(sim, "isotropic stress");
             if (converged())
               return true;
+            cursor.safe_point(sim, phase, 0);
           }
         return false;
       }
@@ -633,10 +797,14 @@ namespace cairn::dem
       bool relax(std::uint64_t max_steps,
                  const std::function<void(const Simulation &, const char *)> &progress)
       {
-        const double t = prm.isotropic_stress;
-        for (std::size_t i = 0; i < sim.balls().n_owned; ++i)
-          sim.balls().v[i] = Vec2::Zero();
-        for (int chunks = 1; chunks <= 50 && sim.step() < max_steps; ++chunks)
+        const double t      = prm.isotropic_stress;
+        int          chunks = 1;
+        if (cursor.resume_in(Phase::settle_relax))
+          chunks = static_cast<int>(cursor.loop) + 1;
+        else
+          for (std::size_t i = 0; i < sim.balls().n_owned; ++i)
+            sim.balls().v[i] = Vec2::Zero();
+        for (; chunks <= 50 && sim.step() < max_steps; ++chunks)
           {
             sim.cycle(200);
             progress(sim, "isotropic stress at rest");
@@ -647,6 +815,7 @@ namespace cairn::dem
             const bool within = std::abs(history.back() / t - 1) < prm.stress_tolerance;
             if ((rest && !within && chunks >= 2) || (chunks >= 5 && history.back() < 1e-3 * t))
               return false;
+            cursor.safe_point(sim, Phase::settle_relax, chunks);
           }
         return false;
       }
@@ -678,46 +847,69 @@ namespace cairn::dem
       {
         const double t   = prm.isotropic_stress;
         const double aim = t * (1 + 0.5 * prm.stress_tolerance);
-        const double k0  = affine_stiffness();
-        double       up  = k0 > 0 ? t / k0 : 2e-3; // no contact left: the servo's growth step
-        double       s = 1, s_jammed = 0; // radius factor since the start, at the last jam
-        bool         done = relax(max_steps, progress);
-        while (!done && sim.step() < max_steps)
+        // The growth step, the radius factor since the start and at the last jam (cursor:
+        // kept by the checkpoints).
+        double &up = cursor.up, &s = cursor.scale, &s_jammed = cursor.scale_jammed;
+        // A resumed genesis saved in the unloading continues it; saved in a relax(), relax()
+        // continues.
+        bool unloading = cursor.resume_in(Phase::settle_unload);
+        bool done      = false;
+        if (!unloading)
           {
-            const double p  = pressure();
-            const double ka = affine_stiffness();
-            if (p < 0.05 * t)
+            if (!cursor.resuming)
               {
-                if (s_jammed > 0)
-                  up = std::max(up, s_jammed / s - 1), s_jammed = 0;
-                if (!room_to_grow(up))
-                  return false;
-                sim.scale_radii(1 + up);
-                s *= 1 + up;
-                up *= 2;
-              }
-            else if (p > aim && sim.diagnostics().unbalanced_ratio < prm.ratio_tolerance)
-              {
-                s_jammed = s;
-                up       = t / ka;
-                for (double q = p; q > aim && sim.step() < max_steps; q = pressure())
-                  {
-                    const double e = -std::min(0.1 * q, q - aim) / affine_stiffness();
-                    sim.scale_radii(1 + e);
-                    s *= 1 + e;
-                    sim.cycle(200);
-                    progress(sim, "isotropic stress at rest");
-                  }
-              }
-            else if (p <= aim)
-              {
-                s_jammed       = s;
-                up             = t / ka;
-                const double e = (aim - p) / ka;
-                sim.scale_radii(1 + e);
-                s *= 1 + e;
+                const double k0 = affine_stiffness();
+                up       = k0 > 0 ? t / k0 : 2e-3; // no contact left: the servo's growth step
+                s        = 1;
+                s_jammed = 0;
               }
             done = relax(max_steps, progress);
+          }
+        while (!done && sim.step() < max_steps)
+          {
+            if (!unloading)
+              {
+                const double p  = pressure();
+                const double ka = affine_stiffness();
+                if (p < 0.05 * t)
+                  {
+                    if (s_jammed > 0)
+                      up = std::max(up, s_jammed / s - 1), s_jammed = 0;
+                    if (!room_to_grow(up))
+                      return false;
+                    sim.scale_radii(1 + up);
+                    s *= 1 + up;
+                    up *= 2;
+                  }
+                else if (p > aim && sim.diagnostics().unbalanced_ratio < prm.ratio_tolerance)
+                  {
+                    s_jammed  = s;
+                    up        = t / ka;
+                    unloading = true;
+                  }
+                else if (p <= aim)
+                  {
+                    s_jammed       = s;
+                    up             = t / ka;
+                    const double e = (aim - p) / ka;
+                    sim.scale_radii(1 + e);
+                    s *= 1 + e;
+                  }
+              }
+            // The quasi-static unloading (pressure() is a function of the state: its first
+            // q is the p above, or the p after the chunk a resumed genesis was saved at).
+            for (double q = unloading ? pressure() : 0; unloading && q > aim && sim.step() < max_steps;
+                 q        = pressure())
+              {
+                const double e = -std::min(0.1 * q, q - aim) / affine_stiffness();
+                sim.scale_radii(1 + e);
+                s *= 1 + e;
+                sim.cycle(200);
+                progress(sim, "isotropic stress at rest");
+                cursor.safe_point(sim, Phase::settle_unload, 0);
+              }
+            unloading = false;
+            done      = relax(max_steps, progress);
           }
         return done;
       }
@@ -727,15 +919,27 @@ namespace cairn::dem
       /// bonds lock the packing in any case; farther off, settle() gets as many steps again
       /// as install() had, and if the packing is not at rest at the target by then, an error
       /// with the p it ended with.
-      void finish(std::uint64_t max_steps,
+      void finish(std::uint64_t extra_steps,
                   const std::function<void(const Simulation &, const char *)> &progress,
                   const std::string &what)
       {
-        const std::uint64_t start = sim.step();
-        if (install(max_steps, progress))
-          return;
-        double off = std::abs(recent_pressure(10) / prm.isotropic_stress - 1);
-        if (off > 2 * prm.stress_tolerance)
+        // install() up to extra_steps more steps (its bounds kept by the checkpoints).
+        if (!cursor.resuming)
+          {
+            cursor.finish_start = sim.step();
+            cursor.finish_max   = sim.step() + extra_steps;
+          }
+        const std::uint64_t start = cursor.finish_start, max_steps = cursor.finish_max;
+        // Saved in settle(): install() had not converged and was too far off.
+        const bool settling = cursor.past(Phase::finish_install);
+        double     off      = 0;
+        if (!settling)
+          {
+            if (install(max_steps, progress, Phase::finish_install))
+              return;
+            off = std::abs(recent_pressure(10) / prm.isotropic_stress - 1);
+          }
+        if (settling || off > 2 * prm.stress_tolerance)
           {
             if (settle(max_steps + (max_steps - start), progress))
               return;
@@ -760,7 +964,8 @@ namespace cairn::dem
   Specimen make_specimen(MPI_Comm comm, const SpecimenParameters &prm,
                          SimulationParameters sim_prm, ContactModel ball_law,
                          ContactModel wall_law,
-                         const std::function<void(const Simulation &, const char *)> &progress)
+                         const std::function<void(const Simulation &, const char *)> &progress,
+                         const GenesisCheckpoints *checkpoints)
   {
     check_parameters(prm);
     const long   n = ball_count(prm);
@@ -777,12 +982,12 @@ namespace cairn::dem
     domain.lo = lo - Vec2(margin, margin);
     domain.hi = hi + Vec2(margin, margin);
     Simulation sim(comm, domain, sim_prm, ball_law, wall_law);
-    Random rng(prm.seed);
-    place_balls(sim, prm, n, initial, false, rng);
-    for (const auto &w : container(lo, hi))
-      sim.add_wall(w);
-    sim.setup();
-    expand(sim, initial, progress);
+    Cursor     cursor(checkpoints);
+    start(sim, prm, n, initial, false, cursor, [&] {
+      for (const auto &w : container(lo, hi))
+        sim.add_wall(w);
+    });
+    expand(sim, initial, progress, cursor);
     // Isotropic stress by scaling the radii with the walls fixed (Potyondy & Cundall 2004,
     // step 2), on the mean of the four wall stresses. Still frictionless: a dense packing.
     const auto &walls = sim.walls();
@@ -791,15 +996,15 @@ namespace cairn::dem
       return 0.5 * ((walls[0].normal_force() + walls[2].normal_force()) / (2 * H) +
                     (walls[1].normal_force() + walls[3].normal_force()) / (2 * W));
     };
-    RadiusServo servo(sim, prm, ball_law, wall_stress);
-    servo.install(prm.max_steps, progress);
+    RadiusServo servo(sim, prm, ball_law, wall_stress, cursor);
+    servo.install(prm.max_steps, progress, Phase::install);
 
     Specimen out;
     out.floaters_removed = eliminate_floaters(
       sim, prm, [&] { return Container{lo, hi, false}; }, floater_growth_cap,
-      [&] { servo.step(); }, progress);
+      [&] { servo.step(); }, progress, cursor);
     // Removing the last floaters unloads the packing a little: the stress again.
-    servo.finish(sim.step() + prm.max_steps / 2, progress, "specimen genesis");
+    servo.finish(prm.max_steps / 2, progress, "specimen genesis");
     out.balls    = gather_at_rest(sim);
     if (prm.keep_floaters)
       out.floaters_grown = touch_floaters(out.balls, Container{lo, hi, false}, prm.min_contacts);
@@ -830,7 +1035,8 @@ namespace cairn::dem
 
   Specimen make_periodic_specimen(MPI_Comm comm, const SpecimenParameters &prm,
                                   SimulationParameters sim_prm, ContactModel ball_law,
-                                  const std::function<void(const Simulation &, const char *)> &progress)
+                                  const std::function<void(const Simulation &, const char *)> &progress,
+                                  const GenesisCheckpoints *checkpoints)
   {
     check_parameters(prm);
     const long   n = ball_count(prm);
@@ -846,19 +1052,18 @@ namespace cairn::dem
     domain.hi       = hi;
     domain.periodic = {{true, true}};
     Simulation sim(comm, domain, sim_prm, ball_law, ball_law);
-    Random rng(prm.seed);
-    place_balls(sim, prm, n, initial, true, rng);
-    sim.setup();
-    expand(sim, initial, progress);
+    Cursor     cursor(checkpoints);
+    start(sim, prm, n, initial, true, cursor, [] {});
+    expand(sim, initial, progress, cursor);
 
     auto pressure = [&] { return cell_mean_stress(sim, lo, hi, sim_prm.max_radius); };
-    RadiusServo servo(sim, prm, ball_law, pressure);
-    servo.install(prm.max_steps, progress);
+    RadiusServo servo(sim, prm, ball_law, pressure, cursor);
+    servo.install(prm.max_steps, progress, Phase::install);
     Specimen out;
     out.floaters_removed = eliminate_floaters(
       sim, prm, [&] { return Container{lo, hi, true}; }, floater_growth_cap,
-      [&] { servo.step(); }, progress);
-    servo.finish(sim.step() + prm.max_steps / 2, progress, "periodic specimen genesis");
+      [&] { servo.step(); }, progress, cursor);
+    servo.finish(prm.max_steps / 2, progress, "periodic specimen genesis");
     const double p = pressure();
     out.balls = gather_at_rest(sim);
     if (prm.keep_floaters)

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/serialize.h"
 #include "dem/simulation.h"
 
 namespace cairn::dem
@@ -51,6 +52,28 @@ namespace cairn::dem
   };
 
   /**
+   * @brief Checkpoints of a genesis in progress (make_specimen, make_periodic_specimen).
+   *
+   * The genesis' safe points are the ends of its chunks of steps: each expansion stage and
+   * dissipation chunk, each chunk of the stress servo, of a floater round and of the settling
+   * (relaxations and quasi-static unloading). At each one it calls `safe_point` with its
+   * simulation and a writer of its own state (where it is, the loop counters, the servo's
+   * gain and pressure history, the floaters' initial radii, the random stream, the floaters
+   * removed); the caller writes a checkpoint if one is due and may throw to stop the run after
+   * it. Collective: every rank passes the same safe points. To resume, `saved` holds those
+   * bytes and `restore` fills the genesis' simulation (its walls added) from the checkpoint in
+   * place of placing the balls and Simulation::setup(); the genesis then continues from that
+   * safe point and returns the specimen an uninterrupted genesis returns, bit for bit.
+   */
+  struct GenesisCheckpoints
+  {
+    using StateWriter = std::function<void(ByteWriter &)>;
+    std::function<void(const Simulation &, const StateWriter &)> safe_point;
+    std::vector<char>                                            saved; ///< empty: a fresh genesis
+    std::function<void(Simulation &)>                            restore;
+  };
+
+  /**
    * @brief Makes a specimen the PFC way: balls at half their radii at random positions in the
    * container (radii scaled to fill exactly 1 - porosity of it), radius expansion, the
    * isotropic stress installed by scaling the radii with the walls fixed (servo on the mean
@@ -63,11 +86,13 @@ namespace cairn::dem
    * the laws' other constants are used as given. The box is the container. Every rank returns
    * the same specimen. `progress` is called between chunks of steps. std::runtime_error if the
    * stress cannot be installed within the steps allowed (Specimen/maximum steps).
+   * `checkpoints` (optional): its safe points and resumption (GenesisCheckpoints).
    */
   Specimen make_specimen(MPI_Comm comm, const SpecimenParameters &prm,
                          SimulationParameters sim_prm, ContactModel ball_law,
                          ContactModel wall_law,
-                         const std::function<void(const Simulation &, const char *)> &progress);
+                         const std::function<void(const Simulation &, const char *)> &progress,
+                         const GenesisCheckpoints *checkpoints = nullptr);
 
   /**
    * @brief Makes a doubly periodic cell of prm.width x prm.height the PFC way, without walls:
@@ -76,11 +101,12 @@ namespace cairn::dem
    * (a servo on the Love-Weber mean stress of the cell), floaters grown or removed as in
    * make_specimen. Frictionless during genesis. Returns balls in [lo, hi) with the box = the
    * cell; tile_specimen copies it into specimens of any size without seams. Every rank
-   * returns the same cell.
+   * returns the same cell. `checkpoints` as for make_specimen.
    */
   Specimen make_periodic_specimen(MPI_Comm comm, const SpecimenParameters &prm,
                                   SimulationParameters sim_prm, ContactModel ball_law,
-                                  const std::function<void(const Simulation &, const char *)> &progress);
+                                  const std::function<void(const Simulation &, const char *)> &progress,
+                                  const GenesisCheckpoints *checkpoints = nullptr);
 
   /**
    * @brief Copies of a periodic cell (make_periodic_specimen) side by side to cover [lo, hi]:
