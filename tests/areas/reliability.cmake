@@ -202,3 +202,39 @@ add_test(NAME output.full_disk
           --set "Specimen/load from=${_spec}")
 set_tests_properties(output.full_disk PROPERTIES FIXTURES_REQUIRED lab_specimen PROCESSORS 2
   ENVIRONMENT "${CAIRN_MPI_ENV}" TIMEOUT 600)
+# Kill anywhere: the case run uninterrupted, then again interrupted at several random moments
+# spread over its whole duration, the specimen genesis included (one in each quarter of the
+# uninterrupted run's time; one of them a SIGTERM, the others SIGKILL), resumed after each
+# (afresh while no checkpoint exists yet), and completed: balls.csv, cracks.csv and the CSV
+# histories byte-identical, summary.json equal except wall time and checkpoint counts.
+# Tolerance: none (bitwise). The seed of the moments is printed; replay a failure with
+#   tests/regression/kill_anywhere.py --seed S ... (the same arguments).
+# The lab: the small specimen of lab_specimen (406 balls), made by its genesis in every run
+# (about 22 s of its 25 s on 1 rank), checkpoints every 2000 steps.
+set(_ka ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/kill_anywhere.py
+        --cairn $<TARGET_FILE:cairn> --mpiexec ${MPIEXEC_EXECUTABLE}
+        --case ${CMAKE_SOURCE_DIR}/cases/lab/uniaxial.prm
+        --set "Specimen/width=0.01" --set "Specimen/height=0.02")
+add_test(NAME checkpoint.kill_anywhere_lab_1rank
+  COMMAND ${_ka} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/kill_anywhere_lab_1rank --seed 1)
+add_test(NAME checkpoint.kill_anywhere_lab_2ranks
+  COMMAND ${_ka} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/kill_anywhere_lab_2ranks --seed 2
+          --np 2)
+# The genesis reproducer of lab_genesis_at_rest, whose servo fails and whose settling (the
+# relaxations at rest and the quasi-static unloading) takes over: six interruptions reach
+# the settling's safe points too.
+add_test(NAME checkpoint.kill_anywhere_lab_settle_1rank
+  COMMAND ${_ka} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/kill_anywhere_lab_settle_1rank
+          --seed 5 --kills 6 --set "Specimen/seed=3" --set "Bonds/seed=13"
+          --set "Specimen/floaters=remove" --set "Bonds/stiffness ratio=1.0"
+          --set "Contact/shear stiffness=6.2e10")
+# A SIGTERM at a random moment inside the genesis: a checkpoint whose header's phase is
+# "genesis", exit code 3, status interrupted; resumed, bitwise identical.
+add_test(NAME checkpoint.sigterm_in_genesis_1rank
+  COMMAND ${_ka} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/sigterm_in_genesis_1rank --seed 3
+          --term-in-genesis)
+set_tests_properties(checkpoint.kill_anywhere_lab_1rank checkpoint.kill_anywhere_lab_2ranks
+                     checkpoint.kill_anywhere_lab_settle_1rank checkpoint.sigterm_in_genesis_1rank
+  PROPERTIES ENVIRONMENT "${CAIRN_MPI_ENV}" TIMEOUT 900 LABELS reliability
+  PASS_REGULAR_EXPRESSION "bitwise identical: True" FAIL_REGULAR_EXPRESSION "FAIL")
+set_tests_properties(checkpoint.kill_anywhere_lab_2ranks PROPERTIES PROCESSORS 2)

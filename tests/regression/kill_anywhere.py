@@ -201,7 +201,9 @@ def main():
     for sig, moment in plan:
         resume = saved()
         r = Run(command(args, run_dir, resume))
-        delay = max(0.05, moment - previous)
+        # A resumed run first starts up again (MPI, reading the checkpoint): its time to the
+        # first line is added, so that the moments keep their place in the run's timeline.
+        delay = max(0.05, moment - previous + (t_first if resume else 0.0))
         previous = moment
         if sig == "TERM":
             # Not before the handlers: the first line comes after them.
