@@ -161,7 +161,8 @@ namespace cairn
           throw InputError("Specimen/load from: no such file " + specimen_.load_from);
       }
 
-      /// Checkpoints between records; the scene state is LabState.
+      /// Checkpoints between records (the scene state: LabState) and at the safe points of
+      /// the specimen genesis (its own state: dem::GenesisCheckpoints).
       bool resumable() const override { return true; }
 
       void run(const RunContext &ctx, Summary &summary) override

@@ -98,7 +98,7 @@ class Run:
             self.proc.send_signal(signal.SIGTERM)
         return True
 
-    def wait(self, timeout=600):
+    def wait(self, timeout=3600):
         code = self.proc.wait(timeout=timeout)
         self.reader.join()
         self.err_reader.join()
@@ -124,7 +124,15 @@ def checkpoint_phase(path):
         n, = struct.unpack_from("<Q", b, pos)
         pos += 8 + n
     n, = struct.unpack_from("<Q", b, pos)
-    return b[pos + 8:pos + 8 + n].decode(), step
+    phase = b[pos + 8:pos + 8 + n].decode()
+    if phase == "genesis":
+        # The scene bytes (u64 length first) begin with the genesis' loop (Phase in
+        # dem/lab/genesis.cc).
+        loops = ["expansion", "dissipation", "install", "floaters", "finish_install",
+                 "settle_relax", "settle_unload"]
+        k, = struct.unpack_from("<I", b, pos + 8 + n + 8)
+        phase += f" ({loops[k] if k < len(loops) else k})"
+    return phase, step
 
 
 def summary(path):
@@ -239,7 +247,7 @@ def main():
                 return 1
             phase, step = checkpoint_phase(ckpt)
             print(f"SIGTERM: checkpoint at step {step}, phase {phase!r}")
-            if args.term_in_genesis and phase != "genesis":
+            if args.term_in_genesis and not phase.startswith("genesis"):
                 print("FAIL: the SIGTERM during the genesis did not write a genesis checkpoint")
                 return 1
         elif os.path.exists(ckpt):
