@@ -37,10 +37,14 @@ def read_run(d):
 
 
 def at(t, v, when):
-    """v at the first record at or after `when` (the last one if the run ended before)."""
-    for ti, vi in zip(t, v):
-        if ti >= when:
-            return vi
+    """v at time `when`, linear in log time between the records around it (the last record's
+    value if the run ended before)."""
+    for k in range(1, len(t)):
+        if t[k] >= when:
+            t0, t1 = max(t[k - 1], 1e-9), t[k]
+            w = (math.log(when) - math.log(t0)) / (math.log(t1) - math.log(t0)) if t1 > t0 else 1
+            w = min(max(w, 0.0), 1.0)
+            return v[k - 1] + w * (v[k] - v[k - 1])
     return v[-1]
 
 
@@ -93,7 +97,7 @@ def main():
          f'<rect width="{W}" height="{H}" fill="white"/>',
          f'<text x="{W / 2 - 60}" y="22" text-anchor="middle" font-size="14">Creep of the '
          f'bonded specimen: axial strain over its value at the start of the hold</text>']
-    for k in range(int(math.log10(tmin)), int(math.ceil(math.log10(tmax))) + 1):
+    for k in range(int(math.log10(tmin)), int(math.floor(math.log10(tmax))) + 1):
         x = lx(10 ** k)
         p.append(f'<line x1="{x:.1f}" y1="{T}" x2="{x:.1f}" y2="{H - B}" stroke="#ddd"/>')
         p.append(f'<text x="{x:.1f}" y="{H - B + 16}" text-anchor="middle">1e{k}</text>')
@@ -103,8 +107,11 @@ def main():
         p.append(f'<text x="{L - 6}" y="{ly(y) + 4:.1f}" text-anchor="end">{y:.1f}</text>')
     for day, name in ((3600.0, "1 h"), (DAY, "1 day"), (30 * DAY, "30 days")):
         if day <= tmax:
-            p.append(f'<text x="{lx(day):.1f}" y="{T + 12}" text-anchor="middle" fill="#888">'
-                     f'{name}</text>')
+            anchor = "end" if lx(day) > W - R - 30 else "middle"
+            p.append(f'<line x1="{lx(day):.1f}" y1="{T}" x2="{lx(day):.1f}" y2="{H - B}" '
+                     f'stroke="#bbb" stroke-dasharray="2,2"/>')
+            p.append(f'<text x="{lx(day) - (4 if anchor == "end" else 0):.1f}" y="{T + 12}" '
+                     f'text-anchor="{anchor}" fill="#888">{name}</text>')
     p.append(f'<text x="{(L + W - R) / 2}" y="{H - 12}" text-anchor="middle">time in the hold (s)'
              f'</text>')
     p.append(f'<text x="16" y="{(T + H - B) / 2}" transform="rotate(-90 16 {(T + H - B) / 2})" '

@@ -655,6 +655,17 @@ namespace cairn
               }
             if (rupture >= 0)
               break;
+            // The hold writes no checkpoint of its own: on SIGTERM/SIGINT it stops, and
+            // --resume continues from the loading's last checkpoint and runs the hold again.
+            if (ctx.checkpoint)
+              {
+                ctx.checkpoint->due(sim);
+                if (ctx.checkpoint->stop_requested())
+                  throw Interrupted("stopped by a signal in the creep hold at t = " +
+                                    std::to_string(sim.time() - t0) +
+                                    " s; the hold writes no checkpoint of its own: --resume "
+                                    "continues from the last one before it, if any");
+              }
           }
         const auto &d = sim.diagnostics();
         summary.set("creep_stress_MPa", creep_stress_ / 1e6);

@@ -59,8 +59,12 @@ namespace cairn::tunnel
                      "random: periodic-cell genesis tiled over the zone; lattice: "
                      "hexagonal lattice of equal touching discs (coupling tests).");
     blocks.push_back(own_specimen);
-    // Parallel bonds only: the tunnel has no Bonds/type.
-    blocks.push_back(bond_block(bonds, bond_defaults()).without("type"));
+    // Parallel bonds only: the tunnel has no Bonds/type and none of the flat joint's entries.
+    ParameterBlock parallel = bond_block(bonds, bond_defaults());
+    for (const char *name : {"type", "elements", "cohesion mean", "cohesion std", "friction angle",
+                             "residual friction", "slit fraction"})
+      parallel.without(name);
+    blocks.push_back(parallel);
     ParameterBlock own_bonds("Bonds");
     own_bonds.add("unbreakable", unbreakable_, "false", dealii::Patterns::Bool(),
                   "Elastic tests: bonds never break.");
