@@ -122,6 +122,40 @@ def summary(path):
     return s
 
 
+def compare_outputs(ref, run_dir, files, rtol_options, ignore):
+    """Compares the files `files` (comma-separated) of two run folders bytewise and their
+    summary.json key by key (keys in `ignore` left out; "KEY=r" in `rtol_options` compares KEY
+    to relative tolerance r); prints each verdict and returns whether all agree."""
+    ok = True
+    for name in files.split(","):
+        a = open(os.path.join(ref, name), "rb").read()
+        b = open(os.path.join(run_dir, name), "rb").read()
+        same = a == b
+        print(f"{name}: {len(a)} bytes, identical: {same}")
+        if not same:
+            first_difference(name, a, b)
+        ok = ok and same
+    sa, sb = summary(os.path.join(ref, "summary.json")), summary(os.path.join(run_dir, "summary.json"))
+    rtol = {k: float(v) for k, v in (r.split("=", 1) for r in rtol_options)}
+
+    def same(k):
+        a, b = sa.get(k), sb.get(k)
+        if k in rtol and isinstance(a, (int, float)) and isinstance(b, (int, float)):
+            close = abs(a - b) <= rtol[k] * max(abs(a), abs(b))
+            if a != b:
+                print(f"summary.json: {k} {a!r} vs {b!r}, within {rtol[k]}: {close}")
+            return close
+        return a == b
+
+    diff = [k for k in set(sa) | set(sb) if not same(k) and k not in ignore]
+    for k in sorted(diff):
+        print(f"  summary.json {k}: reference {sa.get(k)!r}, resumed {sb.get(k)!r}")
+    print(f"summary.json: identical except wall time and checkpoints"
+          f"{' (and ' + ', '.join(sorted(rtol)) + ' to their tolerance)' if rtol else ''}: "
+          f"{not diff} {diff}")
+    return ok and not diff
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cairn", required=True)
@@ -247,34 +281,7 @@ def main():
         print("FAIL: a revision warning on a checkpoint of this build")
         return 1
 
-    ok = True
-    for name in args.files.split(","):
-        a = open(os.path.join(ref, name), "rb").read()
-        b = open(os.path.join(run_dir, name), "rb").read()
-        same = a == b
-        print(f"{name}: {len(a)} bytes, identical: {same}")
-        if not same:
-            first_difference(name, a, b)
-        ok = ok and same
-    sa, sb = summary(os.path.join(ref, "summary.json")), summary(os.path.join(run_dir, "summary.json"))
-    rtol = {k: float(v) for k, v in (r.split("=", 1) for r in args.rtol)}
-
-    def same(k):
-        a, b = sa.get(k), sb.get(k)
-        if k in rtol and isinstance(a, (int, float)) and isinstance(b, (int, float)):
-            close = abs(a - b) <= rtol[k] * max(abs(a), abs(b))
-            if a != b:
-                print(f"summary.json: {k} {a!r} vs {b!r}, within {rtol[k]}: {close}")
-            return close
-        return a == b
-
-    diff = [k for k in set(sa) | set(sb) if not same(k) and k not in args.ignore]
-    for k in sorted(diff):
-        print(f"  summary.json {k}: reference {sa.get(k)!r}, resumed {sb.get(k)!r}")
-    print(f"summary.json: identical except wall time and checkpoints"
-          f"{' (and ' + ', '.join(sorted(rtol)) + ' to their tolerance)' if rtol else ''}: "
-          f"{not diff} {diff}")
-    ok = ok and not diff
+    ok = compare_outputs(ref, run_dir, args.files, args.rtol, args.ignore)
     print(f"bitwise identical: {ok}")
     if not ok:
         print("FAIL")

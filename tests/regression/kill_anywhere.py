@@ -45,7 +45,7 @@ import sys
 import threading
 import time
 
-from kill_and_resume import IGNORED_SUMMARY_KEYS, descendants, first_difference
+from kill_and_resume import compare_outputs, descendants
 
 
 def command(args, out, resume):
@@ -133,15 +133,6 @@ def checkpoint_phase(path):
         k, = struct.unpack_from("<I", b, pos + 8 + n + 8)
         phase += f" ({loops[k] if k < len(loops) else k})"
     return phase, step
-
-
-def summary(path):
-    with open(path) as f:
-        s = json.load(f)
-    for k in IGNORED_SUMMARY_KEYS:
-        s.pop(k, None)
-    s.get("parameters", {}).pop("Checkpoint", None)
-    return s
 
 
 def main():
@@ -266,34 +257,7 @@ def main():
             print("FAIL: a revision warning on a checkpoint of this build")
             return 1
 
-    ok = True
-    for name in args.files.split(","):
-        a = open(os.path.join(ref, name), "rb").read()
-        b = open(os.path.join(run_dir, name), "rb").read()
-        same = a == b
-        print(f"{name}: {len(a)} bytes, identical: {same}")
-        if not same:
-            first_difference(name, a, b)
-        ok = ok and same
-    sa, sb = summary(os.path.join(ref, "summary.json")), summary(os.path.join(run_dir, "summary.json"))
-    rtol = {k: float(v) for k, v in (x.split("=", 1) for x in args.rtol)}
-
-    def same(k):
-        a, b = sa.get(k), sb.get(k)
-        if k in rtol and isinstance(a, (int, float)) and isinstance(b, (int, float)):
-            close = abs(a - b) <= rtol[k] * max(abs(a), abs(b))
-            if a != b:
-                print(f"summary.json: {k} {a!r} vs {b!r}, within {rtol[k]}: {close}")
-            return close
-        return a == b
-
-    diff = [k for k in set(sa) | set(sb) if not same(k) and k not in args.ignore]
-    for k in sorted(diff):
-        print(f"  summary.json {k}: reference {sa.get(k)!r}, resumed {sb.get(k)!r}")
-    print(f"summary.json: identical except wall time and checkpoints"
-          f"{' (and ' + ', '.join(sorted(rtol)) + ' to their tolerance)' if rtol else ''}: "
-          f"{not diff} {diff}")
-    ok = ok and not diff
+    ok = compare_outputs(ref, run_dir, args.files, args.rtol, args.ignore)
     print(f"seed {args.seed}: bitwise identical: {ok}")
     if not ok:
         print("FAIL")
