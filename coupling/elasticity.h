@@ -14,23 +14,34 @@ namespace cairn::coupling
   {
     double lambda = 0, mu = 0;
 
-    Mat2 stress(const Mat2 &e) const
+    Mat2
+    stress(const Mat2 &e) const
     {
       return lambda * e.trace() * Mat2::Identity() + 2 * mu * e;
     }
     /// Inverse of stress(): tr s = 2 (lambda + mu) tr e.
-    Mat2 strain(const Mat2 &s) const
+    Mat2
+    strain(const Mat2 &s) const
     {
       const double tre = s.trace() / (2 * (lambda + mu));
       return (s - lambda * tre * Mat2::Identity()) / (2 * mu);
     }
     /// The plane-strain continuum with the same lambda and mu (REFERENCE.md 3.4).
-    double E() const { return mu * (3 * lambda + 2 * mu) / (lambda + mu); }
-    double nu() const { return lambda / (2 * (lambda + mu)); }
+    double
+    E() const
+    {
+      return mu * (3 * lambda + 2 * mu) / (lambda + mu);
+    }
+    double
+    nu() const
+    {
+      return lambda / (2 * (lambda + mu));
+    }
 
     /// Secant fit of a measured (strain, stress) pair of an isotropic medium:
     /// tr s = 2 (lambda + mu) tr e, dev s = 2 mu dev e (mu least squares over the deviator).
-    static Lame fit(const Mat2 &e, const Mat2 &s)
+    static Lame
+    fit(const Mat2 &e, const Mat2 &s)
     {
       Lame         l;
       const Mat2   de = e - 0.5 * e.trace() * Mat2::Identity();
@@ -46,7 +57,8 @@ namespace cairn::coupling
 
     /// The hexagonal lattice of equal discs joined by normal and shear springs kn, ks (N/m)
     /// between touching neighbours (REFERENCE.md 3.3).
-    static Lame hexagonal_lattice(double kn, double ks)
+    static Lame
+    hexagonal_lattice(double kn, double ks)
     {
       Lame l;
       l.lambda = std::sqrt(3.0) / 4 * (kn - ks);
@@ -57,7 +69,8 @@ namespace cairn::coupling
 
   /// In-situ stress tensor, tension positive, from the compression-positive principal stresses
   /// sigma1, sigma3 with sigma1 at angle_deg from the x axis.
-  inline Mat2 in_situ_stress(double sigma1, double sigma3, double angle_deg)
+  inline Mat2
+  in_situ_stress(double sigma1, double sigma3, double angle_deg)
   {
     const double t = angle_deg * M_PI / 180, c = std::cos(t), s = std::sin(t);
     Mat2         q;
@@ -69,12 +82,18 @@ namespace cairn::coupling
   }
 
   /// |a - b| / |b| (Frobenius).
-  inline double relative_error(const Mat2 &a, const Mat2 &b) { return (a - b).norm() / b.norm(); }
+  inline double
+  relative_error(const Mat2 &a, const Mat2 &b)
+  {
+    return (a - b).norm() / b.norm();
+  }
 
   /// sigma_rr, sigma_tt, sigma_rt (compression positive) of a tension-positive tensor at theta.
-  inline std::array<double, 3> polar_stress(const Mat2 &s, double theta)
+  inline std::array<double, 3>
+  polar_stress(const Mat2 &s, double theta)
   {
-    const Eigen::Vector2d er(std::cos(theta), std::sin(theta)), et(-std::sin(theta), std::cos(theta));
+    const Eigen::Vector2d er(std::cos(theta), std::sin(theta)),
+      et(-std::sin(theta), std::cos(theta));
     return {{-er.dot(s * er), -et.dot(s * et), -er.dot(s * et)}};
   }
 } // namespace cairn::coupling

@@ -16,8 +16,8 @@ namespace cairn::coupling
     /// Every rank's `local` values, in rank order, on every rank (`n_per` MPI items of type
     /// `type` per value).
     template <typename T>
-    std::vector<T> all_gather(const std::vector<T> &local, MPI_Datatype type, int n_per,
-                              MPI_Comm comm)
+    std::vector<T>
+    all_gather(const std::vector<T> &local, MPI_Datatype type, int n_per, MPI_Comm comm)
     {
       int n = static_cast<int>(local.size()), size = 0;
       MPI_Comm_size(comm, &size);
@@ -31,20 +31,24 @@ namespace cairn::coupling
           counts[r] *= n_per;
           displs[r] *= n_per;
         }
-      MPI_Allgatherv(local.data(), n_per * n, type, all.data(), counts.data(), displs.data(), type,
-                     comm);
+      MPI_Allgatherv(
+        local.data(), n_per * n, type, all.data(), counts.data(), displs.data(), type, comm);
       return all;
     }
   } // namespace
 
-  void Supports::apply(dem::Simulation &sim, const double factor) const
+  void
+  Supports::apply(dem::Simulation &sim, const double factor) const
   {
     for (std::size_t k = 0; k < ids.size(); ++k)
       sim.set_external_force(ids[k], factor * force[k]);
   }
 
-  Opening excavate(dem::Simulation &sim, const double radius, const double wall_width,
-                   const double support_reach)
+  Opening
+  excavate(dem::Simulation &sim,
+           const double     radius,
+           const double     wall_width,
+           const double     support_reach)
   {
     MPI_Comm comm = sim.comm();
     Opening  o;
@@ -82,8 +86,11 @@ namespace cairn::coupling
     return o;
   }
 
-  void predict(CoupledZone &zone, const Supports &supports, const double factor,
-               fem::ElasticFarField<2> &predictor)
+  void
+  predict(CoupledZone             &zone,
+          const Supports          &supports,
+          const double             factor,
+          fem::ElasticFarField<2> &predictor)
   {
     supports.apply(zone.sim, factor);
     zone.sim.refresh_forces();
@@ -91,8 +98,13 @@ namespace cairn::coupling
     zone.cpl.exchange();
   }
 
-  void run_stages(CoupledZone &zone, const Supports &supports, fem::ElasticFarField<2> &predictor,
-                  const StageControl &control, const StageStart &start, const StageHooks &hooks)
+  void
+  run_stages(CoupledZone             &zone,
+             const Supports          &supports,
+             fem::ElasticFarField<2> &predictor,
+             const StageControl      &control,
+             const StageStart        &start,
+             const StageHooks        &hooks)
   {
     for (unsigned int k = start.done + 1; k <= control.stages; ++k)
       {
@@ -107,13 +119,15 @@ namespace cairn::coupling
           rc.start = &start.relax;
         if (hooks.at_exchange)
           rc.at_exchange = [&hooks, k](const RelaxState &s) { hooks.at_exchange(k, s); };
-        const RelaxResult r = zone.cpl.relax(rc, zone.progress, control.coarse ? &predictor : nullptr);
+        const RelaxResult r =
+          zone.cpl.relax(rc, zone.progress, control.coarse ? &predictor : nullptr);
         if (hooks.after_stage)
           hooks.after_stage(k, lambda, r);
       }
   }
 
-  WallDisplacement elastic_wall_displacement(FarFields &far, const Opening &opening)
+  WallDisplacement
+  elastic_wall_displacement(FarFields &far, const Opening &opening)
   {
     int rank = 0;
     MPI_Comm_rank(far.comm(), &rank);

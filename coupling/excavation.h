@@ -24,7 +24,8 @@ namespace cairn::coupling
     std::vector<dem::Vec2>   x;     ///< where the ball was at the excavation
 
     /// Applies factor x force to each support ball (set where it is owned).
-    void apply(dem::Simulation &sim, double factor) const;
+    void
+    apply(dem::Simulation &sim, double factor) const;
   };
 
   /// What the excavation removed and left behind.
@@ -43,25 +44,33 @@ namespace cairn::coupling
    * support_reach as supports (gathered on every rank) and applies them in full, so the zone
    * is still in equilibrium. Collective.
    */
-  Opening excavate(dem::Simulation &sim, double radius, double wall_width, double support_reach);
+  Opening
+  excavate(dem::Simulation &sim, double radius, double wall_width, double support_reach);
 
   /// The release schedule: after stage k of n the supports carry 1 - k/n of their force.
-  inline double relaxation(unsigned int k, unsigned int n) { return double(k) / n; }
+  inline double
+  relaxation(unsigned int k, unsigned int n)
+  {
+    return double(k) / n;
+  }
 
   /**
    * @brief The elastic predictor of a stage: the supports set to `factor` and the unbalance
    * this leaves moved through the predictor (OverlapCoupling::coarse_correction: the elastic
    * response of the whole domain), then one exchange. Collective.
    */
-  void predict(CoupledZone &zone, const Supports &supports, double factor,
-               fem::ElasticFarField<2> &predictor);
+  void
+  predict(CoupledZone             &zone,
+          const Supports          &supports,
+          double                   factor,
+          fem::ElasticFarField<2> &predictor);
 
   /// How the stages run.
   struct StageControl
   {
     unsigned int  stages      = 1;
-    std::uint64_t min_steps   = 0;    ///< per stage (RelaxControl::min_steps)
-    std::uint64_t quiet_steps = 0;    ///< per stage (RelaxControl::quiet_steps)
+    std::uint64_t min_steps   = 0;     ///< per stage (RelaxControl::min_steps)
+    std::uint64_t quiet_steps = 0;     ///< per stage (RelaxControl::quiet_steps)
     bool          coarse      = false; ///< coarse corrections with the predictor in the relaxation
   };
 
@@ -90,8 +99,13 @@ namespace cairn::coupling
    * continued from a checkpoint: its supports, ties and anchors are ball state) and relaxes
    * the coupled zone (zone.control with the stage's minimum and quiet steps). Collective.
    */
-  void run_stages(CoupledZone &zone, const Supports &supports, fem::ElasticFarField<2> &predictor,
-                  const StageControl &control, const StageStart &start, const StageHooks &hooks);
+  void
+  run_stages(CoupledZone             &zone,
+             const Supports          &supports,
+             fem::ElasticFarField<2> &predictor,
+             const StageControl      &control,
+             const StageStart        &start,
+             const StageHooks        &hooks);
 
   /// The wall balls' positions at the excavation and their displacements (rank 0).
   struct WallDisplacement
@@ -105,5 +119,6 @@ namespace cairn::coupling
    * point forces -force at the support balls, on the predictor alone; its displacement at the
    * wall balls. Collective.
    */
-  WallDisplacement elastic_wall_displacement(FarFields &far, const Opening &opening);
+  WallDisplacement
+  elastic_wall_displacement(FarFields &far, const Opening &opening);
 } // namespace cairn::coupling

@@ -24,9 +24,9 @@ namespace cairn::coupling
    */
   struct FarFieldOptions
   {
-    double       width          = 260;   ///< side of the far-field box (m)
-    bool         coupled        = true;  ///< false: a full particle model, no tied far field
-    unsigned int cells_around   = 0;     ///< cells around the band's inner circle; 0: auto
+    double       width          = 260;  ///< side of the far-field box (m)
+    bool         coupled        = true; ///< false: a full particle model, no tied far field
+    unsigned int cells_around   = 0;    ///< cells around the band's inner circle; 0: auto
     unsigned int degree         = 2;
     bool         cg_amg         = false; ///< false: MUMPS, factorized once
     unsigned int max_iterations = 5000;  ///< CG limit (cg amg)
@@ -35,11 +35,14 @@ namespace cairn::coupling
     double       poisson_ratio  = 0;     ///< with a given Young's modulus only
 
     /// Declares the entries in the current subsection.
-    static void declare(dealii::ParameterHandler &prm);
+    static void
+    declare(dealii::ParameterHandler &prm);
     /// Reads them from the current subsection (named `section` in error messages).
-    void parse(const dealii::ParameterHandler &prm, const std::string &section);
+    void
+    parse(const dealii::ParameterHandler &prm, const std::string &section);
     /// Throws InputError("<section>/<entry>: ...") on bad input.
-    void check() const;
+    void
+    check() const;
 
     std::string section = "Tunnel";
   };
@@ -47,9 +50,9 @@ namespace cairn::coupling
   /// Where the far fields sit: the opening, the band, the in-situ stress.
   struct FarFieldSetting
   {
-    double opening_radius = 0; ///< a (m)
+    double opening_radius = 0;       ///< a (m)
     double r_inner = 0, r_outer = 0; ///< the band (m)
-    double band_width = 0;     ///< r_outer - r_inner as given (sizes the auto mesh)
+    double band_width = 0;           ///< r_outer - r_inner as given (sizes the auto mesh)
     double sigma1 = 0, sigma3 = 0, sigma1_angle = 0; ///< compression positive (Pa, degrees)
   };
 
@@ -75,38 +78,75 @@ namespace cairn::coupling
   class FarFields
   {
   public:
-    FarFields(MPI_Comm comm, const FarFieldOptions &options, const FarFieldSetting &setting,
-              const Lame &measured);
+    FarFields(MPI_Comm               comm,
+              const FarFieldOptions &options,
+              const FarFieldSetting &setting,
+              const Lame            &measured);
 
-    MPI_Comm comm() const { return comm_; }
+    MPI_Comm
+    comm() const
+    {
+      return comm_;
+    }
     /// The tied far field's parameters (the constants it got, the mesh, the solver).
-    const fem::ElasticFarFieldParameters &parameters() const { return fp_; }
-    fem::ElasticFarFieldParameters coarse_parameters() const;
-    fem::ElasticFarFieldParameters predictor_parameters() const;
+    const fem::ElasticFarFieldParameters &
+    parameters() const
+    {
+      return fp_;
+    }
+    fem::ElasticFarFieldParameters
+    coarse_parameters() const;
+    fem::ElasticFarFieldParameters
+    predictor_parameters() const;
 
     /// Builds the tied far field, connects it to `cpl` and assembles it (nothing for a full
     /// particle model). Collective.
-    void tie(OverlapCoupling &cpl);
+    void
+    tie(OverlapCoupling &cpl);
     /// Builds and assembles the coarse model. Collective.
-    void build_coarse();
+    void
+    build_coarse();
     /// Builds and assembles the predictor. Collective.
-    void build_predictor();
+    void
+    build_predictor();
 
-    fem::ElasticFarField<2> *tied() { return tied_.get(); }
-    const fem::ElasticFarField<2> *tied() const { return tied_.get(); }
-    fem::ElasticFarField<2> &coarse() { return *coarse_; }
-    fem::ElasticFarField<2> &predictor() { return *predictor_; }
-    const fem::ElasticFarField<2> &predictor() const { return *predictor_; }
+    fem::ElasticFarField<2> *
+    tied()
+    {
+      return tied_.get();
+    }
+    const fem::ElasticFarField<2> *
+    tied() const
+    {
+      return tied_.get();
+    }
+    fem::ElasticFarField<2> &
+    coarse()
+    {
+      return *coarse_;
+    }
+    fem::ElasticFarField<2> &
+    predictor()
+    {
+      return *predictor_;
+    }
+    const fem::ElasticFarField<2> &
+    predictor() const
+    {
+      return *predictor_;
+    }
 
     /// The tied far field's stress over the band (6 rings x 96 points, sampled on rank 0)
     /// against sigma0; zero without a tied far field. Result on every rank. Collective.
-    BandStress band_stress(const Mat2 &sigma0) const;
+    BandStress
+    band_stress(const Mat2 &sigma0) const;
 
     /// The predictor's displacement at `at` under point forces `forces` at `points` (each
     /// rank passes its own points; the result is for its own `at`). Collective.
-    std::vector<dem::Vec2> predictor_response(const std::vector<dem::Vec2> &points,
-                                              const std::vector<dem::Vec2> &forces,
-                                              const std::vector<dem::Vec2> &at);
+    std::vector<dem::Vec2>
+    predictor_response(const std::vector<dem::Vec2> &points,
+                       const std::vector<dem::Vec2> &forces,
+                       const std::vector<dem::Vec2> &at);
 
   private:
     MPI_Comm                                 comm_;

@@ -7,7 +7,8 @@ namespace cairn::coupling
 {
   using dem::Vec2;
 
-  Mat2 ring_stress(const dem::Simulation &sim, const double r_hi, const double r_lo)
+  Mat2
+  ring_stress(const dem::Simulation &sim, const double r_hi, const double r_lo)
   {
     return sim.average_stress(
       [&](const Vec2 &x) {
@@ -17,22 +18,27 @@ namespace cairn::coupling
       M_PI * (r_hi * r_hi - r_lo * r_lo));
   }
 
-  double worst_ring_error(const dem::Simulation &sim, const Mat2 &sigma0, const double r_hi,
-                          const int rings)
+  double
+  worst_ring_error(const dem::Simulation &sim,
+                   const Mat2            &sigma0,
+                   const double           r_hi,
+                   const int              rings)
   {
     double worst = 0;
     for (int k = 0; k < rings; ++k)
       {
         const double r0 = r_hi * std::sqrt(k / double(rings)),
                      r1 = r_hi * std::sqrt((k + 1) / double(rings));
-        const Mat2 s = sim.average_stress(
-          [&](const Vec2 &x) { return x.norm() >= r0 && x.norm() < r1; }, M_PI * (r1 * r1 - r0 * r0));
+        const Mat2 s =
+          sim.average_stress([&](const Vec2 &x) { return x.norm() >= r0 && x.norm() < r1; },
+                             M_PI * (r1 * r1 - r0 * r0));
         worst = std::max(worst, relative_error(s, sigma0));
       }
     return worst;
   }
 
-  std::uint64_t strain_increment(CoupledZone &zone, Mat2 &eps, const Mat2 &d)
+  std::uint64_t
+  strain_increment(CoupledZone &zone, Mat2 &eps, const Mat2 &d)
   {
     eps += d;
     zone.sim.displace([&](const dem::Balls::Record &b) -> Vec2 { return d * b.x; });
@@ -41,9 +47,12 @@ namespace cairn::coupling
     return zone.cpl.relax(zone.control, zone.progress).steps;
   }
 
-  void install_in_situ(CoupledZone &zone, const InSituTarget &target, const Mat2 sigma_start,
-                       InSituState &state,
-                       const std::function<void(const InSituIteration &)> &record)
+  void
+  install_in_situ(CoupledZone                                        &zone,
+                  const InSituTarget                                 &target,
+                  const Mat2                                          sigma_start,
+                  InSituState                                        &state,
+                  const std::function<void(const InSituIteration &)> &record)
   {
     double error = 1;
     for (int it = 0; it < target.iterations && error > target.tolerance; ++it)
@@ -65,12 +74,15 @@ namespace cairn::coupling
       }
   }
 
-  ProbeResult probe_constants(CoupledZone &zone, const double measure_radius, InSituState &state,
-                              const double fraction)
+  ProbeResult
+  probe_constants(CoupledZone &zone,
+                  const double measure_radius,
+                  InSituState &state,
+                  const double fraction)
   {
-    ProbeResult   p;
-    const Mat2    s_before = ring_stress(zone.sim, measure_radius);
-    const Mat2    probe    = fraction * state.eps;
+    ProbeResult p;
+    const Mat2  s_before = ring_stress(zone.sim, measure_radius);
+    const Mat2  probe    = fraction * state.eps;
     p.steps += strain_increment(zone, state.eps, probe);
     const Mat2 s_after = ring_stress(zone.sim, measure_radius);
     p.steps += strain_increment(zone, state.eps, -probe);

@@ -20,16 +20,19 @@ namespace cairn::coupling
   };
 
   /// Love-Weber mean stress of the zone over the ring r_lo <= r < r_hi about the origin.
-  Mat2 ring_stress(const dem::Simulation &sim, double r_hi, double r_lo = 0);
+  Mat2
+  ring_stress(const dem::Simulation &sim, double r_hi, double r_lo = 0);
 
   /// The largest relative error against sigma0 of the zone's mean stress over `rings` rings
   /// of equal area within r < r_hi: a band of spurious force would show as a ring off the
   /// applied stress (the patch test). Collective.
-  double worst_ring_error(const dem::Simulation &sim, const Mat2 &sigma0, double r_hi, int rings);
+  double
+  worst_ring_error(const dem::Simulation &sim, const Mat2 &sigma0, double r_hi, int rings);
 
   /// An affine strain increment d of the zone (balls and tie references: eps += d), one
   /// exchange, relaxed; returns the relaxation's steps. Collective.
-  std::uint64_t strain_increment(CoupledZone &zone, Mat2 &eps, const Mat2 &d);
+  std::uint64_t
+  strain_increment(CoupledZone &zone, Mat2 &eps, const Mat2 &d);
 
   /// The zone's installed state: its strain, measured stress and secant constants.
   struct InSituState
@@ -43,11 +46,11 @@ namespace cairn::coupling
   /// Target and control of the installation.
   struct InSituTarget
   {
-    Mat2         sigma0;             ///< the in-situ stress (tension positive)
-    double       measure_radius = 0; ///< the zone's mean stress over r < this (m)
-    double       tolerance      = 0; ///< relative error of that stress to stop at
-    int          iterations     = 6; ///< at most
-    int          first_parts    = 10; ///< sub-steps of the first increment
+    Mat2   sigma0;              ///< the in-situ stress (tension positive)
+    double measure_radius = 0;  ///< the zone's mean stress over r < this (m)
+    double tolerance      = 0;  ///< relative error of that stress to stop at
+    int    iterations     = 6;  ///< at most
+    int    first_parts    = 10; ///< sub-steps of the first increment
   };
 
   /// One iteration of the installation, for the caller's record (installation.csv).
@@ -69,9 +72,12 @@ namespace cairn::coupling
    * their equilibrium share before the packing's non-affine relaxation and break some).
    * `state` holds the first guess of the constants and the zone's stress on entry. Collective.
    */
-  void install_in_situ(CoupledZone &zone, const InSituTarget &target, const Mat2 sigma_start,
-                       InSituState &state,
-                       const std::function<void(const InSituIteration &)> &record = {});
+  void
+  install_in_situ(CoupledZone                                        &zone,
+                  const InSituTarget                                 &target,
+                  const Mat2                                          sigma_start,
+                  InSituState                                        &state,
+                  const std::function<void(const InSituIteration &)> &record = {});
 
   /// What a probe of the zone's constants measured.
   struct ProbeResult
@@ -86,6 +92,9 @@ namespace cairn::coupling
    * r < measure_radius, and taken back. Updates state.lame, state.sigma (the stress after the
    * probe is taken back) and state.steps. Collective.
    */
-  ProbeResult probe_constants(CoupledZone &zone, double measure_radius, InSituState &state,
-                              double fraction = 0.05);
+  ProbeResult
+  probe_constants(CoupledZone &zone,
+                  double       measure_radius,
+                  InSituState &state,
+                  double       fraction = 0.05);
 } // namespace cairn::coupling

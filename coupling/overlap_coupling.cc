@@ -11,11 +11,12 @@ namespace cairn::coupling
   using dem::Vec2;
 
   OverlapCoupling::OverlapCoupling(dem::Simulation &sim, const OverlapParameters &prm)
-    : sim_(sim), prm_(prm)
+    : sim_(sim)
+    , prm_(prm)
   {
     if (!prm.boundary && !(prm.r_outer > prm.r_inner && prm.r_inner > 0))
       throw InputError("Coupling/band: the outer radius must exceed the inner one (got " +
-                            std::to_string(prm.r_inner) + ", " + std::to_string(prm.r_outer) + ")");
+                       std::to_string(prm.r_inner) + ", " + std::to_string(prm.r_outer) + ")");
     if (!(prm.penalty > 0))
       throw InputError("Coupling/penalty factor: must be positive");
     dem::Balls &b = sim_.balls();
@@ -36,8 +37,10 @@ namespace cairn::coupling
     sim_.request_rebuild(); // the tie stiffness enters the critical step
   }
 
-  void OverlapCoupling::solve_at_step(fem::ElasticFarField<2> &fe, const fem::LA::MPI::Vector &rhs,
-                                      fem::LA::MPI::Vector &x) const
+  void
+  OverlapCoupling::solve_at_step(fem::ElasticFarField<2>    &fe,
+                                 const fem::LA::MPI::Vector &rhs,
+                                 fem::LA::MPI::Vector       &x) const
   {
     try
       {
@@ -51,13 +54,15 @@ namespace cairn::coupling
       }
   }
 
-  Vec2 OverlapCoupling::quantize(const Vec2 &u) const
+  Vec2
+  OverlapCoupling::quantize(const Vec2 &u) const
   {
     const double q = prm_.quantum;
     return q > 0 ? Vec2(std::round(u.x() / q) * q, std::round(u.y() / q) * q) : u;
   }
 
-  std::vector<std::size_t> OverlapCoupling::band_slots() const
+  std::vector<std::size_t>
+  OverlapCoupling::band_slots() const
   {
     const dem::Balls        &b = sim_.balls();
     std::vector<std::size_t> s;
@@ -68,15 +73,16 @@ namespace cairn::coupling
     return s;
   }
 
-  void OverlapCoupling::connect(fem::ElasticFarField<2> &far_field)
+  void
+  OverlapCoupling::connect(fem::ElasticFarField<2> &far_field)
   {
     const auto &fp = far_field.parameters();
     if (std::abs(fp.hole_radius - prm_.r_inner) > 1e-9 * prm_.r_inner ||
         std::abs(fp.band_outer - prm_.r_outer) > 1e-9 * prm_.r_outer)
       throw InputError("Coupling/band: the far field's hole and band must be the band's "
-                            "inner and outer radii");
-    fe_ = &far_field;
-    const dem::Balls &b = sim_.balls();
+                       "inner and outer radii");
+    fe_                             = &far_field;
+    const dem::Balls             &b = sim_.balls();
     std::vector<dealii::Point<2>> points;
     std::vector<double>           k;
     for (const std::size_t i : band_slots())
@@ -87,17 +93,19 @@ namespace cairn::coupling
     far_field.set_point_springs(points, k);
   }
 
-  void OverlapCoupling::set_reference_strain(const Eigen::Matrix2d &eps0)
+  void
+  OverlapCoupling::set_reference_strain(const Eigen::Matrix2d &eps0)
   {
     eps0_ = eps0;
   }
 
-  double OverlapCoupling::exchange()
+  double
+  OverlapCoupling::exchange()
   {
-    dem::Balls                      &b     = sim_.balls();
-    const std::vector<std::size_t>   slots = band_slots();
-    std::vector<Vec2>                base(slots.size());
-    std::vector<dealii::Point<2>>    points(slots.size());
+    dem::Balls                       &b     = sim_.balls();
+    const std::vector<std::size_t>    slots = band_slots();
+    std::vector<Vec2>                 base(slots.size());
+    std::vector<dealii::Point<2>>     points(slots.size());
     std::vector<dealii::Tensor<1, 2>> forces(slots.size());
     for (std::size_t k = 0; k < slots.size(); ++k)
       {
@@ -135,20 +143,20 @@ namespace cairn::coupling
     return glob[0];
   }
 
-  double OverlapCoupling::coarse_correction(fem::ElasticFarField<2> &coarse)
+  double
+  OverlapCoupling::coarse_correction(fem::ElasticFarField<2> &coarse)
   {
-    dem::Balls       &b     = sim_.balls();
-    const double      r_min = 1.0001 * coarse.parameters().hole_radius;
-    const std::size_t n     = b.n_owned;
+    dem::Balls                       &b     = sim_.balls();
+    const double                      r_min = 1.0001 * coarse.parameters().hole_radius;
+    const std::size_t                 n     = b.n_owned;
     std::vector<dealii::Point<2>>     points(n);
     std::vector<dealii::Tensor<1, 2>> forces(n);
-    const Vec2 g = sim_.parameters().gravity;
+    const Vec2                        g = sim_.parameters().gravity;
     for (std::size_t i = 0; i < n; ++i)
       {
         Vec2         p = b.x[i] - prm_.centre;
         const double r = p.norm();
-        Vec2         f = b.f[i] + b.f_ext[i] + b.mass[i] * g +
-                 b.tether_k[i] * (b.tether_x[i] - b.x[i]);
+        Vec2 f = b.f[i] + b.f_ext[i] + b.mass[i] * g + b.tether_k[i] * (b.tether_x[i] - b.x[i]);
         if (r < r_min)
           {
             p = r > 0 ? Vec2(p * (r_min / r)) : Vec2(r_min, 0);
@@ -167,15 +175,15 @@ namespace cairn::coupling
     fem::LA::MPI::Vector x = coarse.make_rhs();
     solve_at_step(coarse, rhs, x);
     coarse.set_solution(x);
-    const auto u = coarse.evaluate_displacement(points);
+    const auto                            u = coarse.evaluate_displacement(points);
     std::unordered_map<dem::BallId, Vec2> du;
-    double umax = 0;
+    double                                umax = 0;
     for (std::size_t i = 0; i < n; ++i)
       {
         // Boundary balls (full particle model) stay at their prescribed displacement.
         du[b.id[i]] =
           prm_.boundary && b.tether_k[i] > 0 ? Vec2::Zero() : quantize(Vec2(u[i][0], u[i][1]));
-        umax        = std::max(umax, du[b.id[i]].norm());
+        umax = std::max(umax, du[b.id[i]].norm());
       }
     sim_.displace([&](const dem::Balls::Record &r) { return du.at(r.id); });
     double glob = umax;
@@ -183,18 +191,19 @@ namespace cairn::coupling
     return glob;
   }
 
-  RelaxResult OverlapCoupling::relax(const RelaxControl                          &c,
-                                     const std::function<void(const RelaxResult &)> &progress,
-                                     fem::ElasticFarField<2>                     *coarse)
+  RelaxResult
+  OverlapCoupling::relax(const RelaxControl                             &c,
+                         const std::function<void(const RelaxResult &)> &progress,
+                         fem::ElasticFarField<2>                        *coarse)
   {
     RelaxResult r;
-    auto cracks = [&]() -> long {
+    auto        cracks = [&]() -> long {
       const auto &d = sim_.diagnostics();
       return d.cracks_tension + d.cracks_shear;
     };
     long          last_cracks = cracks();
     std::uint64_t last_break  = 0; // step (of this call) of the last change in the crack count
-    auto converged = [&] {
+    auto          converged   = [&] {
       return r.ratio < c.ratio_tolerance && r.anchor_change < c.anchor_tolerance &&
              r.steps >= c.min_steps && (last_break == 0 || r.steps - last_break >= c.quiet_steps);
     };
@@ -242,11 +251,12 @@ namespace cairn::coupling
     return r;
   }
 
-  OverlapCoupling::TieForces OverlapCoupling::tie_forces() const
+  OverlapCoupling::TieForces
+  OverlapCoupling::tie_forces() const
   {
-    const dem::Balls &b = sim_.balls();
+    const dem::Balls &b      = sim_.balls();
     double            loc[4] = {0, 0, 0, 0};
-    long              n = 0;
+    long              n      = 0;
     for (std::size_t i = 0; i < b.n_owned; ++i)
       if (b.tether_k[i] > 0)
         {

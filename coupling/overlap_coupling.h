@@ -16,9 +16,9 @@ namespace cairn::coupling
   struct OverlapParameters
   {
     dem::Vec2 centre  = dem::Vec2::Zero();
-    double    r_inner = 0;   ///< band inner radius: particles only inside (m)
-    double    r_outer = 0;   ///< band outer radius: continuum only outside (m)
-    double    penalty = 0;   ///< tie stiffness per ball k_p (N/m per m thickness)
+    double    r_inner = 0; ///< band inner radius: particles only inside (m)
+    double    r_outer = 0; ///< band outer radius: continuum only outside (m)
+    double    penalty = 0; ///< tie stiffness per ball k_p (N/m per m thickness)
     /// Boundary balls instead of a band (a full particle model, no far field): the balls for
     /// which this is true are tied at weight 1 to fixed anchors X + eps0 X (PFC's boundary
     /// balls at a prescribed displacement); no blend, connect() is not called. Empty: the band.
@@ -89,16 +89,23 @@ namespace cairn::coupling
 
     /// Ties the far field: its mesh must have the hole at r_inner and band_outer = r_outer.
     /// Registers the springs; call before far_field.assemble(). Collective.
-    void connect(fem::ElasticFarField<2> &far_field);
+    void
+    connect(fem::ElasticFarField<2> &far_field);
 
     /// Affine pre-strain of the particles' reference (tension positive): anchors are
     /// X + eps0 X + u_h(X). Set before the in-situ state is installed.
-    void set_reference_strain(const Eigen::Matrix2d &eps0);
-    const Eigen::Matrix2d &reference_strain() const { return eps0_; }
+    void
+    set_reference_strain(const Eigen::Matrix2d &eps0);
+    const Eigen::Matrix2d &
+    reference_strain() const
+    {
+      return eps0_;
+    }
 
     /// One exchange: far-field solve with the band balls' present positions, new anchors.
     /// Returns the largest anchor change (m, all ranks). Collective.
-    double exchange();
+    double
+    exchange();
 
     /**
      * @brief A coarse correction: the particles' unbalanced forces (contacts, bonds, ties,
@@ -109,42 +116,61 @@ namespace cairn::coupling
      * coarse model's hole use the displacement at the hole's edge and give no force.
      * Collective. Returns the largest displacement applied (m).
      */
-    double coarse_correction(fem::ElasticFarField<2> &coarse);
+    double
+    coarse_correction(fem::ElasticFarField<2> &coarse);
 
     /// Runs the particles, exchanging every control.interval steps, until the unbalanced
     /// ratio and the anchor change are below their tolerances (or max_steps).
-    RelaxResult relax(const RelaxControl &control,
-                      const std::function<void(const RelaxResult &)> &progress = {},
-                      fem::ElasticFarField<2> *coarse = nullptr);
+    RelaxResult
+    relax(const RelaxControl                             &control,
+          const std::function<void(const RelaxResult &)> &progress = {},
+          fem::ElasticFarField<2>                        *coarse   = nullptr);
 
     /// Sum over the band balls of the tie forces and of their magnitudes (N); and the
     /// moment about the centre (N m). All ranks.
     struct TieForces
     {
-      dem::Vec2 sum = dem::Vec2::Zero();
+      dem::Vec2 sum    = dem::Vec2::Zero();
       double    moment = 0, magnitude = 0;
       long      balls = 0;
     };
-    TieForces tie_forces() const;
+    TieForces
+    tie_forces() const;
 
-    long band_balls() const { return band_balls_; }
-    const OverlapParameters &parameters() const { return prm_; }
+    long
+    band_balls() const
+    {
+      return band_balls_;
+    }
+    const OverlapParameters &
+    parameters() const
+    {
+      return prm_;
+    }
     /// The far-field displacement at the band balls' reference positions, last exchange.
-    double max_far_field_displacement() const { return max_u_; }
+    double
+    max_far_field_displacement() const
+    {
+      return max_u_;
+    }
 
   private:
     /// The owned band balls' slots, sorted by id (the order of the far-field points).
-    std::vector<std::size_t> band_slots() const;
-    dem::Vec2                quantize(const dem::Vec2 &u) const;
+    std::vector<std::size_t>
+    band_slots() const;
+    dem::Vec2
+    quantize(const dem::Vec2 &u) const;
     /// fe.solve(rhs, x); a failed solve becomes a dem::GuardError naming the step.
-    void solve_at_step(fem::ElasticFarField<2> &fe, const fem::LA::MPI::Vector &rhs,
-                       fem::LA::MPI::Vector &x) const;
+    void
+    solve_at_step(fem::ElasticFarField<2>    &fe,
+                  const fem::LA::MPI::Vector &rhs,
+                  fem::LA::MPI::Vector       &x) const;
 
-    dem::Simulation          &sim_;
-    OverlapParameters         prm_;
-    fem::ElasticFarField<2>  *fe_ = nullptr;
-    Eigen::Matrix2d           eps0_ = Eigen::Matrix2d::Zero();
-    long                      band_balls_ = 0;
-    double                    max_u_ = 0;
+    dem::Simulation         &sim_;
+    OverlapParameters        prm_;
+    fem::ElasticFarField<2> *fe_         = nullptr;
+    Eigen::Matrix2d          eps0_       = Eigen::Matrix2d::Zero();
+    long                     band_balls_ = 0;
+    double                   max_u_      = 0;
   };
 } // namespace cairn::coupling

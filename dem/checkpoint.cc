@@ -41,7 +41,8 @@ namespace cairn::dem
     };
   } // namespace
 
-  void Simulation::write_checkpoint(std::ostream &out) const
+  void
+  Simulation::write_checkpoint(std::ostream &out) const
   {
     if (!setup_done_)
       throw std::logic_error("write_checkpoint before setup()");
@@ -113,7 +114,7 @@ namespace cairn::dem
     int rank, size;
     MPI_Comm_rank(comm_, &rank);
     MPI_Comm_size(comm_, &size);
-    const long long  mine = static_cast<long long>(w.bytes().size());
+    const long long        mine = static_cast<long long>(w.bytes().size());
     std::vector<long long> lengths(size);
     MPI_Gather(&mine, 1, MPI_LONG_LONG, lengths.data(), 1, MPI_LONG_LONG, 0, comm_);
     std::vector<int>  counts(size), displs(size);
@@ -129,8 +130,15 @@ namespace cairn::dem
           }
         all.resize(total);
       }
-    MPI_Gatherv(w.bytes().data(), static_cast<int>(mine), MPI_BYTE, all.data(), counts.data(),
-                displs.data(), MPI_BYTE, 0, comm_);
+    MPI_Gatherv(w.bytes().data(),
+                static_cast<int>(mine),
+                MPI_BYTE,
+                all.data(),
+                counts.data(),
+                displs.data(),
+                MPI_BYTE,
+                0,
+                comm_);
     if (rank != 0)
       return;
     Header h{};
@@ -151,7 +159,8 @@ namespace cairn::dem
       }
   }
 
-  void Simulation::read_checkpoint(std::istream &in)
+  void
+  Simulation::read_checkpoint(std::istream &in)
   {
     if (setup_done_)
       throw std::logic_error("read_checkpoint after setup()");
@@ -222,12 +231,12 @@ namespace cairn::dem
     int mine = 0;
     MPI_Scatter(counts.data(), 1, MPI_INT, &mine, 1, MPI_INT, 0, comm_);
     std::vector<char> block(mine);
-    MPI_Scatterv(all.data(), counts.data(), displs.data(), MPI_BYTE, block.data(), mine,
-                 MPI_BYTE, 0, comm_);
+    MPI_Scatterv(
+      all.data(), counts.data(), displs.data(), MPI_BYTE, block.data(), mine, MPI_BYTE, 0, comm_);
     all.clear();
 
-    ByteReader r(block);
-    std::uint8_t need_rebuild = 0;
+    ByteReader          r(block);
+    std::uint8_t        need_rebuild = 0;
     std::vector<double> cuts;
     std::vector<long>   cracks_local;
     std::vector<Wall>   walls;
@@ -250,8 +259,7 @@ namespace cairn::dem
       throw std::runtime_error("checkpoint: corrupt data (bond model " +
                                std::to_string(bond_model) + ")");
     std::visit([&](auto &bs) { r.get(bs.law); }, bond_stores_);
-    const bool   pairs_held = std::visit([](const auto &bs) { return bs.holds_pair; },
-                                         bond_stores_);
+    const bool pairs_held = std::visit([](const auto &bs) { return bs.holds_pair; }, bond_stores_);
     std::uint8_t contact_released = 0;
     r.get(contact_released);
     contact_released_ = contact_released != 0; // rank-local; rebuild_due() reduces it
@@ -309,9 +317,9 @@ namespace cairn::dem
         r.get(wall_mu);
         store.ball_law.mu = ball_mu;
         store.wall_law.mu = wall_mu;
-        std::vector<PairKey>               keys;
-        std::vector<State>                 states;
-        std::vector<SavedWallPair<State>>  walls_saved;
+        std::vector<PairKey>              keys;
+        std::vector<State>                states;
+        std::vector<SavedWallPair<State>> walls_saved;
         r.get(keys);
         r.get(states);
         r.get(walls_saved);
@@ -335,9 +343,12 @@ namespace cairn::dem
           // among the candidates, in the saved order.
           for (std::size_t k = 0; k < keys.size() && !bad; ++k)
             {
-              const auto c = std::lower_bound(
-                cand.begin(), cand.end(), keys[k],
-                [](const CandidatePair &l, const PairKey &key) { return l.key < key; });
+              const auto c = std::lower_bound(cand.begin(),
+                                              cand.end(),
+                                              keys[k],
+                                              [](const CandidatePair &l, const PairKey &key) {
+                                                return l.key < key;
+                                              });
               if (c == cand.end() || !(c->key == keys[k]))
                 bad = 1;
               else
@@ -368,11 +379,11 @@ namespace cairn::dem
     std::visit(
       [&](auto &bs) {
         using Store = std::decay_t<decltype(bs)>;
-        std::vector<PairKey>                bond_keys;
+        std::vector<PairKey>               bond_keys;
         std::vector<typename Store::State> bond_states;
         r.get(bond_keys);
         r.get(bond_states);
-        bad = bad || bond_keys.size() != bond_states.size() || !r.at_end();
+        bad         = bad || bond_keys.size() != bond_states.size() || !r.at_end();
         int any_bad = bad;
         MPI_Allreduce(&bad, &any_bad, 1, MPI_INT, MPI_MAX, comm_);
         if (any_bad)
@@ -387,7 +398,7 @@ namespace cairn::dem
     link_pending_bonds();
 
     wall_sums_.reset(walls_.size());
-    sums_         = ForceSums();
+    sums_ = ForceSums();
     guard_failure_.clear();
     need_rebuild_ = need_rebuild != 0;
     setup_done_   = true;

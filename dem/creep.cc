@@ -13,7 +13,8 @@ namespace cairn::dem
 {
   namespace
   {
-    void check(const CreepParameters &p)
+    void
+    check(const CreepParameters &p)
     {
       require_positive("Creep/initial step", p.initial_step);
       require_non_negative("Creep/minimum step", p.minimum_step);
@@ -33,11 +34,15 @@ namespace cairn::dem
         throw InputError("Creep/check interval: must be positive");
     }
 
-    double magnitude(const KeyedForce &f) { return std::hypot(f.fn, f.fs); }
+    double
+    magnitude(const KeyedForce &f)
+    {
+      return std::hypot(f.fn, f.fs);
+    }
   } // namespace
 
-  double relative_force_change(const std::vector<KeyedForce> &before,
-                               const std::vector<KeyedForce> &after)
+  double
+  relative_force_change(const std::vector<KeyedForce> &before, const std::vector<KeyedForce> &after)
   {
     if (before.empty())
       return 0.0;
@@ -48,7 +53,7 @@ namespace cairn::dem
     if (!(mean > 0))
       return 0.0;
     // Merge of the two sorted lists; a pair in one of them only changed from or to 0.
-    auto   less = [](const KeyedForce &l, const KeyedForce &r) {
+    auto less = [](const KeyedForce &l, const KeyedForce &r) {
       return l.key < r.key || (l.key == r.key && l.bond < r.bond);
     };
     double big = 0;
@@ -68,30 +73,34 @@ namespace cairn::dem
     return big / mean;
   }
 
-  std::string progress_line(const CreepStepReport &r)
+  std::string
+  progress_line(const CreepStepReport &r)
   {
     std::ostringstream s;
     s.precision(4);
     s << "creep: t = " << r.time << " s, dt = " << r.step << " s (next " << r.next_step
-      << " s), force change " << r.force_change << ", drop " << r.drop << ", ratio "
-      << r.ratio << (r.converged ? "" : " (not converged)") << ", " << r.explicit_steps
-      << " steps, cracks " << r.cracks_total << " (+" << r.cracks << ")";
+      << " s), force change " << r.force_change << ", drop " << r.drop << ", ratio " << r.ratio
+      << (r.converged ? "" : " (not converged)") << ", " << r.explicit_steps << " steps, cracks "
+      << r.cracks_total << " (+" << r.cracks << ")";
     return s.str();
   }
 
-  CreepStepper::CreepStepper(const CreepParameters &prm) : prm_(prm)
+  CreepStepper::CreepStepper(const CreepParameters &prm)
+    : prm_(prm)
   {
     check(prm_);
     state_.step = std::clamp(prm_.initial_step, prm_.minimum_step, prm_.maximum_step);
   }
 
   CreepStepper::CreepStepper(const CreepParameters &prm, const CreepState &state)
-    : prm_(prm), state_(state)
+    : prm_(prm)
+    , state_(state)
   {
     check(prm_);
   }
 
-  std::uint64_t CreepStepper::equilibrate(Simulation &sim, bool &converged) const
+  std::uint64_t
+  CreepStepper::equilibrate(Simulation &sim, bool &converged) const
   {
     std::uint64_t n = 0;
     do
@@ -105,7 +114,8 @@ namespace cairn::dem
     return n;
   }
 
-  CreepStepReport CreepStepper::step(Simulation &sim, const double limit)
+  CreepStepReport
+  CreepStepper::step(Simulation &sim, const double limit)
   {
     CreepStepReport r;
     // The step: the stepper's, cut to the limit, halved until no chain loses more than
@@ -117,14 +127,14 @@ namespace cairn::dem
         dt     = std::max(0.5 * dt, prm_.minimum_step);
         r.drop = sim.max_creep_drop(dt);
       }
-    const auto  &d0      = sim.diagnostics();
-    const long   cracks0 = d0.cracks_tension + d0.cracks_shear;
-    const auto   before  = sim.gather_pair_forces();
+    const auto &d0      = sim.diagnostics();
+    const long  cracks0 = d0.cracks_tension + d0.cracks_shear;
+    const auto  before  = sim.gather_pair_forces();
 
     sim.advance_creep(dt);
     r.explicit_steps = equilibrate(sim, r.converged);
 
-    const auto after = sim.gather_pair_forces();
+    const auto after  = sim.gather_pair_forces();
     double     change = relative_force_change(before, after); // rank 0
     MPI_Bcast(&change, 1, MPI_DOUBLE, 0, sim.comm());
     const auto &d1 = sim.diagnostics();
@@ -147,8 +157,9 @@ namespace cairn::dem
     else
       {
         const double ref = std::max(dt, state_.step);
-        next = ref * (change > 0 ? std::min(prm_.growth, 0.9 * prm_.force_change_tolerance / change)
-                                 : prm_.growth);
+        next =
+          ref * (change > 0 ? std::min(prm_.growth, 0.9 * prm_.force_change_tolerance / change) :
+                              prm_.growth);
       }
     state_.step = std::clamp(next, prm_.minimum_step, prm_.maximum_step);
     state_.creep_time += dt;

@@ -48,20 +48,29 @@ namespace cairn::dem
   /// Constants of a creep step Delta t for one chain (one exp per law and step, not per contact).
   struct ChainCreepStep
   {
-    double km = 0.0;          ///< K_m (N/m)
-    double inv_kk = 0.0;      ///< 1/K_k (m/N)
-    double relax = 0.0;       ///< 1 - exp(-K_k Delta t/C_k)
-    double dt_over_cm = 0.0;  ///< Delta t/C_m (m/N); 0 for generalized Kelvin
+    double km         = 0.0; ///< K_m (N/m)
+    double inv_kk     = 0.0; ///< 1/K_k (m/N)
+    double relax      = 0.0; ///< 1 - exp(-K_k Delta t/C_k)
+    double dt_over_cm = 0.0; ///< Delta t/C_m (m/N); 0 for generalized Kelvin
 
-    static ChainCreepStep of(const ViscoelasticUnit &u, double dt)
+    static ChainCreepStep
+    of(const ViscoelasticUnit &u, double dt)
     {
       return {u.km, 1.0 / u.kk, -std::expm1(-u.kk / u.ck * dt), dt * u.inv_cm};
     }
 
     /// Creep of the Kelvin unit at constant force f over the step (exact): Delta u_k.
-    double kelvin(double f, double uk) const { return (f * inv_kk - uk) * relax; }
+    double
+    kelvin(double f, double uk) const
+    {
+      return (f * inv_kk - uk) * relax;
+    }
     /// Creep of the Burgers dashpot at constant force f (exact): Delta u_c.
-    double dashpot(double f) const { return f * dt_over_cm; }
+    double
+    dashpot(double f) const
+    {
+      return f * dt_over_cm;
+    }
   };
 
   /// Constants of a creep step for a contact law (normal and shear chains).
@@ -77,7 +86,8 @@ namespace cairn::dem
    * and KelvinContactState::Chain (f, uk).
    */
   template <typename Chain>
-  double creep_chain(const ChainCreepStep &c, bool no_tension, Chain &s)
+  double
+  creep_chain(const ChainCreepStep &c, bool no_tension, Chain &s)
   {
     const double duk = c.kelvin(s.f, s.uk);
     double       du  = duk;
@@ -96,7 +106,8 @@ namespace cairn::dem
 
   /// The force a chain loses in the creep step, K_m du_c (without the clamp).
   template <typename Chain>
-  double creep_force_loss(const ChainCreepStep &c, const Chain &s)
+  double
+  creep_force_loss(const ChainCreepStep &c, const Chain &s)
   {
     double du = c.kelvin(s.f, s.uk);
     if constexpr (std::is_same_v<Chain, ViscoelasticUnit::State>)
@@ -108,34 +119,51 @@ namespace cairn::dem
   /// the shear chain| over |(f_n, f_s)| (a chain's own force can be near 0, the shear chain of a
   /// contact along a principal direction: its own ratio would say nothing about the contact).
   template <typename Chain>
-  double contact_drop(const ContactCreepStep &c, const Chain &n, const Chain &t)
+  double
+  contact_drop(const ContactCreepStep &c, const Chain &n, const Chain &t)
   {
     const double f = std::hypot(n.f, t.f);
-    return f > 0 ? std::hypot(creep_force_loss(c.normal, n), creep_force_loss(c.shear, t)) / f
-                 : 0.0;
+    return f > 0 ? std::hypot(creep_force_loss(c.normal, n), creep_force_loss(c.shear, t)) / f :
+                   0.0;
   }
 
   /// Creep steps of the laws: the linear law does not creep.
-  inline bool creeps(const LinearLaw &) { return false; }
-  inline bool creeps(const viscoelastic_detail::ViscoelasticLawBase &) { return true; }
+  inline bool
+  creeps(const LinearLaw &)
+  {
+    return false;
+  }
+  inline bool
+  creeps(const viscoelastic_detail::ViscoelasticLawBase &)
+  {
+    return true;
+  }
 
-  inline ContactCreepStep creep_step_of(const LinearLaw &, double) { return {}; }
-  inline ContactCreepStep creep_step_of(const viscoelastic_detail::ViscoelasticLawBase &law,
-                                        double dt)
+  inline ContactCreepStep
+  creep_step_of(const LinearLaw &, double)
+  {
+    return {};
+  }
+  inline ContactCreepStep
+  creep_step_of(const viscoelastic_detail::ViscoelasticLawBase &law, double dt)
   {
     return {ChainCreepStep::of(law.normal, dt), ChainCreepStep::of(law.shear, dt)};
   }
 
   /// Creep step of one contact (both chains); a fresh contact has nothing to creep.
-  inline void creep_contact(const ContactCreepStep &, LinearLaw::State &) {}
-  inline void creep_contact(const ContactCreepStep &c, KelvinContactState &s)
+  inline void
+  creep_contact(const ContactCreepStep &, LinearLaw::State &)
+  {}
+  inline void
+  creep_contact(const ContactCreepStep &c, KelvinContactState &s)
   {
     if (!s.loaded())
       return;
     creep_chain(c.normal, true, s.normal);
     creep_chain(c.shear, false, s.shear);
   }
-  inline void creep_contact(const ContactCreepStep &c, ViscoelasticContactState &s)
+  inline void
+  creep_contact(const ContactCreepStep &c, ViscoelasticContactState &s)
   {
     if (!s.loaded)
       return;
@@ -144,15 +172,18 @@ namespace cairn::dem
   }
 
   /// The relative drop of the contact's force in the creep step (contact_drop).
-  inline double contact_creep_drop(const ContactCreepStep &, const LinearLaw::State &)
+  inline double
+  contact_creep_drop(const ContactCreepStep &, const LinearLaw::State &)
   {
     return 0.0;
   }
-  inline double contact_creep_drop(const ContactCreepStep &c, const KelvinContactState &s)
+  inline double
+  contact_creep_drop(const ContactCreepStep &c, const KelvinContactState &s)
   {
     return s.loaded() ? contact_drop(c, s.normal, s.shear) : 0.0;
   }
-  inline double contact_creep_drop(const ContactCreepStep &c, const ViscoelasticContactState &s)
+  inline double
+  contact_creep_drop(const ContactCreepStep &c, const ViscoelasticContactState &s)
   {
     return s.loaded ? contact_drop(c, s.normal, s.shear) : 0.0;
   }
@@ -161,20 +192,20 @@ namespace cairn::dem
   /// {-1 - wall, ball id}; a bond {a, b} with `bond` set).
   struct KeyedForce
   {
-    PairKey key;
-    double  fn = 0.0; ///< normal force (N), compression positive
-    double  fs = 0.0; ///< shear force (N)
-    std::int64_t bond = 0; ///< 1 for a bond, 0 for a contact
+    PairKey      key;
+    double       fn   = 0.0; ///< normal force (N), compression positive
+    double       fs   = 0.0; ///< shear force (N)
+    std::int64_t bond = 0;   ///< 1 for a bond, 0 for a contact
   };
   static_assert(std::is_trivially_copyable_v<KeyedForce>, "gathered as bytes");
 
   /// Settings of the creep stepper (a scene reads them from its `Creep` subsection).
   struct CreepParameters
   {
-    double initial_step = 1.0;     ///< first Delta t (s)
-    double minimum_step = 0.0;     ///< s; the step does not shrink below it
+    double initial_step = 1.0;      ///< first Delta t (s)
+    double minimum_step = 0.0;      ///< s; the step does not shrink below it
     double maximum_step = HUGE_VAL; ///< s
-    double growth       = 2.0;     ///< largest factor of growth from one step to the next
+    double growth       = 2.0;      ///< largest factor of growth from one step to the next
     /// Largest change of a contact or bond force over a creep step (start to end of the
     /// re-equilibration), relative to the mean force at its start: above it the next step is
     /// halved; below it the next step grows by min(growth, 0.9 tolerance/change).
@@ -184,39 +215,40 @@ namespace cairn::dem
     /// positive, the Coulomb cap mu f_n away from f_s and the equilibrium short).
     double maximum_drop = 0.5;
     long   crack_budget = 10; ///< bonds broken per creep step; above it the next step is halved
-    double equilibrium_ratio = 1e-6;     ///< unbalanced-force ratio of an equilibrium
-    std::uint64_t check_interval = 100;  ///< explicit steps between checks of the ratio
+    double equilibrium_ratio                = 1e-6; ///< unbalanced-force ratio of an equilibrium
+    std::uint64_t check_interval            = 100;  ///< explicit steps between checks of the ratio
     std::uint64_t maximum_equilibrium_steps = 1000000; ///< per creep step
   };
 
   /// The stepper's state, a plain value a scene can write into its checkpoint.
   struct CreepState
   {
-    double        step = 0.0;        ///< the next Delta t (s)
-    double        creep_time = 0.0;  ///< sum of the creep steps taken (s)
-    std::uint64_t creep_steps = 0;   ///< creep steps taken
-    std::uint64_t shrunk = 0;        ///< steps after which the next one was halved
-    std::uint64_t explicit_steps = 0; ///< explicit steps of the equilibria
+    double        step           = 0.0; ///< the next Delta t (s)
+    double        creep_time     = 0.0; ///< sum of the creep steps taken (s)
+    std::uint64_t creep_steps    = 0;   ///< creep steps taken
+    std::uint64_t shrunk         = 0;   ///< steps after which the next one was halved
+    std::uint64_t explicit_steps = 0;   ///< explicit steps of the equilibria
   };
   static_assert(std::is_trivially_copyable_v<CreepState>, "written as bytes into checkpoints");
 
   /// What one creep step did.
   struct CreepStepReport
   {
-    double        time = 0.0;         ///< physical time at its end (s)
-    double        step = 0.0;         ///< Delta t taken (s)
-    double        next_step = 0.0;    ///< Delta t of the next step (s)
-    double        drop = 0.0;         ///< largest relative drop of a contact's force in step 2
-    double        force_change = 0.0; ///< largest force change over the step / mean force
-    double        ratio = 0.0;        ///< unbalanced-force ratio at the end of the equilibrium
-    long          cracks = 0;         ///< bonds broken in this step
-    long          cracks_total = 0;   ///< bonds broken so far
-    std::uint64_t explicit_steps = 0; ///< explicit steps of its equilibrium
-    bool          converged = true;   ///< the equilibrium reached equilibrium_ratio
+    double        time           = 0.0;  ///< physical time at its end (s)
+    double        step           = 0.0;  ///< Delta t taken (s)
+    double        next_step      = 0.0;  ///< Delta t of the next step (s)
+    double        drop           = 0.0;  ///< largest relative drop of a contact's force in step 2
+    double        force_change   = 0.0;  ///< largest force change over the step / mean force
+    double        ratio          = 0.0;  ///< unbalanced-force ratio at the end of the equilibrium
+    long          cracks         = 0;    ///< bonds broken in this step
+    long          cracks_total   = 0;    ///< bonds broken so far
+    std::uint64_t explicit_steps = 0;    ///< explicit steps of its equilibrium
+    bool          converged      = true; ///< the equilibrium reached equilibrium_ratio
   };
 
   /// One progress line: "creep: t = ... s, dt = ... s, ratio ..., cracks ...".
-  std::string progress_line(const CreepStepReport &r);
+  std::string
+  progress_line(const CreepStepReport &r);
 
   /**
    * @brief Advances a Simulation by creep steps (the scheme at the top of this file) with an
@@ -231,14 +263,24 @@ namespace cairn::dem
 
     /// One creep step of at most `limit` (s; e.g. the time left to the next output time),
     /// followed by its equilibrium. The simulation must be in equilibrium when it is called.
-    CreepStepReport step(Simulation &sim, double limit = HUGE_VAL);
+    CreepStepReport
+    step(Simulation &sim, double limit = HUGE_VAL);
 
     /// Explicit steps until the unbalanced-force ratio is below the tolerance (at least one
     /// check interval); returns the steps taken. Sets `converged`.
-    std::uint64_t equilibrate(Simulation &sim, bool &converged) const;
+    std::uint64_t
+    equilibrate(Simulation &sim, bool &converged) const;
 
-    const CreepState      &state() const { return state_; }
-    const CreepParameters &parameters() const { return prm_; }
+    const CreepState &
+    state() const
+    {
+      return state_;
+    }
+    const CreepParameters &
+    parameters() const
+    {
+      return prm_;
+    }
 
   private:
     CreepParameters prm_;
@@ -247,6 +289,7 @@ namespace cairn::dem
 
   /// The largest |F_after - F_before| over the pairs of two sorted gathers (a pair in one only
   /// counts with 0 in the other), over the mean |F| of `before`.
-  double relative_force_change(const std::vector<KeyedForce> &before,
-                               const std::vector<KeyedForce> &after);
+  double
+  relative_force_change(const std::vector<KeyedForce> &before,
+                        const std::vector<KeyedForce> &after);
 } // namespace cairn::dem

@@ -16,8 +16,13 @@ namespace cairn::dem
     constexpr double inf = std::numeric_limits<double>::infinity();
 
     /// Exchanges byte buffers with a neighbour (or copies to self).
-    void exchange_bytes(MPI_Comm comm, int dest, int source, const std::vector<char> &out,
-                        std::vector<char> &in, int tag)
+    void
+    exchange_bytes(MPI_Comm                 comm,
+                   int                      dest,
+                   int                      source,
+                   const std::vector<char> &out,
+                   std::vector<char>       &in,
+                   int                      tag)
     {
       int rank;
       MPI_Comm_rank(comm, &rank);
@@ -27,20 +32,38 @@ namespace cairn::dem
           return;
         }
       unsigned long long n_out = out.size(), n_in = 0;
-      MPI_Sendrecv(&n_out, 1, MPI_UNSIGNED_LONG_LONG, dest < 0 ? MPI_PROC_NULL : dest, tag,
-                   &n_in, 1, MPI_UNSIGNED_LONG_LONG, source < 0 ? MPI_PROC_NULL : source, tag,
-                   comm, MPI_STATUS_IGNORE);
+      MPI_Sendrecv(&n_out,
+                   1,
+                   MPI_UNSIGNED_LONG_LONG,
+                   dest < 0 ? MPI_PROC_NULL : dest,
+                   tag,
+                   &n_in,
+                   1,
+                   MPI_UNSIGNED_LONG_LONG,
+                   source < 0 ? MPI_PROC_NULL : source,
+                   tag,
+                   comm,
+                   MPI_STATUS_IGNORE);
       if (source < 0)
         n_in = 0;
       in.resize(n_in);
-      MPI_Sendrecv(out.data(), static_cast<int>(dest < 0 ? 0 : n_out), MPI_BYTE,
-                   dest < 0 ? MPI_PROC_NULL : dest, tag + 1, in.data(), static_cast<int>(n_in),
-                   MPI_BYTE, source < 0 ? MPI_PROC_NULL : source, tag + 1, comm,
+      MPI_Sendrecv(out.data(),
+                   static_cast<int>(dest < 0 ? 0 : n_out),
+                   MPI_BYTE,
+                   dest < 0 ? MPI_PROC_NULL : dest,
+                   tag + 1,
+                   in.data(),
+                   static_cast<int>(n_in),
+                   MPI_BYTE,
+                   source < 0 ? MPI_PROC_NULL : source,
+                   tag + 1,
+                   comm,
                    MPI_STATUS_IGNORE);
     }
 
     template <typename T>
-    void append_bytes(std::vector<char> &buf, const T &value)
+    void
+    append_bytes(std::vector<char> &buf, const T &value)
     {
       const std::size_t n = buf.size();
       buf.resize(n + sizeof(T));
@@ -49,7 +72,9 @@ namespace cairn::dem
   } // namespace
 
   Decomposition::Decomposition(MPI_Comm comm, const Domain &domain, const double ghost_width)
-    : comm_(comm), domain_(domain), ghost_width_(ghost_width)
+    : comm_(comm)
+    , domain_(domain)
+    , ghost_width_(ghost_width)
   {
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
@@ -62,11 +87,12 @@ namespace cairn::dem
                          " length must be at least twice the contact reach " +
                          std::to_string(ghost_width_) + " m (2 R_max + skin)");
     const bool periodic_x = domain_.periodic[0];
-    neighbour_[0] = rank_ > 0 ? rank_ - 1 : (periodic_x ? size_ - 1 : -1);
-    neighbour_[1] = rank_ < size_ - 1 ? rank_ + 1 : (periodic_x ? 0 : -1);
+    neighbour_[0]         = rank_ > 0 ? rank_ - 1 : (periodic_x ? size_ - 1 : -1);
+    neighbour_[1]         = rank_ < size_ - 1 ? rank_ + 1 : (periodic_x ? 0 : -1);
   }
 
-  void Decomposition::set_cuts(const std::vector<double> &all_x)
+  void
+  Decomposition::set_cuts(const std::vector<double> &all_x)
   {
     if (size_ == 1)
       return;
@@ -75,7 +101,7 @@ namespace cairn::dem
     for (int p = 1; p < size_; ++p)
       {
         const std::size_t k = xs.size() * p / size_;
-        cuts_[p] = xs.empty() ? domain_.lo.x() + p * domain_.length(0) / size_ : xs[k];
+        cuts_[p]            = xs.empty() ? domain_.lo.x() + p * domain_.length(0) / size_ : xs[k];
       }
     // Slabs thinner than the ghost width would need ghosts from two ranks away.
     for (int p = 0; p < size_; ++p)
@@ -90,12 +116,14 @@ namespace cairn::dem
       }
   }
 
-  bool Decomposition::owns(const Vec2 &x) const
+  bool
+  Decomposition::owns(const Vec2 &x) const
   {
     return x.x() >= cuts_[rank_] && x.x() < cuts_[rank_ + 1];
   }
 
-  int Decomposition::migration_direction(const Vec2 &x) const
+  int
+  Decomposition::migration_direction(const Vec2 &x) const
   {
     if (size_ == 1)
       return -1;
@@ -106,7 +134,8 @@ namespace cairn::dem
     return -1;
   }
 
-  void Decomposition::wrap(Balls &balls) const
+  void
+  Decomposition::wrap(Balls &balls) const
   {
     for (int d = 0; d < 2; ++d)
       {
@@ -124,9 +153,11 @@ namespace cairn::dem
       }
   }
 
-  std::size_t Decomposition::migrate(Balls &balls, std::vector<std::int8_t> &direction,
-                                     const std::vector<char> (&payload)[2],
-                                     std::vector<char> &received)
+  std::size_t
+  Decomposition::migrate(Balls                    &balls,
+                         std::vector<std::int8_t> &direction,
+                         const std::vector<char> (&payload)[2],
+                         std::vector<char> &received)
   {
     received.clear();
     if (size_ == 1)
@@ -153,7 +184,7 @@ namespace cairn::dem
           ++keep;
         }
     const std::size_t left = balls.n_owned - keep;
-    balls.n_owned           = keep;
+    balls.n_owned          = keep;
     balls.resize(keep);
 
     // Phase 0 sends left and receives from the right; phase 1 the opposite.
@@ -179,7 +210,8 @@ namespace cairn::dem
     return left;
   }
 
-  void Decomposition::build_ghosts(Balls &balls)
+  void
+  Decomposition::build_ghosts(Balls &balls)
   {
     balls.clear_ghosts();
     const double w = ghost_width_;
@@ -202,7 +234,7 @@ namespace cairn::dem
     for (int dir = 0; dir < 2; ++dir)
       {
         // What goes `dir` comes in from the other side.
-        const int dest = neighbour_[dir], source = neighbour_[1 - dir];
+        const int         dest = neighbour_[dir], source = neighbour_[1 - dir];
         std::vector<char> out, in;
         for (const std::uint32_t i : send_[dir])
           append_bytes(out, balls.record(i));
@@ -212,7 +244,7 @@ namespace cairn::dem
         recv_count_[dir] = in.size() / sizeof(Balls::Record);
         // A ball received from the right neighbour across the periodic seam (we are the last
         // rank) sits at x + L for binning; from the left across the seam at x - L.
-        const bool seam = dir == 0 ? rank_ == size_ - 1 : rank_ == 0;
+        const bool seam  = dir == 0 ? rank_ == size_ - 1 : rank_ == 0;
         Vec2       shift = Vec2::Zero();
         if (domain_.periodic[0] && seam)
           shift.x() = dir == 0 ? L : -L;
@@ -230,13 +262,14 @@ namespace cairn::dem
     y_begin_ = balls.size();
     if (domain_.periodic[1])
       {
-        const double lo = domain_.lo.y(), hi = domain_.hi.y(), Ly = hi - lo;
+        const double      lo = domain_.lo.y(), hi = domain_.hi.y(), Ly = hi - lo;
         const std::size_t n = balls.size();
         std::vector<Vec2> shifts;
         for (std::uint32_t i = 0; i < n; ++i)
           {
-            const Vec2   base = i < balls.n_owned ? Vec2::Zero() : balls.ghost_shift[i - balls.n_owned];
-            const double yi   = balls.x[i].y();
+            const Vec2 base =
+              i < balls.n_owned ? Vec2::Zero() : balls.ghost_shift[i - balls.n_owned];
+            const double yi = balls.x[i].y();
             if (yi < lo + w)
               {
                 y_source_.push_back(i);
@@ -256,7 +289,8 @@ namespace cairn::dem
       }
   }
 
-  void Decomposition::update_ghosts(Balls &balls)
+  void
+  Decomposition::update_ghosts(Balls &balls)
   {
     constexpr int per_ball = 5; // x, y, vx, vy, omega
     for (int dir = 0; dir < 2; ++dir)
@@ -278,10 +312,18 @@ namespace cairn::dem
         if (dest == rank_ && source == rank_)
           recvbuf_ = sendbuf_;
         else
-          MPI_Sendrecv(sendbuf_.data(), dest < 0 ? 0 : static_cast<int>(sendbuf_.size()),
-                       MPI_DOUBLE, dest < 0 ? MPI_PROC_NULL : dest, 300 + dir, recvbuf_.data(),
-                       static_cast<int>(recvbuf_.size()), MPI_DOUBLE,
-                       source < 0 ? MPI_PROC_NULL : source, 300 + dir, comm_, MPI_STATUS_IGNORE);
+          MPI_Sendrecv(sendbuf_.data(),
+                       dest < 0 ? 0 : static_cast<int>(sendbuf_.size()),
+                       MPI_DOUBLE,
+                       dest < 0 ? MPI_PROC_NULL : dest,
+                       300 + dir,
+                       recvbuf_.data(),
+                       static_cast<int>(recvbuf_.size()),
+                       MPI_DOUBLE,
+                       source < 0 ? MPI_PROC_NULL : source,
+                       300 + dir,
+                       comm_,
+                       MPI_STATUS_IGNORE);
         const double *r = recvbuf_.data();
         for (std::size_t k = 0; k < recv_count_[dir]; ++k)
           {
@@ -295,9 +337,9 @@ namespace cairn::dem
     for (std::size_t k = 0; k < y_source_.size(); ++k)
       {
         const std::size_t g = y_begin_ + k, s = y_source_[k];
-        balls.x[g]          = balls.x[s];
-        balls.v[g]          = balls.v[s];
-        balls.omega[g]      = balls.omega[s];
+        balls.x[g]     = balls.x[s];
+        balls.v[g]     = balls.v[s];
+        balls.omega[g] = balls.omega[s];
       }
   }
 } // namespace cairn::dem

@@ -18,8 +18,13 @@ namespace cairn::dem
     Vec2                hi = Vec2::Zero();
     std::array<bool, 2> periodic{{false, false}};
 
-    double length(int d) const { return hi[d] - lo[d]; }
-    bool   contains(const Vec2 &p) const
+    double
+    length(int d) const
+    {
+      return hi[d] - lo[d];
+    }
+    bool
+    contains(const Vec2 &p) const
     {
       return p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y();
     }

@@ -53,7 +53,8 @@ namespace cairn::dem
 
     /// Symmetric in (xa, xb) to the last bit (the sum is), so the pair kernel stays
     /// antisymmetric and rank-independent.
-    double weight(const Vec2 &xa, const Vec2 &xb) const
+    double
+    weight(const Vec2 &xa, const Vec2 &xb) const
     {
       const double r = (0.5 * (xa + xb) - centre).norm();
       if (r <= r_inner)
@@ -84,17 +85,17 @@ namespace cairn::dem
     long   contacts      = 0; ///< active (touching) contacts
     /// Parallel bonds (the bond loop): sum of |F| of their forces, and how many join balls
     /// that do not touch (a pair of its own for the mean force between pairs).
-    double bond_force  = 0;
-    long   bonds_apart = 0;
+    double bond_force    = 0;
+    long   bonds_apart   = 0;
     double strain_energy = 0; ///< J
     // Only with energy tracking (the Energy instantiation of the loops), every step:
     double slip_work    = 0; ///< J dissipated by Coulomb slip in this step
     double viscous_work = 0; ///< J dissipated by the viscous dashpots in this step
     // The first contact beyond the overlap guard in this step: local balls, -1 - wall for a
     // wall (overlap_i = none if there is none), and its overlap (m).
-    static constexpr std::int64_t none = -1000000000000LL;
-    std::int64_t overlap_i = none, overlap_j = 0;
-    double       overlap   = 0;
+    static constexpr std::int64_t none      = -1000000000000LL;
+    std::int64_t                  overlap_i = none, overlap_j = 0;
+    double                        overlap = 0;
   };
 
   /**
@@ -115,18 +116,18 @@ namespace cairn::dem
    * Forces on ghosts are computed and discarded (each rank computes the pairs it shares).
    */
   template <typename Law, bool Diagnose, bool Energy = false>
-  void compute_pair_forces(ContactStore<Law> &store, Balls &b, const ForceContext &ctx,
-                           ForceSums &sums)
+  void
+  compute_pair_forces(ContactStore<Law> &store, Balls &b, const ForceContext &ctx, ForceSums &sums)
   {
-    const Law   &law  = store.ball_law;
-    const double hx   = 0.5 * ctx.length[0], hy = 0.5 * ctx.length[1];
-    const bool   viscous = ctx.viscous_normal > 0 || ctx.viscous_shear > 0;
-    Vec2 *const   x     = b.x.data();
-    Vec2 *const   v     = b.v.data();
-    Vec2 *const   f     = b.f.data();
-    const double *r     = b.radius.data();
-    const double *omega = b.omega.data();
-    double *const mom   = b.moment.data();
+    const Law    &law = store.ball_law;
+    const double  hx = 0.5 * ctx.length[0], hy = 0.5 * ctx.length[1];
+    const bool    viscous = ctx.viscous_normal > 0 || ctx.viscous_shear > 0;
+    Vec2 *const   x       = b.x.data();
+    Vec2 *const   v       = b.v.data();
+    Vec2 *const   f       = b.f.data();
+    const double *r       = b.radius.data();
+    const double *omega   = b.omega.data();
+    double *const mom     = b.moment.data();
     for (auto &p : store.pairs)
       {
         const std::uint32_t i = p.i, j = p.j;
@@ -173,16 +174,16 @@ namespace cairn::dem
         // step (positions x - v dt/2): with the tangent at the end of the step the incremental
         // shear spring gains energy when contacts rotate (+4e-4 of the total over 1e5 steps of
         // the energy test); the mid-step tangent makes the update time-symmetric.
-        const Vec2   dh = d - (0.5 * ctx.dt) * dv;
-        const Vec2   th = perp(dh / std::sqrt(dh.squaredNorm()));
-        const double vt = dv.dot(th) - (omega[i] * da + omega[j] * db);
-        const double vn = -dv.dot(n);
-        const ContactKinematics k{overlap, vn, vt * ctx.dt, ctx.dt};
+        const Vec2                           dh = d - (0.5 * ctx.dt) * dv;
+        const Vec2                           th = perp(dh / std::sqrt(dh.squaredNorm()));
+        const double                         vt = dv.dot(th) - (omega[i] * da + omega[j] * db);
+        const double                         vn = -dv.dot(n);
+        const ContactKinematics              k{overlap, vn, vt * ctx.dt, ctx.dt};
         [[maybe_unused]] typename Law::State before;
         if constexpr (Energy)
           before = p.s;
-        const ContactForce      c = law.compute(k, p.s);
-        double                  fn = c.fn, fs = c.fs;
+        const ContactForce c  = law.compute(k, p.s);
+        double             fn = c.fn, fs = c.fs;
         if constexpr (Energy)
           if (j < b.n_owned || b.id[i] < b.id[j])
             sums.slip_work += law.slip_work(k, before, p.s);
@@ -231,22 +232,36 @@ namespace cairn::dem
    */
   struct WallSums
   {
-    static constexpr double force_scale = 1048576.0; // 2^20 per N
-    std::vector<std::int64_t> values;                // fx, fy, k_n sum, contacts per wall
-    void reset(std::size_t walls) { values.assign(4 * walls, 0); }
-    void add(std::size_t w, const Vec2 &f, double k)
+    static constexpr double   force_scale = 1048576.0; // 2^20 per N
+    std::vector<std::int64_t> values;                  // fx, fy, k_n sum, contacts per wall
+    void
+    reset(std::size_t walls)
+    {
+      values.assign(4 * walls, 0);
+    }
+    void
+    add(std::size_t w, const Vec2 &f, double k)
     {
       values[4 * w] += std::llround(f.x() * force_scale);
       values[4 * w + 1] += std::llround(f.y() * force_scale);
       values[4 * w + 2] += std::llround(k);
       values[4 * w + 3] += 1;
     }
-    Vec2 force(std::size_t w) const
+    Vec2
+    force(std::size_t w) const
     {
       return Vec2(values[4 * w] / force_scale, values[4 * w + 1] / force_scale);
     }
-    double stiffness(std::size_t w) const { return static_cast<double>(values[4 * w + 2]); }
-    long   contacts(std::size_t w) const { return static_cast<long>(values[4 * w + 3]); }
+    double
+    stiffness(std::size_t w) const
+    {
+      return static_cast<double>(values[4 * w + 2]);
+    }
+    long
+    contacts(std::size_t w) const
+    {
+      return static_cast<long>(values[4 * w + 3]);
+    }
   };
 
   /**
@@ -254,17 +269,22 @@ namespace cairn::dem
    * (no rotation, velocity of the wall). Adds the reaction to each wall's partial sums.
    */
   template <typename Law, bool Diagnose, bool Energy = false>
-  void compute_wall_forces(ContactStore<Law> &store, Balls &b, std::vector<Wall> &walls,
-                           WallSums &wall_sums, const ForceContext &ctx, ForceSums &sums)
+  void
+  compute_wall_forces(ContactStore<Law>  &store,
+                      Balls              &b,
+                      std::vector<Wall>  &walls,
+                      WallSums           &wall_sums,
+                      const ForceContext &ctx,
+                      ForceSums          &sums)
   {
     const Law &law = store.wall_law;
     for (auto &p : store.wall_pairs)
       {
-        const Wall  &w = walls[p.wall];
+        const Wall         &w = walls[p.wall];
         const std::uint32_t i = p.i;
-        Vec2         n;
-        const double dist    = w.distance(b.x[i], n);
-        const double overlap = b.radius[i] - dist;
+        Vec2                n;
+        const double        dist    = w.distance(b.x[i], n);
+        const double        overlap = b.radius[i] - dist;
         if (overlap <= 0)
           {
             if constexpr (Energy)
@@ -283,14 +303,14 @@ namespace cairn::dem
         const Vec2   dv = b.v[i] - w.velocity;
         // The normal of a wall is fixed over the segment (and rotates slowly at its ends): the
         // end-of-step tangent is the mid-step one to second order.
-        const double vt = dv.dot(t) - b.omega[i] * db;
-        const double vn = -dv.dot(n);
-        const ContactKinematics k{overlap, vn, vt * ctx.dt, ctx.dt};
+        const double                         vt = dv.dot(t) - b.omega[i] * db;
+        const double                         vn = -dv.dot(n);
+        const ContactKinematics              k{overlap, vn, vt * ctx.dt, ctx.dt};
         [[maybe_unused]] typename Law::State before;
         if constexpr (Energy)
           before = p.s;
-        const ContactForce      cf = law.compute(k, p.s);
-        double                  fn = cf.fn, fs = cf.fs;
+        const ContactForce cf = law.compute(k, p.s);
+        double             fn = cf.fn, fs = cf.fs;
         if constexpr (Energy)
           sums.slip_work += law.slip_work(k, before, p.s);
         if (ctx.viscous_normal > 0 || ctx.viscous_shear > 0)

@@ -8,12 +8,15 @@ namespace cairn::dem
 {
   namespace
   {
-    Vec2 binned_position(const Balls &balls, std::size_t i)
+    Vec2
+    binned_position(const Balls &balls, std::size_t i)
     {
-      return i < balls.n_owned ? balls.x[i] : Vec2(balls.x[i] + balls.ghost_shift[i - balls.n_owned]);
+      return i < balls.n_owned ? balls.x[i] :
+                                 Vec2(balls.x[i] + balls.ghost_shift[i - balls.n_owned]);
     }
 
-    bool close(const Balls &balls, std::size_t i, std::size_t j, double skin)
+    bool
+    close(const Balls &balls, std::size_t i, std::size_t j, double skin)
     {
       const Vec2   d = binned_position(balls, j) - binned_position(balls, i);
       const double r = balls.radius[i] + balls.radius[j] + skin;
@@ -21,8 +24,11 @@ namespace cairn::dem
     }
   } // namespace
 
-  void find_pairs(const Balls &balls, const double skin, const double cell_size,
-                  std::vector<CandidatePair> &pairs)
+  void
+  find_pairs(const Balls                &balls,
+             const double                skin,
+             const double                cell_size,
+             std::vector<CandidatePair> &pairs)
   {
     pairs.clear();
     const std::size_t n = balls.size();
@@ -42,9 +48,9 @@ namespace cairn::dem
     if (!std::isfinite(ex) || !std::isfinite(ey))
       throw std::runtime_error("neighbour search: a ball position is not finite (the run is "
                                "unstable)");
-    const double cap   = 4.0 * static_cast<double>(n) + 64;
-    auto         cells = [&](double s) { return (std::floor(ex / s) + 1) * (std::floor(ey / s) + 1); };
-    double       h     = cell_size;
+    const double cap = 4.0 * static_cast<double>(n) + 64;
+    auto   cells = [&](double s) { return (std::floor(ex / s) + 1) * (std::floor(ey / s) + 1); };
+    double h     = cell_size;
     if (!(cells(h) <= cap))
       {
         h = std::max(h, std::sqrt(ex * ey / cap));
@@ -96,8 +102,8 @@ namespace cairn::dem
     });
   }
 
-  void find_pairs_brute_force(const Balls &balls, const double skin,
-                              std::vector<CandidatePair> &pairs)
+  void
+  find_pairs_brute_force(const Balls &balls, const double skin, std::vector<CandidatePair> &pairs)
   {
     pairs.clear();
     for (std::uint32_t i = 0; i < balls.n_owned; ++i)

@@ -12,14 +12,23 @@ namespace cairn::dem
   struct PairKey
   {
     BallId a, b;
-    friend bool operator<(const PairKey &l, const PairKey &r)
+    friend bool
+    operator<(const PairKey &l, const PairKey &r)
     {
       return l.a < r.a || (l.a == r.a && l.b < r.b);
     }
-    friend bool operator==(const PairKey &l, const PairKey &r) { return l.a == r.a && l.b == r.b; }
+    friend bool
+    operator==(const PairKey &l, const PairKey &r)
+    {
+      return l.a == r.a && l.b == r.b;
+    }
   };
 
-  inline PairKey make_key(BallId p, BallId q) { return p < q ? PairKey{p, q} : PairKey{q, p}; }
+  inline PairKey
+  make_key(BallId p, BallId q)
+  {
+    return p < q ? PairKey{p, q} : PairKey{q, p};
+  }
 
   /// A candidate pair of local ball indices; i is owned, j owned (j > i) or a ghost.
   struct CandidatePair
@@ -36,9 +45,10 @@ namespace cairn::dem
    * order in which each ball's contact forces are summed independent of the local ordering and
    * of the decomposition (forces.h).
    */
-  void find_pairs(const Balls &balls, double skin, double cell_size,
-                  std::vector<CandidatePair> &pairs);
+  void
+  find_pairs(const Balls &balls, double skin, double cell_size, std::vector<CandidatePair> &pairs);
 
   /// O(N^2) reference of find_pairs, for tests.
-  void find_pairs_brute_force(const Balls &balls, double skin, std::vector<CandidatePair> &pairs);
+  void
+  find_pairs_brute_force(const Balls &balls, double skin, std::vector<CandidatePair> &pairs);
 } // namespace cairn::dem

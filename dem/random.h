@@ -12,10 +12,17 @@ namespace cairn::dem
   class Random
   {
   public:
-    explicit Random(std::uint64_t seed) : s_(seed) {}
+    explicit Random(std::uint64_t seed)
+      : s_(seed)
+    {}
     /// The stream's position: Random(state()) continues it exactly (checkpoints).
-    std::uint64_t state() const { return s_; }
-    std::uint64_t next()
+    std::uint64_t
+    state() const
+    {
+      return s_;
+    }
+    std::uint64_t
+    next()
     {
       std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
       z               = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -23,17 +30,27 @@ namespace cairn::dem
       return z ^ (z >> 31);
     }
     /// Uniform in [0, 1).
-    double uniform() { return (next() >> 11) * 0x1.0p-53; }
+    double
+    uniform()
+    {
+      return (next() >> 11) * 0x1.0p-53;
+    }
     /// Uniform in [a, b).
-    double uniform(double a, double b) { return a + (b - a) * uniform(); }
+    double
+    uniform(double a, double b)
+    {
+      return a + (b - a) * uniform();
+    }
     /// Normal (mean, std) by Box-Muller.
-    double normal(double mean, double std)
+    double
+    normal(double mean, double std)
     {
       const double u1 = 1.0 - uniform(), u2 = uniform();
       return mean + std * std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
     }
     /// Normal truncated at zero (redrawn until >= 0), as PFC draws bond strengths.
-    double normal_non_negative(double mean, double std)
+    double
+    normal_non_negative(double mean, double std)
     {
       if (std == 0)
         return std::max(0.0, mean);

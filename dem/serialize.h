@@ -20,7 +20,8 @@ namespace cairn::dem
   {
   public:
     template <typename T>
-    void put(const T &value)
+    void
+    put(const T &value)
     {
       static_assert(std::is_trivially_destructible_v<T> && !std::is_pointer_v<T>,
                     "only plain data can be written byte by byte");
@@ -29,28 +30,40 @@ namespace cairn::dem
       std::memcpy(bytes_.data() + n, static_cast<const void *>(&value), sizeof(T));
     }
     template <typename T>
-    void put(const std::vector<T> &values)
+    void
+    put(const std::vector<T> &values)
     {
       put(static_cast<std::uint64_t>(values.size()));
       const std::size_t n = bytes_.size();
       bytes_.resize(n + values.size() * sizeof(T));
       if (!values.empty())
-        std::memcpy(bytes_.data() + n, static_cast<const void *>(values.data()),
+        std::memcpy(bytes_.data() + n,
+                    static_cast<const void *>(values.data()),
                     values.size() * sizeof(T));
     }
-    void put(const std::string &s)
+    void
+    put(const std::string &s)
     {
       put(static_cast<std::uint64_t>(s.size()));
       bytes_.insert(bytes_.end(), s.begin(), s.end());
     }
-    void put_bytes(const std::vector<char> &b)
+    void
+    put_bytes(const std::vector<char> &b)
     {
       put(static_cast<std::uint64_t>(b.size()));
       bytes_.insert(bytes_.end(), b.begin(), b.end());
     }
 
-    std::vector<char>       &bytes() { return bytes_; }
-    const std::vector<char> &bytes() const { return bytes_; }
+    std::vector<char> &
+    bytes()
+    {
+      return bytes_;
+    }
+    const std::vector<char> &
+    bytes() const
+    {
+      return bytes_;
+    }
 
   private:
     std::vector<char> bytes_;
@@ -61,11 +74,17 @@ namespace cairn::dem
   class ByteReader
   {
   public:
-    ByteReader(const char *data, std::size_t size) : p_(data), end_(data + size) {}
-    explicit ByteReader(const std::vector<char> &b) : ByteReader(b.data(), b.size()) {}
+    ByteReader(const char *data, std::size_t size)
+      : p_(data)
+      , end_(data + size)
+    {}
+    explicit ByteReader(const std::vector<char> &b)
+      : ByteReader(b.data(), b.size())
+    {}
 
     template <typename T>
-    T get()
+    T
+    get()
     {
       T value;
       need(sizeof(T));
@@ -74,12 +93,14 @@ namespace cairn::dem
       return value;
     }
     template <typename T>
-    void get(T &value)
+    void
+    get(T &value)
     {
       value = get<T>();
     }
     template <typename T>
-    void get(std::vector<T> &values)
+    void
+    get(std::vector<T> &values)
     {
       const auto n = get<std::uint64_t>();
       if (n > static_cast<std::uint64_t>(end_ - p_) / (sizeof(T) > 0 ? sizeof(T) : 1))
@@ -90,14 +111,16 @@ namespace cairn::dem
         std::memcpy(static_cast<void *>(values.data()), p_, n * sizeof(T));
       p_ += n * sizeof(T);
     }
-    void get(std::string &s)
+    void
+    get(std::string &s)
     {
       const auto n = get<std::uint64_t>();
       need(n);
       s.assign(p_, n);
       p_ += n;
     }
-    std::vector<char> get_bytes()
+    std::vector<char>
+    get_bytes()
     {
       const auto n = get<std::uint64_t>();
       need(n);
@@ -105,10 +128,15 @@ namespace cairn::dem
       p_ += n;
       return b;
     }
-    bool at_end() const { return p_ == end_; }
+    bool
+    at_end() const
+    {
+      return p_ == end_;
+    }
 
   private:
-    void need(std::uint64_t n) const
+    void
+    need(std::uint64_t n) const
     {
       if (n > static_cast<std::uint64_t>(end_ - p_))
         throw std::runtime_error("checkpoint: truncated or corrupt data");
@@ -117,7 +145,8 @@ namespace cairn::dem
   };
 
   /// FNV-1a 64-bit hash: the checksum at the end of a checkpoint file.
-  inline std::uint64_t fnv1a(const char *data, std::size_t n)
+  inline std::uint64_t
+  fnv1a(const char *data, std::size_t n)
   {
     std::uint64_t h = 0xcbf29ce484222325ULL;
     for (std::size_t i = 0; i < n; ++i)

@@ -5,9 +5,9 @@
 #include <cstring>
 #include <limits>
 #include <map>
-#include <unordered_map>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "error.h"
 #include "random.h"
@@ -16,7 +16,8 @@ namespace cairn::dem
 {
   namespace
   {
-    std::string fmt(double v)
+    std::string
+    fmt(double v)
     {
       std::ostringstream s;
       s.precision(6);
@@ -25,19 +26,29 @@ namespace cairn::dem
     }
 
     template <typename T>
-    void append_bytes(std::vector<char> &buf, const T &value)
+    void
+    append_bytes(std::vector<char> &buf, const T &value)
     {
       const std::size_t n = buf.size();
       buf.resize(n + sizeof(T));
       std::memcpy(buf.data() + n, &value, sizeof(T));
     }
 
-    double sign(double v) { return (v > 0) - (v < 0); }
+    double
+    sign(double v)
+    {
+      return (v > 0) - (v < 0);
+    }
   } // namespace
 
-  Simulation::Simulation(MPI_Comm comm, const Domain &domain, const SimulationParameters &prm,
-                         const ContactModel &ball_law, const ContactModel &wall_law)
-    : comm_(comm), domain_(domain), prm_(prm)
+  Simulation::Simulation(MPI_Comm                    comm,
+                         const Domain               &domain,
+                         const SimulationParameters &prm,
+                         const ContactModel         &ball_law,
+                         const ContactModel         &wall_law)
+    : comm_(comm)
+    , domain_(domain)
+    , prm_(prm)
   {
     if (ball_law.index() != wall_law.index())
       throw InputError("Wall contact/model: must be the same law as the ball contacts (" +
@@ -67,7 +78,8 @@ namespace cairn::dem
         throw InputError("Domain: the box must have hi > lo on both axes");
   }
 
-  Balls::Record Simulation::make_ball(BallId id, const Vec2 &x, double radius, double density)
+  Balls::Record
+  Simulation::make_ball(BallId id, const Vec2 &x, double radius, double density)
   {
     Balls::Record r;
     r.id      = id;
@@ -78,12 +90,14 @@ namespace cairn::dem
     return r;
   }
 
-  void Simulation::add_ball(const Balls::Record &ball)
+  void
+  Simulation::add_ball(const Balls::Record &ball)
   {
     pending_.push_back(ball);
   }
 
-  std::size_t Simulation::add_wall(const Wall &wall)
+  std::size_t
+  Simulation::add_wall(const Wall &wall)
   {
     if (!(wall.length() > 0))
       throw InputError("Walls: wall " + std::to_string(walls_.size()) + " has zero length");
@@ -91,14 +105,16 @@ namespace cairn::dem
     return walls_.size() - 1;
   }
 
-  long Simulation::total_balls() const
+  long
+  Simulation::total_balls() const
   {
     long n = balls_.n_owned, total = 0;
     MPI_Allreduce(&n, &total, 1, MPI_LONG, MPI_SUM, comm_);
     return total;
   }
 
-  void Simulation::setup()
+  void
+  Simulation::setup()
   {
     if (pending_.empty())
       throw InputError("Balls: the scene has no balls");
@@ -130,10 +146,10 @@ namespace cairn::dem
         throw InputError("Balls: two balls have the same id " +
                          std::to_string(*std::adjacent_find(ids.begin(), ids.end())));
     }
-    skin_  = prm_.skin > 0 ? prm_.skin : 0.2 * r_sum / pending_.size();
+    skin_       = prm_.skin > 0 ? prm_.skin : 0.2 * r_sum / pending_.size();
     max_radius_ = std::max(max_radius_, prm_.max_radius);
-    reach_ = 2 * max_radius_ + skin_;
-    decomp_ = std::make_unique<Decomposition>(comm_, domain_, reach_);
+    reach_      = 2 * max_radius_ + skin_;
+    decomp_     = std::make_unique<Decomposition>(comm_, domain_, reach_);
     {
       std::vector<double> xs;
       xs.reserve(pending_.size());
@@ -170,7 +186,8 @@ namespace cairn::dem
     diag_.step = 0;
   }
 
-  bool Simulation::rebuild_due()
+  bool
+  Simulation::rebuild_due()
   {
     if (!need_rebuild_)
       {
@@ -187,18 +204,19 @@ namespace cairn::dem
     return need_rebuild_;
   }
 
-  void Simulation::detect_contacts()
+  void
+  Simulation::detect_contacts()
   {
     if (!rebuild_due())
       return;
-    std::visit([this](auto &store, auto &bonds) { rebuild(store, bonds); }, stores_,
-               bond_stores_);
+    std::visit([this](auto &store, auto &bonds) { rebuild(store, bonds); }, stores_, bond_stores_);
     need_rebuild_     = false;
     contact_released_ = false;
   }
 
   template <typename Law, typename Model>
-  void Simulation::rebuild(ContactStore<Law> &store, BondStore<Model> &bs)
+  void
+  Simulation::rebuild(ContactStore<Law> &store, BondStore<Model> &bs)
   {
     using KeyedState = typename ContactStore<Law>::KeyedState;
     // 1. Keep the history of every current contact, named by its global ids.
@@ -216,7 +234,7 @@ namespace cairn::dem
 
     // 2. Balls that leave this rank take the history of their contacts and bonds along.
     std::vector<std::int8_t> dir(balls_.n_owned, -1);
-    bool any_leaving = false;
+    bool                     any_leaving = false;
     for (std::size_t i = 0; i < balls_.n_owned; ++i)
       {
         dir[i]      = static_cast<std::int8_t>(decomp_->migration_direction(balls_.x[i]));
@@ -291,8 +309,9 @@ namespace cairn::dem
             keyed_bonds.push_back(kb);
           }
       }
-    std::sort(old.begin(), old.end(),
-              [](const KeyedState &l, const KeyedState &r) { return l.key < r.key; });
+    std::sort(old.begin(), old.end(), [](const KeyedState &l, const KeyedState &r) {
+      return l.key < r.key;
+    });
 
     // 4. Ghosts and the new candidate pairs (sorted by key), merged with the old history.
     decomp_->build_ghosts(balls_);
@@ -310,8 +329,9 @@ namespace cairn::dem
     // its release asks for). The bonds sorted by key here are merged against the sorted
     // candidates (relink_bonds needs them sorted too).
     if constexpr (Model::holds_pair)
-      std::sort(keyed_bonds.begin(), keyed_bonds.end(),
-                [](const KeyedBond &l, const KeyedBond &r) { return l.first < r.first; });
+      std::sort(keyed_bonds.begin(), keyed_bonds.end(), [](const KeyedBond &l, const KeyedBond &r) {
+        return l.first < r.first;
+      });
     auto bt = keyed_bonds.cbegin();
     for (const auto &c : cand)
       {
@@ -359,14 +379,15 @@ namespace cairn::dem
   }
 
   template <typename Law, typename Model>
-  void Simulation::estimate_time_step(ContactStore<Law> &store, const BondStore<Model> &bs)
+  void
+  Simulation::estimate_time_step(ContactStore<Law> &store, const BondStore<Model> &bs)
   {
     // PFC's estimate (REFERENCE.md 3): per ball sqrt(m / sum k) and sqrt(I / sum k_rot), summed
     // over the ball's potential contacts (pairs within the skin), at least one contact.
-    const std::size_t n = balls_.n_owned;
+    const std::size_t   n = balls_.n_owned;
     std::vector<double> kt(n, 0.0), kr(n, 0.0);
-    const double kb = store.ball_law.normal_stiffness() + store.ball_law.shear_stiffness();
-    const double ksb = store.ball_law.shear_stiffness();
+    const double        kb  = store.ball_law.normal_stiffness() + store.ball_law.shear_stiffness();
+    const double        ksb = store.ball_law.shear_stiffness();
     for (const auto &p : store.pairs)
       {
         kt[p.i] += kb;
@@ -434,7 +455,8 @@ namespace cairn::dem
       }
   }
 
-  void Simulation::compute_forces(const bool diagnose)
+  void
+  Simulation::compute_forces(const bool diagnose)
   {
     std::fill(balls_.f.begin(), balls_.f.end(), Vec2::Zero());
     std::fill(balls_.moment.begin(), balls_.moment.end(), 0.0);
@@ -445,7 +467,8 @@ namespace cairn::dem
                            {domain_.length(0), domain_.length(1)},
                            prm_.viscous_normal,
                            prm_.viscous_shear,
-                           blend_active_ ? &blend_ : nullptr, prm_.overlap_guard};
+                           blend_active_ ? &blend_ : nullptr,
+                           prm_.overlap_guard};
     std::visit(
       [&](auto &store) {
         using Law = std::decay_t<decltype(store.ball_law)>;
@@ -461,8 +484,8 @@ namespace cairn::dem
             else
               {
                 compute_pair_forces<Law, false, true>(store, balls_, ctx, sums_);
-                compute_wall_forces<Law, false, true>(store, balls_, walls_, wall_sums_, ctx,
-                                                      sums_);
+                compute_wall_forces<Law, false, true>(
+                  store, balls_, walls_, wall_sums_, ctx, sums_);
               }
             slip_work_local_ += sums_.slip_work;
             viscous_work_local_ += sums_.viscous_work;
@@ -489,8 +512,12 @@ namespace cairn::dem
     if (!walls_.empty() && (diagnose || any_servo || prm_.track_energy))
       {
         WallSums global = wall_sums_;
-        MPI_Allreduce(wall_sums_.values.data(), global.values.data(),
-                      static_cast<int>(global.values.size()), MPI_INT64_T, MPI_SUM, comm_);
+        MPI_Allreduce(wall_sums_.values.data(),
+                      global.values.data(),
+                      static_cast<int>(global.values.size()),
+                      MPI_INT64_T,
+                      MPI_SUM,
+                      comm_);
         for (std::size_t w = 0; w < walls_.size(); ++w)
           {
             walls_[w].force             = global.force(w);
@@ -500,47 +527,47 @@ namespace cairn::dem
       }
   }
 
-  void Simulation::report_overlap()
+  void
+  Simulation::report_overlap()
   {
-    const auto   i  = static_cast<std::size_t>(sums_.overlap_i);
+    const auto   i    = static_cast<std::size_t>(sums_.overlap_i);
     const bool   wall = sums_.overlap_j < 0;
-    const double r  = wall ? balls_.radius[i] :
-                             std::min(balls_.radius[i], balls_.radius[sums_.overlap_j]);
+    const double r =
+      wall ? balls_.radius[i] : std::min(balls_.radius[i], balls_.radius[sums_.overlap_j]);
     const std::string what =
       wall ? "ball " + std::to_string(balls_.id[i]) + " overlaps wall " +
                std::to_string(-1 - sums_.overlap_j) :
-             "balls " +
-               std::to_string(std::min(balls_.id[i], balls_.id[sums_.overlap_j])) + " and " +
-               std::to_string(std::max(balls_.id[i], balls_.id[sums_.overlap_j])) +
+             "balls " + std::to_string(std::min(balls_.id[i], balls_.id[sums_.overlap_j])) +
+               " and " + std::to_string(std::max(balls_.id[i], balls_.id[sums_.overlap_j])) +
                " overlap"; // smaller id first: the same line on any decomposition
-    guard_failure_ = "step " + std::to_string(step_) + ": " + what + " by " +
-                     fmt(sums_.overlap) + " m, more than " + fmt(prm_.overlap_guard) +
-                     " of the radius " + fmt(r) +
+    guard_failure_ = "step " + std::to_string(step_) + ": " + what + " by " + fmt(sums_.overlap) +
+                     " m, more than " + fmt(prm_.overlap_guard) + " of the radius " + fmt(r) +
                      " m (Time stepping/overlap guard): the time step is too large (dt " +
                      fmt(dt_) + " s, critical " + fmt(dt_crit_) +
                      " s), the stiffness too low for the load, or an impact too fast";
   }
 
-  void Simulation::integrate(const bool diagnose)
+  void
+  Simulation::integrate(const bool diagnose)
   {
-    const double alpha = prm_.local_damping;
-    const double dt    = dt_;
-    const Vec2   g     = prm_.gravity;
-    const bool   energy = prm_.track_energy;
-    const double impact2 = prm_.impact_fraction > 0 ? prm_.impact_fraction * prm_.impact_fraction
-                                                    : std::numeric_limits<double>::infinity();
-    double unbalanced = 0, kinetic = 0, damping = 0, vmax2 = 0, tether_energy = 0;
-    long   free_balls = 0;
+    const double alpha   = prm_.local_damping;
+    const double dt      = dt_;
+    const Vec2   g       = prm_.gravity;
+    const bool   energy  = prm_.track_energy;
+    const double impact2 = prm_.impact_fraction > 0 ? prm_.impact_fraction * prm_.impact_fraction :
+                                                      std::numeric_limits<double>::infinity();
+    double       unbalanced = 0, kinetic = 0, damping = 0, vmax2 = 0, tether_energy = 0;
+    long         free_balls = 0;
     for (std::size_t i = 0; i < balls_.n_owned; ++i)
       {
-        const double m   = balls_.mass[i];
-        const Vec2   tether = balls_.tether_k[i] * (balls_.tether_x[i] - balls_.x[i]);
-        const Vec2   F   = balls_.f[i] + balls_.f_ext[i] + m * g + tether;
-        const Vec2   v0  = balls_.v[i];
-        const double w0  = balls_.omega[i];
-        const std::uint8_t fix = balls_.fixity[i];
-        Vec2 &v = balls_.v[i];
-        Vec2 Fd = Vec2::Zero();
+        const double       m      = balls_.mass[i];
+        const Vec2         tether = balls_.tether_k[i] * (balls_.tether_x[i] - balls_.x[i]);
+        const Vec2         F      = balls_.f[i] + balls_.f_ext[i] + m * g + tether;
+        const Vec2         v0     = balls_.v[i];
+        const double       w0     = balls_.omega[i];
+        const std::uint8_t fix    = balls_.fixity[i];
+        Vec2              &v      = balls_.v[i];
+        Vec2               Fd     = Vec2::Zero();
         // Central differences with PFC local damping F_d = -alpha |F| sign(v) per dof.
         for (int d = 0; d < 2; ++d)
           if (!(fix & (d == 0 ? dof_x : dof_y)))
@@ -548,8 +575,8 @@ namespace cairn::dem
               Fd[d] = -alpha * std::abs(F[d]) * sign(v[d]);
               v[d] += (F[d] + Fd[d]) / m * dt;
             }
-        double Md = 0;
-        const double M = balls_.moment[i];
+        double       Md = 0;
+        const double M  = balls_.moment[i];
         if (!(fix & dof_rotation))
           {
             Md = -alpha * std::abs(M) * sign(balls_.omega[i]);
@@ -564,23 +591,21 @@ namespace cairn::dem
                            std::to_string(balls_.id[i]) +
                            " is not finite: the run is unstable (time step " + fmt(dt) +
                            " s against a critical step " + fmt(dt_crit_) + " s?)";
-        else if ((v * dt).squaredNorm() > prm_.guard_fraction * prm_.guard_fraction *
-                                             balls_.radius[i] * balls_.radius[i])
-          guard_failure_ = "step " + std::to_string(step_) + ": ball " +
-                           std::to_string(balls_.id[i]) + " moved " + fmt((v * dt).norm()) +
-                           " m in one step, more than " + fmt(prm_.guard_fraction) +
-                           " of its radius " + fmt(balls_.radius[i]) +
-                           " m: the time step is too large for the stiffness (dt " + fmt(dt) +
-                           " s, critical " + fmt(dt_crit_) +
-                           " s) or an impact is too fast; lower Time stepping/safety factor";
+        else if ((v * dt).squaredNorm() >
+                 prm_.guard_fraction * prm_.guard_fraction * balls_.radius[i] * balls_.radius[i])
+          guard_failure_ =
+            "step " + std::to_string(step_) + ": ball " + std::to_string(balls_.id[i]) + " moved " +
+            fmt((v * dt).norm()) + " m in one step, more than " + fmt(prm_.guard_fraction) +
+            " of its radius " + fmt(balls_.radius[i]) +
+            " m: the time step is too large for the stiffness (dt " + fmt(dt) + " s, critical " +
+            fmt(dt_crit_) + " s) or an impact is too fast; lower Time stepping/safety factor";
         else if ((v * dt).squaredNorm() > impact2 * balls_.radius[i] * balls_.radius[i])
           // A ball this fast gains that much overlap with whatever it meets within one step
           // (hard case 4): stop before it does, rather than resolve an impact in one step.
           guard_failure_ = "step " + std::to_string(step_) + ": ball " +
                            std::to_string(balls_.id[i]) + " moved " + fmt((v * dt).norm()) +
                            " m in one step (speed " + fmt(v.norm()) + " m/s), more than " +
-                           fmt(prm_.impact_fraction) + " of its radius " +
-                           fmt(balls_.radius[i]) +
+                           fmt(prm_.impact_fraction) + " of its radius " + fmt(balls_.radius[i]) +
                            " m: an impact too fast for the time step " + fmt(dt) +
                            " s (a contact would gain that overlap in one step); lower Time "
                            "stepping/time step or raise Time stepping/impact fraction";
@@ -645,8 +670,11 @@ namespace cairn::dem
 
     if (diagnose)
       {
-        double loc[5] = {unbalanced, kinetic, sums_.strain_energy + bond_energy_ + tether_energy,
-                         sums_.contact_force + sums_.bond_force, static_cast<double>(free_balls)};
+        double loc[5] = {unbalanced,
+                         kinetic,
+                         sums_.strain_energy + bond_energy_ + tether_energy,
+                         sums_.contact_force + sums_.bond_force,
+                         static_cast<double>(free_balls)};
         double glob[5];
         MPI_Allreduce(loc, glob, 5, MPI_DOUBLE, MPI_SUM, comm_);
         long owned_bonds = 0;
@@ -656,29 +684,33 @@ namespace cairn::dem
               owned_bonds += b.i < balls_.n_owned;
           },
           bond_stores_);
-        long lc[6] = {sums_.contacts, static_cast<long>(balls_.n_owned), owned_bonds,
-                      cracks_local_[1], cracks_local_[2], sums_.bonds_apart},
+        long lc[6] = {sums_.contacts,
+                      static_cast<long>(balls_.n_owned),
+                      owned_bonds,
+                      cracks_local_[1],
+                      cracks_local_[2],
+                      sums_.bonds_apart},
              gc[6];
         MPI_Allreduce(lc, gc, 6, MPI_LONG, MPI_SUM, comm_);
         diag_.bonds          = gc[2];
         diag_.cracks_tension = gc[3];
         diag_.cracks_shear   = gc[4];
-        double vmax = 0;
+        double vmax          = 0;
         MPI_Allreduce(&vmax2, &vmax, 1, MPI_DOUBLE, MPI_MAX, comm_);
-        diag_.step               = step_;
-        diag_.time               = time_;
-        diag_.balls              = gc[1];
-        diag_.contacts           = gc[0];
-        diag_.mean_unbalanced    = glob[4] > 0 ? glob[0] / glob[4] : 0;
+        diag_.step            = step_;
+        diag_.time            = time_;
+        diag_.balls           = gc[1];
+        diag_.contacts        = gc[0];
+        diag_.mean_unbalanced = glob[4] > 0 ? glob[0] / glob[4] : 0;
         // Mean force between touching or bonded pairs, bond forces included.
         const long pairs         = gc[0] + gc[5];
         diag_.mean_contact_force = pairs > 0 ? glob[3] / pairs : 0;
-        diag_.unbalanced_ratio =
-          diag_.mean_contact_force > 0 ? diag_.mean_unbalanced / diag_.mean_contact_force
-                                       : (diag_.mean_unbalanced > 0 ? 1.0 : 0.0);
-        diag_.kinetic_energy = glob[1];
-        diag_.strain_energy  = glob[2];
-        diag_.damping_work   = damping_work_;
+        diag_.unbalanced_ratio   = diag_.mean_contact_force > 0 ?
+                                     diag_.mean_unbalanced / diag_.mean_contact_force :
+                                     (diag_.mean_unbalanced > 0 ? 1.0 : 0.0);
+        diag_.kinetic_energy     = glob[1];
+        diag_.strain_energy      = glob[2];
+        diag_.damping_work       = damping_work_;
         if (prm_.track_energy)
           {
             double el[3] = {slip_work_local_, viscous_work_local_, bond_break_local_}, eg[3];
@@ -688,11 +720,12 @@ namespace cairn::dem
             diag_.viscous_work      = eg[1];
             diag_.bond_break_energy = eg[2];
           }
-        diag_.max_speed      = std::sqrt(vmax);
+        diag_.max_speed = std::sqrt(vmax);
       }
   }
 
-  void Simulation::update_walls()
+  void
+  Simulation::update_walls()
   {
     for (auto &w : walls_)
       {
@@ -701,8 +734,8 @@ namespace cairn::dem
             // REFERENCE.md 3.2: v = G (F_target - F_measured) along the inward normal.
             double speed;
             if (w.contact_stiffness > 0)
-              speed = w.servo_alpha / (w.contact_stiffness * dt_) *
-                      (w.target_force - w.normal_force());
+              speed =
+                w.servo_alpha / (w.contact_stiffness * dt_) * (w.target_force - w.normal_force());
             else
               speed = w.max_speed;
             speed      = std::clamp(speed, -w.max_speed, w.max_speed);
@@ -717,7 +750,8 @@ namespace cairn::dem
       }
   }
 
-  void Simulation::cycle(const std::uint64_t n)
+  void
+  Simulation::cycle(const std::uint64_t n)
   {
     for (std::uint64_t k = 0; k < n; ++k)
       {
@@ -728,7 +762,8 @@ namespace cairn::dem
       }
   }
 
-  std::vector<Balls::Record> Simulation::gather_balls() const
+  std::vector<Balls::Record>
+  Simulation::gather_balls() const
   {
     std::vector<Balls::Record> mine;
     mine.reserve(balls_.n_owned);
@@ -737,7 +772,7 @@ namespace cairn::dem
     int rank, size;
     MPI_Comm_rank(comm_, &rank);
     MPI_Comm_size(comm_, &size);
-    const int bytes = static_cast<int>(mine.size() * sizeof(Balls::Record));
+    const int        bytes = static_cast<int>(mine.size() * sizeof(Balls::Record));
     std::vector<int> counts(size), displs(size);
     MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
     std::vector<Balls::Record> all;
@@ -751,15 +786,17 @@ namespace cairn::dem
           }
         all.resize(total / sizeof(Balls::Record));
       }
-    MPI_Gatherv(mine.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(),
-                MPI_BYTE, 0, comm_);
-    std::sort(all.begin(), all.end(),
-              [](const Balls::Record &a, const Balls::Record &b) { return a.id < b.id; });
+    MPI_Gatherv(
+      mine.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0, comm_);
+    std::sort(all.begin(), all.end(), [](const Balls::Record &a, const Balls::Record &b) {
+      return a.id < b.id;
+    });
     return all;
   }
 
   // Defined before its hot callers so that it is inlined into them.
-  inline Vec2 Simulation::minimum_image(Vec2 d) const
+  inline Vec2
+  Simulation::minimum_image(Vec2 d) const
   {
     for (int c = 0; c < 2; ++c)
       if (domain_.periodic[c])
@@ -774,15 +811,17 @@ namespace cairn::dem
   }
 
   template <typename Model>
-  void Simulation::relink_bonds(BondStore<Model>                          &bs,
-                                std::vector<typename BondStore<Model>::Keyed> &keyed)
+  void
+  Simulation::relink_bonds(BondStore<Model>                              &bs,
+                           std::vector<typename BondStore<Model>::Keyed> &keyed)
   {
     bs.bonds.clear();
     bs.keys.clear();
     if (keyed.empty())
       return;
-    std::sort(keyed.begin(), keyed.end(),
-              [](const auto &l, const auto &r) { return l.first < r.first; });
+    std::sort(keyed.begin(), keyed.end(), [](const auto &l, const auto &r) {
+      return l.first < r.first;
+    });
     std::unordered_map<BallId, std::uint32_t> slot;
     slot.reserve(balls_.size());
     for (std::uint32_t i = 0; i < balls_.size(); ++i)
@@ -802,13 +841,16 @@ namespace cairn::dem
                                    std::to_string(key.a) + " and " + std::to_string(key.b) +
                                    " spans more than the ghost layer (" + fmt(reach_) +
                                    " m): a ball moved too far in one step");
-        bs.bonds.push_back({a->second, b->second, keyed[k].second,
+        bs.bonds.push_back({a->second,
+                            b->second,
+                            keyed[k].second,
                             bs.law.section(balls_.radius[a->second], balls_.radius[b->second])});
         bs.keys.push_back(key);
       }
   }
 
-  void Simulation::link_pending_bonds()
+  void
+  Simulation::link_pending_bonds()
   {
     std::visit(
       [this](auto &bs) {
@@ -820,31 +862,32 @@ namespace cairn::dem
   }
 
   template <typename Model>
-  void Simulation::compute_bond_forces(BondStore<Model> &bs, const bool diagnose)
+  void
+  Simulation::compute_bond_forces(BondStore<Model> &bs, const bool diagnose)
   {
     bond_energy_ = 0;
-    auto &bonds = bs.bonds;
+    auto &bonds  = bs.bonds;
     if (bonds.empty())
       return;
-    const Model  law = bs.law; // a local: loop-invariant
-    const double dt  = dt_;
-    bool         any_broken = false;
+    const Model               law        = bs.law; // a local: loop-invariant
+    const double              dt         = dt_;
+    bool                      any_broken = false;
     std::vector<std::uint8_t> broken;
     for (std::size_t k = 0; k < bonds.size(); ++k)
       {
         auto               &bd = bonds[k];
         const std::uint32_t i = bd.i, j = bd.j;
-        const Vec2          d = minimum_image(balls_.x[j] - balls_.x[i]);
-        const double ri = balls_.radius[i], rj = balls_.radius[j];
-        const double dist = d.norm();
-        const Vec2   n    = d * (1 / dist);
-        const Vec2   t    = perp(n);
-        const double overlap = ri + rj - dist;
-        const double da = ri - 0.5 * overlap, db = rj - 0.5 * overlap;
-        const Vec2   dv = balls_.v[j] - balls_.v[i];
+        const Vec2          d  = minimum_image(balls_.x[j] - balls_.x[i]);
+        const double        ri = balls_.radius[i], rj = balls_.radius[j];
+        const double        dist    = d.norm();
+        const Vec2          n       = d * (1 / dist);
+        const Vec2          t       = perp(n);
+        const double        overlap = ri + rj - dist;
+        const double        da = ri - 0.5 * overlap, db = rj - 0.5 * overlap;
+        const Vec2          dv = balls_.v[j] - balls_.v[i];
         // Increments over the step on the mid-step frame (as for contacts, forces.h).
-        const Vec2   dh = d - (0.5 * dt) * dv;
-        const Vec2   nh = dh * (1 / dh.norm());
+        const Vec2   dh   = d - (0.5 * dt) * dv;
+        const Vec2   nh   = dh * (1 / dh.norm());
         const double du_n = -dv.dot(nh) * dt;
         const double du_s = (dv.dot(perp(nh)) - (balls_.omega[i] * da + balls_.omega[j] * db)) * dt;
         const double dth  = (balls_.omega[j] - balls_.omega[i]) * dt;
@@ -857,8 +900,15 @@ namespace cairn::dem
               Vec2 xc = balls_.x[i] + (ri - 0.5 * overlap) * n;
               if (c.offset != 0)
                 xc += c.offset * t;
-              cracks_.push_back({step_, time_, xc.x(), xc.y(), std::atan2(t.y(), t.x()),
-                                 c.length, c.mode, balls_.id[i], balls_.id[j]});
+              cracks_.push_back({step_,
+                                 time_,
+                                 xc.x(),
+                                 xc.y(),
+                                 std::atan2(t.y(), t.x()),
+                                 c.length,
+                                 c.mode,
+                                 balls_.id[i],
+                                 balls_.id[j]});
               ++cracks_local_[static_cast<int>(c.mode)];
               bond_break_local_ += c.energy;
             }
@@ -880,8 +930,8 @@ namespace cairn::dem
                 if (overlap > 0)
                   {
                     const double kc = law.released_normal_stiffness();
-                    const double w = blend_active_ ? blend_.weight(balls_.x[i], balls_.x[j]) : 1.0;
-                    const Vec2   F = (w * kc * overlap) * n;
+                    const double w  = blend_active_ ? blend_.weight(balls_.x[i], balls_.x[j]) : 1.0;
+                    const Vec2   F  = (w * kc * overlap) * n;
                     balls_.f[j] += F;
                     balls_.f[i] -= F;
                     // and its spring's energy (the pair is in no contact list until then)
@@ -894,7 +944,7 @@ namespace cairn::dem
         // In an overlap band the bond's force is weighted like a contact's (forces.h).
         const double w  = blend_active_ ? blend_.weight(balls_.x[i], balls_.x[j]) : 1.0;
         const double fs = w * bd.s.fs, m = w * bd.s.m;
-        const Vec2   F  = (w * bd.s.fn) * n + fs * t;
+        const Vec2   F = (w * bd.s.fn) * n + fs * t;
         balls_.f[j] += F;
         balls_.f[i] -= F;
         balls_.moment[i] -= da * fs + m;
@@ -934,8 +984,11 @@ namespace cairn::dem
       }
   }
 
-  void check_bond_settings(const ParallelBondLaw &law, const BondStrengths &strengths,
-                           const double gap, const bool contact)
+  void
+  check_bond_settings(const ParallelBondLaw &law,
+                      const BondStrengths   &strengths,
+                      const double           gap,
+                      const bool             contact)
   {
     if (!contact)
       {
@@ -950,8 +1003,8 @@ namespace cairn::dem
     require_non_negative("Bonds/gap", gap);
   }
 
-  void check_bond_settings(const FlatJointLaw &law, const BondStrengths &strengths,
-                           const double gap)
+  void
+  check_bond_settings(const FlatJointLaw &law, const BondStrengths &strengths, const double gap)
   {
     require_positive("Bonds/modulus", law.modulus);
     require_positive("Bonds/stiffness ratio", law.stiffness_ratio);
@@ -971,8 +1024,10 @@ namespace cairn::dem
     check_bond_settings(strength_only, strengths, gap, true);
   }
 
-  long Simulation::install_contact_bonds(const double radius_multiplier,
-                                         const BondStrengths &strengths, const double gap)
+  long
+  Simulation::install_contact_bonds(const double         radius_multiplier,
+                                    const BondStrengths &strengths,
+                                    const double         gap)
   {
     ParallelBondLaw section;
     section.radius_multiplier = radius_multiplier;
@@ -982,17 +1037,20 @@ namespace cairn::dem
       throw InputError("Bonds/type = contact: contact bonds need the linear contact law "
                        "(Contact/model = linear)");
     return install_bonds(ContactBondLaw{store->ball_law.kn, store->ball_law.ks, radius_multiplier},
-                         strengths, gap);
+                         strengths,
+                         gap);
   }
 
-  long Simulation::install_bonds(const BondModel &model, const BondStrengths &strengths,
-                                 const double gap)
+  long
+  Simulation::install_bonds(const BondModel     &model,
+                            const BondStrengths &strengths,
+                            const double         gap)
   {
     if (model.index() != bond_stores_.index())
       {
         if (!std::visit([](const auto &bs) { return bs.empty(); }, bond_stores_))
-          throw InputError("Bonds/type = " + dem::bond_model_name(model) + ": the scene already has " +
-                           bond_model_name() + " bonds");
+          throw InputError("Bonds/type = " + dem::bond_model_name(model) +
+                           ": the scene already has " + bond_model_name() + " bonds");
         emplace_alternative(bond_stores_, model.index());
       }
     return std::visit(
@@ -1005,8 +1063,10 @@ namespace cairn::dem
   }
 
   template <typename Model>
-  long Simulation::install_bond_states(BondStore<Model> &bs, const BondStrengths &strengths,
-                                       const double gap)
+  long
+  Simulation::install_bond_states(BondStore<Model>    &bs,
+                                  const BondStrengths &strengths,
+                                  const double         gap)
   {
     if (gap > skin_)
       throw InputError("Bonds/gap: must not exceed the Verlet skin " + fmt(skin_) + " m");
@@ -1017,7 +1077,7 @@ namespace cairn::dem
             const auto &p = store.pairs[k];
             if (p.j >= balls_.n_owned && !(balls_.id[p.i] < balls_.id[p.j]))
               continue; // the owner of the smaller id installs a shared bond
-            const Vec2 d = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
+            const Vec2   d     = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
             const double reach = balls_.radius[p.i] + balls_.radius[p.j] + gap;
             if (d.squaredNorm() > reach * reach)
               continue;
@@ -1050,7 +1110,7 @@ namespace cairn::dem
         int size;
         MPI_Comm_size(comm_, &size);
         std::vector<int> counts(size), displs(size);
-        const int n = static_cast<int>(out.size());
+        const int        n = static_cast<int>(out.size());
         MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
         long total = 0;
         for (int p = 0; p < size; ++p)
@@ -1059,8 +1119,8 @@ namespace cairn::dem
             total += counts[p];
           }
         std::vector<char> all(total);
-        MPI_Allgatherv(out.data(), n, MPI_BYTE, all.data(), counts.data(), displs.data(),
-                       MPI_BYTE, comm_);
+        MPI_Allgatherv(
+          out.data(), n, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, comm_);
         bs.pending.clear();
         for (std::size_t pos = 0; pos + sizeof(KeyedBond) <= all.size(); pos += sizeof(KeyedBond))
           {
@@ -1071,17 +1131,18 @@ namespace cairn::dem
       }
     // every rank holds the full list of new bonds now
     const long total = static_cast<long>(bs.pending.size());
-    need_rebuild_ = true;
+    need_rebuild_    = true;
     detect_contacts(); // relinks the bonds and updates the critical step
     return total;
   }
 
-  std::vector<Crack> Simulation::gather_cracks() const
+  std::vector<Crack>
+  Simulation::gather_cracks() const
   {
     int rank, size;
     MPI_Comm_rank(comm_, &rank);
     MPI_Comm_size(comm_, &size);
-    const int bytes = static_cast<int>(cracks_.size() * sizeof(Crack));
+    const int        bytes = static_cast<int>(cracks_.size() * sizeof(Crack));
     std::vector<int> counts(size), displs(size);
     MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
     std::vector<Crack> all;
@@ -1095,16 +1156,25 @@ namespace cairn::dem
           }
         all.resize(total / sizeof(Crack));
       }
-    MPI_Gatherv(cracks_.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(),
-                MPI_BYTE, 0, comm_);
+    MPI_Gatherv(cracks_.data(),
+                bytes,
+                MPI_BYTE,
+                all.data(),
+                counts.data(),
+                displs.data(),
+                MPI_BYTE,
+                0,
+                comm_);
     std::sort(all.begin(), all.end(), [](const Crack &a, const Crack &b) {
-      return a.step < b.step || (a.step == b.step && (a.ball_a < b.ball_a ||
-                                                      (a.ball_a == b.ball_a && a.ball_b < b.ball_b)));
+      return a.step < b.step ||
+             (a.step == b.step &&
+              (a.ball_a < b.ball_a || (a.ball_a == b.ball_a && a.ball_b < b.ball_b)));
     });
     return all;
   }
 
-  std::vector<BondRecord> Simulation::gather_bonds() const
+  std::vector<BondRecord>
+  Simulation::gather_bonds() const
   {
     // A bond shared by two ranks is held by both; the owner of its smaller id (slot i) sends it.
     std::vector<BondRecord> mine;
@@ -1112,14 +1182,14 @@ namespace cairn::dem
       [&](const auto &bs) {
         for (std::size_t k = 0; k < bs.bonds.size(); ++k)
           if (bs.bonds[k].i < balls_.n_owned)
-            mine.push_back({bs.keys[k].a, bs.keys[k].b, bs.bonds[k].s.fn, bs.bonds[k].s.fs,
-                            bs.bonds[k].s.m});
+            mine.push_back(
+              {bs.keys[k].a, bs.keys[k].b, bs.bonds[k].s.fn, bs.bonds[k].s.fs, bs.bonds[k].s.m});
       },
       bond_stores_);
     int rank, size;
     MPI_Comm_rank(comm_, &rank);
     MPI_Comm_size(comm_, &size);
-    const int bytes = static_cast<int>(mine.size() * sizeof(BondRecord));
+    const int        bytes = static_cast<int>(mine.size() * sizeof(BondRecord));
     std::vector<int> counts(size), displs(size);
     MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
     std::vector<BondRecord> all;
@@ -1133,24 +1203,26 @@ namespace cairn::dem
           }
         all.resize(total / sizeof(BondRecord));
       }
-    MPI_Gatherv(mine.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE,
-                0, comm_);
+    MPI_Gatherv(
+      mine.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0, comm_);
     std::sort(all.begin(), all.end(), [](const BondRecord &l, const BondRecord &r) {
       return l.a < r.a || (l.a == r.a && l.b < r.b);
     });
     return all;
   }
 
-  void Simulation::scale_radii(const double factor)
+  void
+  Simulation::scale_radii(const double factor)
   {
     require_positive("radius scale factor", factor);
     scale_radii([factor](const Balls::Record &, int) { return factor; });
   }
 
-  void Simulation::scale_radii(const std::function<double(const Balls::Record &, int)> &factor)
+  void
+  Simulation::scale_radii(const std::function<double(const Balls::Record &, int)> &factor)
   {
     const std::vector<int> counts = contact_counts();
-    double local = 0, global = 0;
+    double                 local = 0, global = 0;
     for (std::size_t i = 0; i < balls_.n_owned; ++i)
       {
         const double f = factor(balls_.record(i), counts[i]);
@@ -1168,14 +1240,15 @@ namespace cairn::dem
     detect_contacts();
   }
 
-  std::vector<int> Simulation::contact_counts() const
+  std::vector<int>
+  Simulation::contact_counts() const
   {
     std::vector<int> n(balls_.n_owned, 0);
     std::visit(
       [&](const auto &store) {
         for (const auto &p : store.pairs)
           {
-            const Vec2 d = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
+            const Vec2   d = minimum_image(balls_.x[p.j] - balls_.x[p.i]);
             const double r = balls_.radius[p.i] + balls_.radius[p.j];
             if (d.squaredNorm() < r * r)
               {
@@ -1206,7 +1279,8 @@ namespace cairn::dem
     return n;
   }
 
-  void Simulation::remove_owned(const std::vector<char> &remove, const bool keep_history)
+  void
+  Simulation::remove_owned(const std::vector<char> &remove, const bool keep_history)
   {
     if (keep_history)
       {
@@ -1217,18 +1291,22 @@ namespace cairn::dem
         for (std::size_t i = 0; i < balls_.n_owned; ++i)
           if (remove[i])
             mine.push_back(balls_.id[i]);
-        int n_mine = static_cast<int>(mine.size());
+        int              n_mine = static_cast<int>(mine.size());
         std::vector<int> counts(decomp_->n_ranks()), offsets(decomp_->n_ranks() + 1, 0);
         MPI_Allgather(&n_mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
         for (int r = 0; r < decomp_->n_ranks(); ++r)
           offsets[r + 1] = offsets[r] + counts[r];
         std::vector<BallId> gone(offsets.back());
-        MPI_Allgatherv(mine.data(), n_mine, MPI_INT64_T, gone.data(), counts.data(),
-                       offsets.data(), MPI_INT64_T, comm_);
+        MPI_Allgatherv(mine.data(),
+                       n_mine,
+                       MPI_INT64_T,
+                       gone.data(),
+                       counts.data(),
+                       offsets.data(),
+                       MPI_INT64_T,
+                       comm_);
         std::sort(gone.begin(), gone.end());
-        auto is_gone = [&](BallId id) {
-          return std::binary_search(gone.begin(), gone.end(), id);
-        };
+        auto is_gone = [&](BallId id) { return std::binary_search(gone.begin(), gone.end(), id); };
         std::visit(
           [&](auto &store) {
             for (std::size_t k = 0; k < store.pairs.size(); ++k)
@@ -1280,7 +1358,8 @@ namespace cairn::dem
     detect_contacts();
   }
 
-  Eigen::Matrix2d Simulation::average_stress(const Vec2 &lo, const Vec2 &hi) const
+  Eigen::Matrix2d
+  Simulation::average_stress(const Vec2 &lo, const Vec2 &hi) const
   {
     return average_stress(
       [&](const Vec2 &xc) {
@@ -1289,7 +1368,8 @@ namespace cairn::dem
       (hi.x() - lo.x()) * (hi.y() - lo.y()));
   }
 
-  std::vector<Simulation::Motion> Simulation::owned_motion() const
+  std::vector<Simulation::Motion>
+  Simulation::owned_motion() const
   {
     std::vector<Motion> m(balls_.n_owned);
     for (std::size_t i = 0; i < balls_.n_owned; ++i)
@@ -1297,7 +1377,8 @@ namespace cairn::dem
     return m;
   }
 
-  void Simulation::restore_motion(const std::vector<Motion> &kept, const bool reordered)
+  void
+  Simulation::restore_motion(const std::vector<Motion> &kept, const bool reordered)
   {
     if (!reordered)
       {
@@ -1322,13 +1403,15 @@ namespace cairn::dem
         total += counts[p];
       }
     std::vector<Motion> all(total / sizeof(Motion));
-    MPI_Allgatherv(kept.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(),
-                   MPI_BYTE, comm_);
+    MPI_Allgatherv(
+      kept.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, comm_);
     std::sort(all.begin(), all.end(), [](const Motion &l, const Motion &r) { return l.id < r.id; });
     for (std::size_t i = 0; i < balls_.n_owned; ++i)
       {
-        const auto it = std::lower_bound(all.begin(), all.end(), balls_.id[i],
-                                         [](const Motion &m, BallId id) { return m.id < id; });
+        const auto it =
+          std::lower_bound(all.begin(), all.end(), balls_.id[i], [](const Motion &m, BallId id) {
+            return m.id < id;
+          });
         if (it == all.end() || it->id != balls_.id[i])
           throw std::logic_error("restore_motion: ball " + std::to_string(balls_.id[i]) +
                                  " has no kept velocity");
@@ -1337,7 +1420,8 @@ namespace cairn::dem
       }
   }
 
-  void Simulation::refresh_forces()
+  void
+  Simulation::refresh_forces()
   {
     // The forces of the current positions: no increment (the laws take theirs from v dt).
     // The velocities are kept by ball, not by slot: a pending rebuild (after a restart, a
@@ -1353,7 +1437,8 @@ namespace cairn::dem
     decomp_->update_ghosts(balls_);
   }
 
-  void Simulation::displace(const std::function<Vec2(const Balls::Record &)> &du)
+  void
+  Simulation::displace(const std::function<Vec2(const Balls::Record &)> &du)
   {
     // The laws take their increments from the half-step velocity (x_n - x_{n-1}) / dt: set it
     // to du / dt for the force evaluation, then integrate with the kept velocities (kept by
@@ -1385,7 +1470,8 @@ namespace cairn::dem
     /// Sum of 2x2 terms over all ranks in fixed point (a quantum of 2^-40 of the largest term
     /// on any rank): the result does not depend on the order of the terms, i.e. on the
     /// decomposition.
-    Eigen::Matrix2d fixed_point_sum(const std::vector<Eigen::Matrix2d> &terms, MPI_Comm comm)
+    Eigen::Matrix2d
+    fixed_point_sum(const std::vector<Eigen::Matrix2d> &terms, MPI_Comm comm)
     {
       double big = 0, gbig = 0;
       for (const auto &t : terms)
@@ -1393,7 +1479,7 @@ namespace cairn::dem
       MPI_Allreduce(&big, &gbig, 1, MPI_DOUBLE, MPI_MAX, comm);
       if (!(gbig > 0) || !std::isfinite(gbig))
         return Eigen::Matrix2d::Zero();
-      const double q = std::ldexp(1.0, std::ilogb(gbig) - 40); // a power of two: exact scaling
+      const double q      = std::ldexp(1.0, std::ilogb(gbig) - 40); // a power of two: exact scaling
       std::int64_t loc[4] = {0, 0, 0, 0}, glob[4];
       for (const auto &t : terms)
         for (int k = 0; k < 4; ++k)
@@ -1406,7 +1492,8 @@ namespace cairn::dem
   } // namespace
 
   template <typename Visit>
-  void Simulation::visit_pair_forces(Visit &&visit) const
+  void
+  Simulation::visit_pair_forces(Visit &&visit) const
   {
     std::visit(
       [&](const auto &store) {
@@ -1443,8 +1530,9 @@ namespace cairn::dem
       bond_stores_);
   }
 
-  Eigen::Matrix2d Simulation::average_stress(const std::function<bool(const Vec2 &)> &inside,
-                                             const double area) const
+  Eigen::Matrix2d
+  Simulation::average_stress(const std::function<bool(const Vec2 &)> &inside,
+                             const double                             area) const
   {
     // Love-Weber: sigma_ij = (1/A) sum_c x_c,i f_c,j with the branch vector: for a pair the sum
     // over its two balls is (x_b - x_a) (x) F_on_b. Compression gives negative values here.
@@ -1492,7 +1580,8 @@ namespace cairn::dem
     return out;
   }
 
-  Vec2 Simulation::contact_force(const BallId id) const
+  Vec2
+  Simulation::contact_force(const BallId id) const
   {
     double mine[2] = {0, 0}, sum[2];
     for (std::size_t i = 0; i < balls_.n_owned; ++i)
@@ -1505,7 +1594,8 @@ namespace cairn::dem
     return Vec2(sum[0], sum[1]);
   }
 
-  void Simulation::set_external_force(const BallId id, const Vec2 &f)
+  void
+  Simulation::set_external_force(const BallId id, const Vec2 &f)
   {
     for (auto &b : pending_)
       if (b.id == id)
@@ -1515,8 +1605,11 @@ namespace cairn::dem
         balls_.f_ext[i] = f;
   }
 
-  void Simulation::prescribe_velocity(const BallId id, const std::uint8_t dofs, const Vec2 &v,
-                                      const double omega)
+  void
+  Simulation::prescribe_velocity(const BallId       id,
+                                 const std::uint8_t dofs,
+                                 const Vec2        &v,
+                                 const double       omega)
   {
     auto apply = [&](std::uint8_t &fix, Vec2 &vel, double &om) {
       fix |= dofs;
@@ -1540,7 +1633,8 @@ namespace cairn::dem
   }
   // ---- Creep time stepping (dem/creep.h)
 
-  void Simulation::advance_creep(const double dt)
+  void
+  Simulation::advance_creep(const double dt)
   {
     std::visit(
       [&](auto &store) {
@@ -1557,7 +1651,8 @@ namespace cairn::dem
     time_ += dt;
   }
 
-  double Simulation::max_creep_drop(const double dt) const
+  double
+  Simulation::max_creep_drop(const double dt) const
   {
     double local = 0;
     std::visit(
@@ -1577,7 +1672,8 @@ namespace cairn::dem
     return global;
   }
 
-  std::vector<KeyedForce> Simulation::gather_pair_forces() const
+  std::vector<KeyedForce>
+  Simulation::gather_pair_forces() const
   {
     std::vector<KeyedForce> mine;
     std::visit(
@@ -1594,7 +1690,8 @@ namespace cairn::dem
               continue;
             mine.push_back({make_key(balls_.id[p.i], balls_.id[p.j]),
                             contact_normal_force(law, p.s, r - dist),
-                            contact_shear_force(law, p.s), 0});
+                            contact_shear_force(law, p.s),
+                            0});
           }
         for (const auto &p : store.wall_pairs)
           {
@@ -1604,7 +1701,8 @@ namespace cairn::dem
               continue;
             mine.push_back({PairKey{-1 - static_cast<BallId>(p.wall), balls_.id[p.i]},
                             contact_normal_force(store.wall_law, p.s, overlap),
-                            contact_shear_force(store.wall_law, p.s), 0});
+                            contact_shear_force(store.wall_law, p.s),
+                            0});
           }
       },
       stores_);
@@ -1625,8 +1723,8 @@ namespace cairn::dem
           }
         all.resize(total / sizeof(KeyedForce));
       }
-    MPI_Gatherv(mine.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(),
-                MPI_BYTE, 0, comm_);
+    MPI_Gatherv(
+      mine.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0, comm_);
     for (const BondRecord &b : gather_bonds())
       all.push_back({PairKey{b.a, b.b}, b.fn, b.fs, 1});
     std::sort(all.begin(), all.end(), [](const KeyedForce &l, const KeyedForce &r) {

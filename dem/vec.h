@@ -13,8 +13,16 @@ namespace cairn::dem
   using BallId = std::int64_t;
 
   /// The vector rotated by +90 degrees: the contact tangent t = perp(n).
-  inline Vec2 perp(const Vec2 &a) { return Vec2(-a.y(), a.x()); }
+  inline Vec2
+  perp(const Vec2 &a)
+  {
+    return Vec2(-a.y(), a.x());
+  }
 
   /// z component of the 2D cross product a x b.
-  inline double cross(const Vec2 &a, const Vec2 &b) { return a.x() * b.y() - a.y() * b.x(); }
+  inline double
+  cross(const Vec2 &a, const Vec2 &b)
+  {
+    return a.x() * b.y() - a.y() * b.x();
+  }
 } // namespace cairn::dem

@@ -30,10 +30,22 @@ namespace cairn::dem
     double contact_stiffness = 0.0;          ///< sum of k_n of its contacts (N/m)
     long   contacts          = 0;
 
-    Vec2 inward_normal() const { return perp(p1 - p0).normalized(); }
-    double length() const { return (p1 - p0).norm(); }
+    Vec2
+    inward_normal() const
+    {
+      return perp(p1 - p0).normalized();
+    }
+    double
+    length() const
+    {
+      return (p1 - p0).norm();
+    }
     /// Compressive normal force of the balls on the wall (N).
-    double normal_force() const { return -force.dot(inward_normal()); }
+    double
+    normal_force() const
+    {
+      return -force.dot(inward_normal());
+    }
 
     /**
      * Contact geometry of a point with the wall: the distance along the normal `n` that points
@@ -41,7 +53,8 @@ namespace cairn::dem
      * normal and the distance is signed, so a ball pushed past the wall line is pushed back,
      * never out through it; beyond the ends, the distance to the nearer end.
      */
-    double distance(const Vec2 &p, Vec2 &n) const
+    double
+    distance(const Vec2 &p, Vec2 &n) const
     {
       const Vec2   e  = p1 - p0;
       const double l2 = e.squaredNorm();
@@ -58,7 +71,8 @@ namespace cairn::dem
     }
 
     /// Closest point of the segment to p.
-    Vec2 closest_point(const Vec2 &p) const
+    Vec2
+    closest_point(const Vec2 &p) const
     {
       const Vec2   e  = p1 - p0;
       const double l2 = e.squaredNorm();

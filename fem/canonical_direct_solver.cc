@@ -2,7 +2,6 @@
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/timer.h>
-
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/petsc_vector.h>
 #include <deal.II/lac/sparsity_pattern.h>
@@ -28,7 +27,7 @@ namespace cairn::fem
       int rank = 0, size = 1;
       MPI_Comm_rank(comm, &rank);
       MPI_Comm_size(comm, &size);
-      const long long  bytes = static_cast<long long>(local.size() * sizeof(T));
+      const long long        bytes = static_cast<long long>(local.size() * sizeof(T));
       std::vector<long long> all(rank == 0 ? size : 0);
       MPI_Gather(&bytes, 1, MPI_LONG_LONG, all.data(), 1, MPI_LONG_LONG, 0, comm);
       std::vector<int> counts(size), displs(size);
@@ -42,8 +41,15 @@ namespace cairn::fem
           total += all[r];
         }
       std::vector<T> out(rank == 0 ? total / sizeof(T) : 0);
-      MPI_Gatherv(local.data(), static_cast<int>(bytes), MPI_BYTE, out.data(), counts.data(),
-                  displs.data(), MPI_BYTE, 0, comm);
+      MPI_Gatherv(local.data(),
+                  static_cast<int>(bytes),
+                  MPI_BYTE,
+                  out.data(),
+                  counts.data(),
+                  displs.data(),
+                  MPI_BYTE,
+                  0,
+                  comm);
       return out;
     }
 
@@ -104,8 +110,9 @@ namespace cairn::fem
       return;
     std::vector<std::size_t> order(all_cells.size());
     std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t a, std::size_t b) { return all_cells[a] < all_cells[b]; });
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return all_cells[a] < all_cells[b];
+    });
     const size_type invalid = numbers::invalid_dof_index;
     canonical_.assign(n_, invalid);
     size_type k = 0;
@@ -125,9 +132,9 @@ namespace cairn::fem
   bool
   CanonicalDirectSolver::factorize(const std::vector<MatrixEntry> &contributions)
   {
-    Timer       clock;
-    auto        all = gather_to_root(contributions, comm_);
-    bool        ok  = true;
+    Timer clock;
+    auto  all = gather_to_root(contributions, comm_);
+    bool  ok  = true;
     if (rank_ == 0)
       {
         for (auto &e : all)
@@ -200,7 +207,7 @@ namespace cairn::fem
         for (const auto &e : all)
           {
             // The first contribution as it is (not 0 + v: that would turn -0 into +0).
-            global[e.row] = touched[e.row] ? global[e.row] + e.value : e.value;
+            global[e.row]  = touched[e.row] ? global[e.row] + e.value : e.value;
             touched[e.row] = true;
           }
       }
@@ -216,7 +223,7 @@ namespace cairn::fem
     if (rank_ == 0)
       {
         PETScWrappers::MPI::Vector bc(MPI_COMM_SELF, n_, n_), xc(MPI_COMM_SELF, n_, n_);
-        PetscScalar *a;
+        PetscScalar               *a;
         VecGetArray(bc, &a);
         for (size_type g = 0; g < n_; ++g)
           a[canonical_[g]] = constrained_[canonical_[g]] ? 0. : bg[g];
@@ -245,8 +252,15 @@ namespace cairn::fem
   {
     AssertThrow(owned.size() == n_owned_, ExcMessage("CanonicalDirectSolver: wrong size"));
     std::vector<double> global(rank_ == 0 ? n_ : 0);
-    MPI_Gatherv(owned.data(), static_cast<int>(owned.size()), MPI_DOUBLE, global.data(),
-                counts_.data(), offsets_.data(), MPI_DOUBLE, 0, comm_);
+    MPI_Gatherv(owned.data(),
+                static_cast<int>(owned.size()),
+                MPI_DOUBLE,
+                global.data(),
+                counts_.data(),
+                offsets_.data(),
+                MPI_DOUBLE,
+                0,
+                comm_);
     return global;
   }
 
@@ -254,8 +268,15 @@ namespace cairn::fem
   CanonicalDirectSolver::scatter(const std::vector<double> &global) const
   {
     std::vector<double> owned(n_owned_);
-    MPI_Scatterv(global.data(), counts_.data(), offsets_.data(), MPI_DOUBLE, owned.data(),
-                 static_cast<int>(owned.size()), MPI_DOUBLE, 0, comm_);
+    MPI_Scatterv(global.data(),
+                 counts_.data(),
+                 offsets_.data(),
+                 MPI_DOUBLE,
+                 owned.data(),
+                 static_cast<int>(owned.size()),
+                 MPI_DOUBLE,
+                 0,
+                 comm_);
     return owned;
   }
 } // namespace cairn::fem

@@ -2,7 +2,6 @@
 
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/types.h>
-
 #include <deal.II/lac/petsc_solver.h>
 #include <deal.II/lac/petsc_sparse_matrix.h>
 #include <deal.II/lac/petsc_vector.h>
@@ -60,36 +59,46 @@ namespace cairn::fem
      * their dof indices (`dofs_per_cell` per cell, in the cells' order), its owned indices
      * and the constrained indices it knows of (duplicates across ranks allowed).
      */
-    void reinit(const std::vector<CellKey>   &cells,
-                const std::vector<size_type> &cell_dofs,
-                unsigned int                  dofs_per_cell,
-                size_type                     n_dofs,
-                const dealii::IndexSet       &owned,
-                const std::vector<size_type> &constrained);
+    void
+    reinit(const std::vector<CellKey>   &cells,
+           const std::vector<size_type> &cell_dofs,
+           unsigned int                  dofs_per_cell,
+           size_type                     n_dofs,
+           const dealii::IndexSet       &owned,
+           const std::vector<size_type> &constrained);
 
     /// Sums the matrix contributions (canonically, on rank 0) and factorizes. Collective.
     /// Returns false on every rank if the factorization failed.
-    bool factorize(const std::vector<MatrixEntry> &contributions);
+    bool
+    factorize(const std::vector<MatrixEntry> &contributions);
 
     /// The canonical sum of vector contributions, this rank's owned part (dense, in owned
     /// order). Collective.
-    std::vector<double> sum(const std::vector<VectorEntry> &contributions) const;
+    std::vector<double>
+    sum(const std::vector<VectorEntry> &contributions) const;
 
     /// x = A^-1 b, both this rank's owned part. Collective; false on every rank if the
     /// solve failed.
-    bool solve(const std::vector<double> &b, std::vector<double> &x);
+    bool
+    solve(const std::vector<double> &b, std::vector<double> &x);
 
-    double factorization_seconds() const { return factorization_seconds_; }
+    double
+    factorization_seconds() const
+    {
+      return factorization_seconds_;
+    }
 
   private:
     /// Rank 0: the global vector in deal.II's numbering from every rank's owned part.
-    std::vector<double> gather(const std::vector<double> &owned) const;
+    std::vector<double>
+    gather(const std::vector<double> &owned) const;
     /// Every rank's owned part of a global vector held by rank 0.
-    std::vector<double> scatter(const std::vector<double> &global) const;
+    std::vector<double>
+    scatter(const std::vector<double> &global) const;
 
     MPI_Comm               comm_;
-    int                    rank_ = 0;
-    size_type              n_    = 0;
+    int                    rank_    = 0;
+    size_type              n_       = 0;
     size_type              n_owned_ = 0;
     std::vector<int>       counts_, offsets_; ///< rank 0: owned sizes and first indices
     std::vector<size_type> canonical_;        ///< rank 0: deal.II index -> canonical index

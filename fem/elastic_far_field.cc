@@ -4,32 +4,24 @@
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/utilities.h>
-
 #include <deal.II/dofs/dof_tools.h>
-
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
-
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/manifold_lib.h>
 #include <deal.II/grid/tria.h>
-
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/petsc_precondition.h>
 #include <deal.II/lac/petsc_solver.h>
-
-#include <petscsys.h>
-#include <petscvec.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparsity_tools.h>
-
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools.h>
 #include <deal.II/numerics/vector_tools_evaluate.h>
 
-#include "kirsch.h"
-#include "dem/lab/moduli.h"
+#include <petscsys.h>
+#include <petscvec.h>
 
 #include <algorithm>
 #include <array>
@@ -38,6 +30,9 @@
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+
+#include "dem/lab/moduli.h"
+#include "kirsch.h"
 
 namespace cairn::fem
 {
@@ -106,8 +101,7 @@ namespace cairn::fem
     if (name == "kirsch")
       return OuterBoundary::kirsch;
     input_error("In-situ stress/outer boundary",
-                "unknown boundary type '" + name +
-                  "' (expected traction, rollers or kirsch)");
+                "unknown boundary type '" + name + "' (expected traction, rollers or kirsch)");
   }
 
   void
@@ -115,87 +109,130 @@ namespace cairn::fem
   {
     const ElasticFarFieldParameters d;
     prm.enter_subsection("Geometry");
-    prm.declare_entry("hole radius", num(d.hole_radius), Patterns::Double(),
+    prm.declare_entry("hole radius",
+                      num(d.hole_radius),
+                      Patterns::Double(),
                       "Radius a of the circular hole, centred at the origin [m]");
-    prm.declare_entry("box width", num(d.box_width), Patterns::Double(),
+    prm.declare_entry("box width",
+                      num(d.box_width),
+                      Patterns::Double(),
                       "Width of the rectangular far-field box [m]");
-    prm.declare_entry("box height", num(d.box_height), Patterns::Double(),
+    prm.declare_entry("box height",
+                      num(d.box_height),
+                      Patterns::Double(),
                       "Height of the rectangular far-field box [m]");
     prm.leave_subsection();
 
     prm.enter_subsection("Material");
-    prm.declare_entry("Young's modulus", num(d.youngs_modulus),
-                      Patterns::Double(), "Plane-strain Young's modulus E [Pa]");
-    prm.declare_entry("Poisson's ratio", num(d.poisson_ratio),
-                      Patterns::Double(), "Poisson's ratio nu, in (-1, 0.5)");
-    prm.declare_entry("moduli", "plane strain", Patterns::Anything(),
+    prm.declare_entry("Young's modulus",
+                      num(d.youngs_modulus),
+                      Patterns::Double(),
+                      "Plane-strain Young's modulus E [Pa]");
+    prm.declare_entry("Poisson's ratio",
+                      num(d.poisson_ratio),
+                      Patterns::Double(),
+                      "Poisson's ratio nu, in (-1, 0.5)");
+    prm.declare_entry("moduli",
+                      "plane strain",
+                      Patterns::Anything(),
                       "plane strain: E, nu are 3D moduli used in plane strain; "
                       "2D assembly: E, nu are measured on a 2D particle "
                       "assembly and converted (REFERENCE.md 3.4)");
     prm.leave_subsection();
 
     prm.enter_subsection("In-situ stress");
-    prm.declare_entry("sigma1", num(d.sigma1), Patterns::Double(),
+    prm.declare_entry("sigma1",
+                      num(d.sigma1),
+                      Patterns::Double(),
                       "Major principal in-situ stress, compression positive "
                       "[Pa]");
-    prm.declare_entry("sigma3", num(d.sigma3), Patterns::Double(),
+    prm.declare_entry("sigma3",
+                      num(d.sigma3),
+                      Patterns::Double(),
                       "Minor principal in-situ stress, compression positive "
                       "[Pa]");
-    prm.declare_entry("sigma1 angle", num(d.sigma1_angle), Patterns::Double(),
+    prm.declare_entry("sigma1 angle",
+                      num(d.sigma1_angle),
+                      Patterns::Double(),
                       "Direction of sigma1, counter-clockwise from horizontal "
                       "[deg]");
-    prm.declare_entry("outer boundary", "traction", Patterns::Anything(),
+    prm.declare_entry("outer boundary",
+                      "traction",
+                      Patterns::Anything(),
                       "traction (in-situ tractions held) | rollers (zero "
                       "normal displacement) | kirsch (tractions of the Kirsch "
                       "field: verification only)");
     prm.leave_subsection();
 
     prm.enter_subsection("Excavation");
-    prm.declare_entry("final relaxation", num(d.final_relaxation),
+    prm.declare_entry("final relaxation",
+                      num(d.final_relaxation),
                       Patterns::Double(),
                       "Fraction of the in-situ hole traction released at the "
                       "last stage, in [0, 1]");
-    prm.declare_entry("stages", num(d.n_stages), Patterns::Integer(),
+    prm.declare_entry("stages",
+                      num(d.n_stages),
+                      Patterns::Integer(),
                       "Number of stages; stage k releases final relaxation * "
                       "k / stages");
     prm.leave_subsection();
 
     prm.enter_subsection("Mesh");
-    prm.declare_entry("degree", num(d.degree), Patterns::Integer(),
+    prm.declare_entry("degree",
+                      num(d.degree),
+                      Patterns::Integer(),
                       "Degree of the FE_Q elements and of the mapping (1, 2)");
-    prm.declare_entry("cells around hole", num(d.cells_around_hole),
+    prm.declare_entry("cells around hole",
+                      num(d.cells_around_hole),
                       Patterns::Integer(),
                       "Coarse cells around the hole, a multiple of 8");
-    prm.declare_entry("radial ratio", num(d.radial_ratio), Patterns::Double(),
+    prm.declare_entry("radial ratio",
+                      num(d.radial_ratio),
+                      Patterns::Double(),
                       "Growth ratio of the coarse rings (> 1); 0: chosen so "
                       "that cells at the hole are square");
-    prm.declare_entry("global refinements", num(d.global_refinements),
-                      Patterns::Integer(), "Global refinements of the coarse "
-                                           "graded mesh");
+    prm.declare_entry("global refinements",
+                      num(d.global_refinements),
+                      Patterns::Integer(),
+                      "Global refinements of the coarse "
+                      "graded mesh");
     prm.leave_subsection();
 
     prm.enter_subsection("Solver");
-    prm.declare_entry("method", "cg amg", Patterns::Anything(),
+    prm.declare_entry("method",
+                      "cg amg",
+                      Patterns::Anything(),
                       "cg amg: CG with BoomerAMG (hypre), preconditioner kept "
                       "for re-solves; direct: MUMPS Cholesky factorization "
                       "kept for re-solves");
-    prm.declare_entry("relative tolerance", num(d.relative_tolerance),
+    prm.declare_entry("relative tolerance",
+                      num(d.relative_tolerance),
                       Patterns::Double(),
                       "CG stops at this residual relative to the rhs");
-    prm.declare_entry("max iterations", num(d.max_iterations),
-                      Patterns::Integer(), "CG iteration limit");
-    prm.declare_entry("amg strong threshold", num(d.amg_strong_threshold),
-                      Patterns::Double(), "BoomerAMG strong threshold");
-    prm.declare_entry("amg options", d.amg_options, Patterns::Anything(),
+    prm.declare_entry("max iterations",
+                      num(d.max_iterations),
+                      Patterns::Integer(),
+                      "CG iteration limit");
+    prm.declare_entry("amg strong threshold",
+                      num(d.amg_strong_threshold),
+                      Patterns::Double(),
+                      "BoomerAMG strong threshold");
+    prm.declare_entry("amg options",
+                      d.amg_options,
+                      Patterns::Anything(),
                       "Extra PETSc options for BoomerAMG, e.g. "
                       "-pc_hypre_boomeramg_interp_type ext+i");
     prm.leave_subsection();
 
     prm.enter_subsection("Output");
-    prm.declare_entry("write vtu", d.write_vtu ? "true" : "false",
-                      Patterns::Bool(), "Write .pvtu/.pvd per stage");
-    prm.declare_entry("write csv", d.write_csv ? "true" : "false",
-                      Patterns::Bool(), "Write hole_wall.csv at the last stage");
+    prm.declare_entry("write vtu",
+                      d.write_vtu ? "true" : "false",
+                      Patterns::Bool(),
+                      "Write .pvtu/.pvd per stage");
+    prm.declare_entry("write csv",
+                      d.write_csv ? "true" : "false",
+                      Patterns::Bool(),
+                      "Write hole_wall.csv at the last stage");
     prm.leave_subsection();
   }
 
@@ -205,8 +242,7 @@ namespace cairn::fem
     auto get_int = [&](const std::string &path, const std::string &name) {
       const long v = prm.get_integer(name);
       if (v < 0)
-        input_error(path + "/" + name, "must be non-negative, got " +
-                                          std::to_string(v));
+        input_error(path + "/" + name, "must be non-negative, got " + std::to_string(v));
       return static_cast<unsigned int>(v);
     };
 
@@ -248,8 +284,7 @@ namespace cairn::fem
     else if (method == "direct")
       solver_method = SolverMethod::direct;
     else
-      input_error("Solver/method", "unknown method '" + method +
-                                     "' (expected cg amg or direct)");
+      input_error("Solver/method", "unknown method '" + method + "' (expected cg amg or direct)");
     relative_tolerance   = prm.get_double("relative tolerance");
     max_iterations       = get_int("Solver", "max iterations");
     amg_strong_threshold = prm.get_double("amg strong threshold");
@@ -269,17 +304,16 @@ namespace cairn::fem
         const double nu2 = poisson_ratio;
         if (!(nu2 > -0.5 && nu2 < 1.))
           input_error("Material/Poisson's ratio",
-                      "a 2D assembly ratio must be in (-0.5, 1), got " +
-                        num(nu2));
-        const dem::Moduli ps =
-          dem::plane_strain_moduli({youngs_modulus, poisson_ratio});
-        youngs_modulus = ps.youngs_modulus;
-        poisson_ratio  = ps.poisson_ratio;
+                      "a 2D assembly ratio must be in (-0.5, 1), got " + num(nu2));
+        const dem::Moduli ps = dem::plane_strain_moduli({youngs_modulus, poisson_ratio});
+        youngs_modulus       = ps.youngs_modulus;
+        poisson_ratio        = ps.poisson_ratio;
       }
     else if (m != "plane strain")
-      input_error("Material/moduli", "unknown value '" + m +
-                                       "' (expected plane strain or 2D "
-                                       "assembly)");
+      input_error("Material/moduli",
+                  "unknown value '" + m +
+                    "' (expected plane strain or 2D "
+                    "assembly)");
     validate();
   }
 
@@ -287,52 +321,41 @@ namespace cairn::fem
   ElasticFarFieldParameters::validate() const
   {
     if (!(hole_radius > 0.))
-      input_error("Geometry/hole radius",
-                  "must be positive, got " + num(hole_radius));
+      input_error("Geometry/hole radius", "must be positive, got " + num(hole_radius));
     if (!(box_width > 0.))
-      input_error("Geometry/box width",
-                  "must be positive, got " + num(box_width));
+      input_error("Geometry/box width", "must be positive, got " + num(box_width));
     if (!(box_height > 0.))
-      input_error("Geometry/box height",
-                  "must be positive, got " + num(box_height));
+      input_error("Geometry/box height", "must be positive, got " + num(box_height));
     if (!(1.2 * hole_radius < 0.5 * std::min(box_width, box_height)))
       input_error("Geometry/hole radius",
                   "the hole must fit in the box with a margin (1.2 a < "
                   "min(width, height)/2), got a = " +
-                    num(hole_radius) + " in " + num(box_width) + " x " +
-                    num(box_height));
-    if (band_outer != 0. && !(band_outer > hole_radius &&
-                              band_outer < 0.5 * std::min(box_width, box_height)))
+                    num(hole_radius) + " in " + num(box_width) + " x " + num(box_height));
+    if (band_outer != 0. &&
+        !(band_outer > hole_radius && band_outer < 0.5 * std::min(box_width, box_height)))
       input_error("Coupling/band outer radius",
                   "must lie between the band's inner radius " + num(hole_radius) +
                     " and the box, got " + num(band_outer));
     if (!(youngs_modulus > 0.))
-      input_error("Material/Young's modulus",
-                  "must be positive, got " + num(youngs_modulus));
+      input_error("Material/Young's modulus", "must be positive, got " + num(youngs_modulus));
     if (!(poisson_ratio > -1. && poisson_ratio < 0.5))
-      input_error("Material/Poisson's ratio",
-                  "must be in (-1, 0.5), got " + num(poisson_ratio));
+      input_error("Material/Poisson's ratio", "must be in (-1, 0.5), got " + num(poisson_ratio));
     if (sigma3 > sigma1)
       input_error("In-situ stress/sigma3",
-                  "must not exceed sigma1 (" + num(sigma1) + "), got " +
-                    num(sigma3));
+                  "must not exceed sigma1 (" + num(sigma1) + "), got " + num(sigma3));
     if (!(final_relaxation >= 0. && final_relaxation <= 1.))
-      input_error("Excavation/final relaxation",
-                  "must be in [0, 1], got " + num(final_relaxation));
+      input_error("Excavation/final relaxation", "must be in [0, 1], got " + num(final_relaxation));
     if (n_stages < 1)
       input_error("Excavation/stages", "must be at least 1, got 0");
     if (degree < 1 || degree > 4)
       input_error("Mesh/degree", "must be 1..4, got " + num(degree));
     if (cells_around_hole < 8 || cells_around_hole % 8 != 0)
       input_error("Mesh/cells around hole",
-                  "must be a positive multiple of 8, got " +
-                    num(cells_around_hole));
+                  "must be a positive multiple of 8, got " + num(cells_around_hole));
     if (radial_ratio != 0. && !(radial_ratio > 1.))
-      input_error("Mesh/radial ratio",
-                  "must be 0 (automatic) or > 1, got " + num(radial_ratio));
+      input_error("Mesh/radial ratio", "must be 0 (automatic) or > 1, got " + num(radial_ratio));
     if (!(relative_tolerance > 0. && relative_tolerance < 1.))
-      input_error("Solver/relative tolerance",
-                  "must be in (0, 1), got " + num(relative_tolerance));
+      input_error("Solver/relative tolerance", "must be in (0, 1), got " + num(relative_tolerance));
     if (max_iterations < 1)
       input_error("Solver/max iterations", "must be at least 1, got 0");
   }
@@ -346,15 +369,14 @@ namespace cairn::fem
   double
   ElasticFarFieldParameters::lame_lambda() const
   {
-    return youngs_modulus * poisson_ratio /
-           ((1. + poisson_ratio) * (1. - 2. * poisson_ratio));
+    return youngs_modulus * poisson_ratio / ((1. + poisson_ratio) * (1. - 2. * poisson_ratio));
   }
 
   SymmetricTensor<2, 2>
   ElasticFarFieldParameters::in_situ_stress() const
   {
-    KirschSolution k{hole_radius, sigma1, sigma3, sigma1_angle * pi / 180.,
-                     shear_modulus(), poisson_ratio};
+    KirschSolution k{
+      hole_radius, sigma1, sigma3, sigma1_angle * pi / 180., shear_modulus(), poisson_ratio};
     return k.far_field_stress();
   }
 
@@ -396,11 +418,9 @@ namespace cairn::fem
     const double       hw = 0.5 * prm_.box_width, hh = 0.5 * prm_.box_height;
     const double       R  = std::min(hw, hh);
     const unsigned int nt = prm_.cells_around_hole;
-    const double q0 = prm_.radial_ratio > 0. ? prm_.radial_ratio :
-                                               1. + 2. * pi / nt;
+    const double       q0 = prm_.radial_ratio > 0. ? prm_.radial_ratio : 1. + 2. * pi / nt;
     const unsigned int m =
-      std::max(1u, static_cast<unsigned int>(
-                     std::ceil(std::log(R / a) / std::log(q0) - 1e-9)));
+      std::max(1u, static_cast<unsigned int>(std::ceil(std::log(R / a) / std::log(q0) - 1e-9)));
     const double q = std::pow(R / a, 1. / m);
 
     std::vector<Point<dim>> vertices;
@@ -432,7 +452,7 @@ namespace cairn::fem
       for (unsigned int j = 0; j < nt; ++j)
         {
           // x_ref along r, y_ref along theta: positive orientation.
-          CellData<dim> cell;
+          CellData<dim>      cell;
           const unsigned int j1 = (j + 1) % nt;
           cell.vertices[0]      = k * nt + j;
           cell.vertices[1]      = (k + 1) * nt + j;
@@ -493,13 +513,19 @@ namespace cairn::fem
       {
         const FEValuesExtractors::Scalar ux(0), uy(1);
         for (const types::boundary_id id : {1, 2})
-          VectorTools::interpolate_boundary_values(
-            mapping_, dof_handler_, id, Functions::ZeroFunction<dim>(dim),
-            constraints_, fe_.component_mask(ux));
+          VectorTools::interpolate_boundary_values(mapping_,
+                                                   dof_handler_,
+                                                   id,
+                                                   Functions::ZeroFunction<dim>(dim),
+                                                   constraints_,
+                                                   fe_.component_mask(ux));
         for (const types::boundary_id id : {3, 4})
-          VectorTools::interpolate_boundary_values(
-            mapping_, dof_handler_, id, Functions::ZeroFunction<dim>(dim),
-            constraints_, fe_.component_mask(uy));
+          VectorTools::interpolate_boundary_values(mapping_,
+                                                   dof_handler_,
+                                                   id,
+                                                   Functions::ZeroFunction<dim>(dim),
+                                                   constraints_,
+                                                   fe_.component_mask(uy));
       }
     else if (prm_.pin_corners)
       {
@@ -513,7 +539,7 @@ namespace cairn::fem
           if (!cell->is_artificial())
             for (const unsigned int v : cell->vertex_indices())
               {
-                const Point<dim> &x = cell->vertex(v);
+                const Point<dim>         &x = cell->vertex(v);
                 std::vector<unsigned int> comps;
                 if (x.distance(bl) < tol)
                   comps = {0, 1};
@@ -557,25 +583,23 @@ namespace cairn::fem
               fixed.push_back(i);
             }
         direct_ = std::make_unique<CanonicalDirectSolver>(comm_);
-        direct_->reinit(cells, cell_dofs, fe_.n_dofs_per_cell(), dof_handler_.n_dofs(),
-                        locally_owned_, fixed);
+        direct_->reinit(
+          cells, cell_dofs, fe_.n_dofs_per_cell(), dof_handler_.n_dofs(), locally_owned_, fixed);
       }
     else
       {
         DynamicSparsityPattern dsp(locally_relevant_);
         DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
-        SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_, comm_,
-                                                   locally_relevant_);
+        SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_, comm_, locally_relevant_);
         system_matrix_.reinit(locally_owned_, locally_owned_, dsp, comm_);
       }
     unit_rhs_.reinit(locally_owned_, comm_);
     solution_.reinit(locally_owned_, locally_relevant_, comm_);
     rpe_.reset();
 
-    pcout_ << "far field: " << triangulation_.n_global_active_cells()
-           << " cells, " << dof_handler_.n_dofs() << " dofs, Q"
-           << prm_.degree << ", " << Utilities::MPI::n_mpi_processes(comm_)
-           << " rank(s)" << std::endl;
+    pcout_ << "far field: " << triangulation_.n_global_active_cells() << " cells, "
+           << dof_handler_.n_dofs() << " dofs, Q" << prm_.degree << ", "
+           << Utilities::MPI::n_mpi_processes(comm_) << " rank(s)" << std::endl;
   }
 
   template <int dim>
@@ -584,8 +608,7 @@ namespace cairn::fem
   {
     // Hooke's law, plane strain: sigma = lambda tr(eps) I + 2 mu eps.
     const SymmetricTensor<2, dim> eps = symmetrize(grad_u);
-    return lame_lambda_ * trace(eps) * unit_symmetric_tensor<dim>() +
-           2. * mu_ * eps;
+    return lame_lambda_ * trace(eps) * unit_symmetric_tensor<dim>() + 2. * mu_ * eps;
   }
 
   template <int dim>
@@ -598,32 +621,39 @@ namespace cairn::fem
                            "traction-loaded body is free to move (singular)"));
     // The direct solve gets every contribution as it is, summed in a rank-independent
     // order (CanonicalDirectSolver); CG-AMG assembles into the distributed matrix.
-    const bool direct = static_cast<bool>(direct_);
+    const bool                                      direct = static_cast<bool>(direct_);
     std::vector<CanonicalDirectSolver::MatrixEntry> matrix_entries;
     std::vector<CanonicalDirectSolver::VectorEntry> rhs_entries;
     if (!direct)
       system_matrix_ = 0.;
     unit_rhs_ = 0.;
 
-    const QGauss<dim>     quad(prm_.degree + 1);
-    const QGauss<dim - 1> face_quad(prm_.degree + 1);
-    FEValues<dim>         fev(mapping_, fe_, quad,
+    const QGauss<dim>                    quad(prm_.degree + 1);
+    const QGauss<dim - 1>                face_quad(prm_.degree + 1);
+    FEValues<dim>                        fev(mapping_,
+                      fe_,
+                      quad,
                       update_values | update_gradients | update_quadrature_points |
                         update_JxW_values);
-    const bool band = prm_.band_outer > prm_.hole_radius;
-    FEFaceValues<dim>     fefv(mapping_, fe_, face_quad,
-                           update_values | update_quadrature_points |
-                             update_normal_vectors | update_JxW_values);
-    const FEValuesExtractors::Vector u(0);
-    const unsigned int               n = fe_.n_dofs_per_cell();
-    FullMatrix<double>               cell_matrix(n, n);
-    Vector<double>                   cell_rhs(n);
+    const bool                           band = prm_.band_outer > prm_.hole_radius;
+    FEFaceValues<dim>                    fefv(mapping_,
+                           fe_,
+                           face_quad,
+                           update_values | update_quadrature_points | update_normal_vectors |
+                             update_JxW_values);
+    const FEValuesExtractors::Vector     u(0);
+    const unsigned int                   n = fe_.n_dofs_per_cell();
+    FullMatrix<double>                   cell_matrix(n, n);
+    Vector<double>                       cell_rhs(n);
     std::vector<types::global_dof_index> dofs(n);
     std::vector<SymmetricTensor<2, dim>> eps(n);
     std::vector<double>                  div(n);
 
-    const KirschSolution kirsch{prm_.hole_radius, prm_.sigma1, prm_.sigma3,
-                                prm_.sigma1_angle * pi / 180., mu_,
+    const KirschSolution kirsch{prm_.hole_radius,
+                                prm_.sigma1,
+                                prm_.sigma3,
+                                prm_.sigma1_angle * pi / 180.,
+                                mu_,
                                 prm_.poisson_ratio};
 
     for (const auto &cell : dof_handler_.active_cell_iterators())
@@ -645,10 +675,7 @@ namespace cairn::fem
               for (unsigned int i = 0; i < n; ++i)
                 for (unsigned int j = 0; j <= i; ++j)
                   cell_matrix(i, j) +=
-                    alpha *
-                    (lame_lambda_ * div[i] * div[j] +
-                     2. * mu_ * (eps[i] * eps[j])) *
-                    jxw;
+                    alpha * (lame_lambda_ * div[i] * div[j] + 2. * mu_ * (eps[i] * eps[j])) * jxw;
               if (band && alpha < 1.)
                 {
                   // Weighted in-situ stress: the right-hand side is
@@ -671,8 +698,7 @@ namespace cairn::fem
 
           for (const auto &face : cell->face_iterators())
             if (face->at_boundary() &&
-                (face->boundary_id() == 0 ||
-                 prm_.outer_boundary == OuterBoundary::kirsch))
+                (face->boundary_id() == 0 || prm_.outer_boundary == OuterBoundary::kirsch))
               {
                 fefv.reinit(cell, face);
                 for (unsigned int qp = 0; qp < face_quad.size(); ++qp)
@@ -687,13 +713,10 @@ namespace cairn::fem
                     else
                       {
                         if constexpr (dim == 2)
-                          traction = (kirsch.stress(fefv.quadrature_point(qp)) -
-                                      sigma0_) *
-                                     nrm;
+                          traction = (kirsch.stress(fefv.quadrature_point(qp)) - sigma0_) * nrm;
                       }
                     for (unsigned int i = 0; i < n; ++i)
-                      cell_rhs(i) += traction *
-                                     fefv[u].value(i, qp) * fefv.JxW(qp);
+                      cell_rhs(i) += traction * fefv[u].value(i, qp) * fefv.JxW(qp);
                   }
               }
           cell->get_dof_indices(dofs);
@@ -709,8 +732,8 @@ namespace cairn::fem
                   rhs_entries.push_back({dofs[i], cell_rhs(i)});
               }
           else
-            constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs,
-                                                    system_matrix_, unit_rhs_);
+            constraints_.distribute_local_to_global(
+              cell_matrix, cell_rhs, dofs, system_matrix_, unit_rhs_);
         }
     if (direct)
       set_owned_values(unit_rhs_, direct_->sum(rhs_entries), false);
@@ -726,47 +749,47 @@ namespace cairn::fem
         Utilities::MPI::RemotePointEvaluation<dim> rpe(1e-6, true);
         rpe.reinit(spring_points_, triangulation_, mapping_);
         if (Utilities::MPI::min(rpe.all_points_found() ? 1 : 0, comm_) == 0)
-          throw std::invalid_argument(
-            "set_point_springs: a point lies outside the far-field mesh");
+          throw std::invalid_argument("set_point_springs: a point lies outside the far-field mesh");
         const unsigned int                   n = fe_.n_dofs_per_cell();
         FullMatrix<double>                   cell_matrix(n, n);
         std::vector<types::global_dof_index> dofs(n);
         std::vector<double>                  buffer;
         std::vector<double>                  phi(n);
-        const auto fn = [&](const ArrayView<const double> &k,
-                            const typename Utilities::MPI::RemotePointEvaluation<
-                              dim>::CellData &cell_data) {
-          for (unsigned int c = 0; c < cell_data.cells.size(); ++c)
-            {
-              typename DoFHandler<dim>::active_cell_iterator cell(
-                &triangulation_, cell_data.cells[c].first,
-                cell_data.cells[c].second, &dof_handler_);
-              cell_matrix = 0.;
-              cell->get_dof_indices(dofs);
-              for (unsigned int p = cell_data.reference_point_ptrs[c];
-                   p < cell_data.reference_point_ptrs[c + 1]; ++p)
-                {
-                  for (unsigned int i = 0; i < n; ++i)
-                    phi[i] = fe_.shape_value(i, cell_data.reference_point_values[p]);
-                  for (unsigned int i = 0; i < n; ++i)
-                    for (unsigned int j = 0; j < n; ++j)
-                      if (fe_.system_to_component_index(i).first ==
-                          fe_.system_to_component_index(j).first)
-                        {
-                          // Direct: one contribution per point (the order of the points
-                          // in a cell depends on the ranks that passed them).
-                          if (!direct)
-                            cell_matrix(i, j) += k[p] * phi[i] * phi[j];
-                          else if (!constraints_.is_constrained(dofs[i]) &&
-                                   !constraints_.is_constrained(dofs[j]))
-                            matrix_entries.push_back({dofs[i], dofs[j], k[p] * phi[i] * phi[j]});
-                        }
-                }
-              if (!direct)
-                constraints_.distribute_local_to_global(cell_matrix, dofs,
-                                                        system_matrix_);
-            }
-        };
+        const auto                           fn =
+          [&](const ArrayView<const double>                                       &k,
+              const typename Utilities::MPI::RemotePointEvaluation<dim>::CellData &cell_data) {
+            for (unsigned int c = 0; c < cell_data.cells.size(); ++c)
+              {
+                typename DoFHandler<dim>::active_cell_iterator cell(&triangulation_,
+                                                                    cell_data.cells[c].first,
+                                                                    cell_data.cells[c].second,
+                                                                    &dof_handler_);
+                cell_matrix = 0.;
+                cell->get_dof_indices(dofs);
+                for (unsigned int p = cell_data.reference_point_ptrs[c];
+                     p < cell_data.reference_point_ptrs[c + 1];
+                     ++p)
+                  {
+                    for (unsigned int i = 0; i < n; ++i)
+                      phi[i] = fe_.shape_value(i, cell_data.reference_point_values[p]);
+                    for (unsigned int i = 0; i < n; ++i)
+                      for (unsigned int j = 0; j < n; ++j)
+                        if (fe_.system_to_component_index(i).first ==
+                            fe_.system_to_component_index(j).first)
+                          {
+                            // Direct: one contribution per point (the order of the points
+                            // in a cell depends on the ranks that passed them).
+                            if (!direct)
+                              cell_matrix(i, j) += k[p] * phi[i] * phi[j];
+                            else if (!constraints_.is_constrained(dofs[i]) &&
+                                     !constraints_.is_constrained(dofs[j]))
+                              matrix_entries.push_back({dofs[i], dofs[j], k[p] * phi[i] * phi[j]});
+                          }
+                  }
+                if (!direct)
+                  constraints_.distribute_local_to_global(cell_matrix, dofs, system_matrix_);
+              }
+          };
         rpe.template process_and_evaluate<double>(spring_k_, buffer, fn);
         if (!direct)
           system_matrix_.compress(VectorOperation::add);
@@ -778,12 +801,10 @@ namespace cairn::fem
         LA::MPI::PreconditionAMG::AdditionalData data;
         data.symmetric_operator = true;
         data.strong_threshold   = prm_.amg_strong_threshold;
-        data.max_row_sum = 0.9;
+        data.max_row_sum        = 0.9;
         if (!prm_.amg_options.empty())
-          AssertThrow(PetscOptionsInsertString(nullptr,
-                                               prm_.amg_options.c_str()) == 0,
-                      ExcMessage("Solver/amg options: PETSc rejected '" +
-                                 prm_.amg_options + "'"));
+          AssertThrow(PetscOptionsInsertString(nullptr, prm_.amg_options.c_str()) == 0,
+                      ExcMessage("Solver/amg options: PETSc rejected '" + prm_.amg_options + "'"));
         preconditioner_ = std::make_unique<LA::MPI::PreconditionAMG>();
         preconditioner_->initialize(system_matrix_, data);
       }
@@ -807,7 +828,7 @@ namespace cairn::fem
   {
     LA::MPI::Vector rhs(unit_rhs_);
     rhs *= lambda;
-    LA::MPI::Vector x = make_rhs();
+    LA::MPI::Vector  x = make_rhs();
     const SolveStats s = solve(rhs, x);
     set_solution(x);
     return s;
@@ -817,11 +838,10 @@ namespace cairn::fem
   SolveStats
   ElasticFarField<dim>::solve(const LA::MPI::Vector &rhs, LA::MPI::Vector &x)
   {
-    AssertThrow(preconditioner_ || direct_,
-                ExcMessage("call assemble() before solve()"));
-    Timer              clock;
-    SolveStats         stats;
-    std::string        failure;
+    AssertThrow(preconditioner_ || direct_, ExcMessage("call assemble() before solve()"));
+    Timer       clock;
+    SolveStats  stats;
+    std::string failure;
     {
       // The failure is thrown after the timer's scope: leaving a TimerOutput section while
       // an exception unwinds prints a deadlock warning of several lines on every rank.
@@ -843,8 +863,7 @@ namespace cairn::fem
           // tolerance relative to |P^-1 b|.
           LA::MPI::Vector pb(rhs);
           preconditioner_->vmult(pb, rhs);
-          SolverControl control(prm_.max_iterations,
-                                prm_.relative_tolerance * pb.l2_norm());
+          SolverControl control(prm_.max_iterations, prm_.relative_tolerance * pb.l2_norm());
           LA::SolverCG  cg(control, comm_);
           try
             {
@@ -884,10 +903,11 @@ namespace cairn::fem
     // [A 0 -Sy; 0 A Sx; -Sy Sx Srr] (cx, cy, omega) = (Ux, Uy, Urot).
     LA::MPI::Vector ghosted(locally_owned_, locally_relevant_, comm_);
     ghosted = x;
-    const QGauss<dim> quad(prm_.degree + 1);
-    FEValues<dim>     fev(mapping_, fe_, quad,
-                      update_values | update_quadrature_points |
-                        update_JxW_values);
+    const QGauss<dim>                quad(prm_.degree + 1);
+    FEValues<dim>                    fev(mapping_,
+                      fe_,
+                      quad,
+                      update_values | update_quadrature_points | update_JxW_values);
     const FEValuesExtractors::Vector u(0);
     std::vector<Tensor<1, dim>>      uq(quad.size());
     std::vector<double>              s(7, 0.);
@@ -913,9 +933,9 @@ namespace cairn::fem
     FullMatrix<double> A(3, 3), Ainv(3, 3);
     A(0, 0) = s[0];
     A(0, 2) = A(2, 0) = -s[2];
-    A(1, 1) = s[0];
+    A(1, 1)           = s[0];
     A(1, 2) = A(2, 1) = s[1];
-    A(2, 2) = s[3];
+    A(2, 2)           = s[3];
     Ainv.invert(A);
     Vector<double> b(3), c(3);
     b(0) = s[4];
@@ -964,9 +984,8 @@ namespace cairn::fem
       {
         const double     lambda = prm_.final_relaxation * k / n;
         const SolveStats s      = solve(lambda);
-        pcout_ << "stage " << k << "/" << n << ": relaxation " << lambda
-               << ", " << s.iterations << " CG iterations, " << s.seconds
-               << " s" << std::endl;
+        pcout_ << "stage " << k << "/" << n << ": relaxation " << lambda << ", " << s.iterations
+               << " CG iterations, " << s.seconds << " s" << std::endl;
         if (prm_.write_vtu && !output_dir.empty())
           output_results(output_dir, k, lambda);
       }
@@ -987,7 +1006,7 @@ namespace cairn::fem
                            "setup()"));
     spring_points_ = points;
     spring_k_      = stiffness;
-    springs_ = Utilities::MPI::max(points.empty() ? 0 : 1, comm_) == 1;
+    springs_       = Utilities::MPI::max(points.empty() ? 0 : 1, comm_) == 1;
   }
 
   template <int dim>
@@ -996,35 +1015,30 @@ namespace cairn::fem
   {
     if (!(prm_.band_outer > prm_.hole_radius))
       return 1.;
-    const double t = (x.norm() - prm_.hole_radius) /
-                     (prm_.band_outer - prm_.hole_radius);
+    const double t = (x.norm() - prm_.hole_radius) / (prm_.band_outer - prm_.hole_radius);
     return std::min(1., std::max(0., t));
   }
 
   template <int dim>
   void
-  ElasticFarField<dim>::add_point_forces(
-    const std::vector<Point<dim>>     &points,
-    const std::vector<Tensor<1, dim>> &forces,
-    LA::MPI::Vector                   &rhs) const
+  ElasticFarField<dim>::add_point_forces(const std::vector<Point<dim>>     &points,
+                                         const std::vector<Tensor<1, dim>> &forces,
+                                         LA::MPI::Vector                   &rhs) const
   {
     AssertThrow(points.size() == forces.size(),
                 ExcMessage("add_point_forces: one force per point"));
     // Unique mapping: a point on a cell boundary is given to one cell only. Kept while no
     // rank's points change (the coupling passes the same points at every exchange).
-    const int changed =
-      (!force_rpe_ || force_rpe_points_ != points) ? 1 : 0;
+    const int changed = (!force_rpe_ || force_rpe_points_ != points) ? 1 : 0;
     if (Utilities::MPI::max(changed, comm_) == 1)
       {
-        force_rpe_ =
-          std::make_unique<Utilities::MPI::RemotePointEvaluation<dim>>(1e-6, true);
+        force_rpe_ = std::make_unique<Utilities::MPI::RemotePointEvaluation<dim>>(1e-6, true);
         force_rpe_->reinit(points, triangulation_, mapping_);
         force_rpe_points_ = points;
       }
     auto &rpe = *force_rpe_;
     if (Utilities::MPI::min(rpe.all_points_found() ? 1 : 0, comm_) == 0)
-      throw std::invalid_argument(
-        "add_point_forces: a point lies outside the far-field mesh");
+      throw std::invalid_argument("add_point_forces: a point lies outside the far-field mesh");
 
     const unsigned int                   n = fe_.n_dofs_per_cell();
     Vector<double>                       cell_rhs(n);
@@ -1033,33 +1047,34 @@ namespace cairn::fem
     // Direct: one contribution per point and dof, summed in a rank-independent order.
     const bool                                      direct = static_cast<bool>(direct_);
     std::vector<CanonicalDirectSolver::VectorEntry> entries;
-    const auto fn = [&](const ArrayView<const Tensor<1, dim>> &values,
-                        const typename Utilities::MPI::RemotePointEvaluation<
-                          dim>::CellData &cell_data) {
-      for (unsigned int c = 0; c < cell_data.cells.size(); ++c)
-        {
-          typename DoFHandler<dim>::active_cell_iterator cell(
-            &triangulation_, cell_data.cells[c].first,
-            cell_data.cells[c].second, &dof_handler_);
-          cell->get_dof_indices(dofs);
-          cell_rhs = 0.;
-          for (unsigned int p = cell_data.reference_point_ptrs[c];
-               p < cell_data.reference_point_ptrs[c + 1]; ++p)
-            for (unsigned int i = 0; i < n; ++i)
-              {
-                const unsigned int comp = fe_.system_to_component_index(i).first;
-                const double       v =
-                  values[p][comp] *
-                  fe_.shape_value(i, cell_data.reference_point_values[p]);
-                if (!direct)
-                  cell_rhs(i) += v;
-                else if (v != 0. && !constraints_.is_constrained(dofs[i]))
-                  entries.push_back({dofs[i], v});
-              }
-          if (!direct)
-            constraints_.distribute_local_to_global(cell_rhs, dofs, rhs);
-        }
-    };
+    const auto                                      fn =
+      [&](const ArrayView<const Tensor<1, dim>>                               &values,
+          const typename Utilities::MPI::RemotePointEvaluation<dim>::CellData &cell_data) {
+        for (unsigned int c = 0; c < cell_data.cells.size(); ++c)
+          {
+            typename DoFHandler<dim>::active_cell_iterator cell(&triangulation_,
+                                                                cell_data.cells[c].first,
+                                                                cell_data.cells[c].second,
+                                                                &dof_handler_);
+            cell->get_dof_indices(dofs);
+            cell_rhs = 0.;
+            for (unsigned int p = cell_data.reference_point_ptrs[c];
+                 p < cell_data.reference_point_ptrs[c + 1];
+                 ++p)
+              for (unsigned int i = 0; i < n; ++i)
+                {
+                  const unsigned int comp = fe_.system_to_component_index(i).first;
+                  const double       v =
+                    values[p][comp] * fe_.shape_value(i, cell_data.reference_point_values[p]);
+                  if (!direct)
+                    cell_rhs(i) += v;
+                  else if (v != 0. && !constraints_.is_constrained(dofs[i]))
+                    entries.push_back({dofs[i], v});
+                }
+            if (!direct)
+              constraints_.distribute_local_to_global(cell_rhs, dofs, rhs);
+          }
+      };
     rpe.template process_and_evaluate<Tensor<1, dim>>(forces, buffer, fn);
     if (direct)
       set_owned_values(rhs, direct_->sum(entries), true);
@@ -1070,7 +1085,7 @@ namespace cairn::fem
   template <int dim>
   void
   ElasticFarField<dim>::prepare_evaluation(const std::vector<Point<dim>> &points,
-                                           const char *caller) const
+                                           const char                    *caller) const
   {
     // The remote point evaluation is rebuilt only when some rank's points changed.
     const int changed = (!rpe_ || rpe_points_ != points) ? 1 : 0;
@@ -1087,8 +1102,7 @@ namespace cairn::fem
 
   template <int dim>
   std::vector<Tensor<1, dim>>
-  ElasticFarField<dim>::evaluate_displacement(
-    const std::vector<Point<dim>> &points) const
+  ElasticFarField<dim>::evaluate_displacement(const std::vector<Point<dim>> &points) const
   {
     TimerOutput::Scope t(timer_, "evaluate");
     prepare_evaluation(points, "evaluate_displacement");
@@ -1097,13 +1111,11 @@ namespace cairn::fem
 
   template <int dim>
   std::vector<SymmetricTensor<2, dim>>
-  ElasticFarField<dim>::evaluate_stress(
-    const std::vector<Point<dim>> &points) const
+  ElasticFarField<dim>::evaluate_stress(const std::vector<Point<dim>> &points) const
   {
     TimerOutput::Scope t(timer_, "evaluate");
     prepare_evaluation(points, "evaluate_stress");
-    const auto grads =
-      VectorTools::point_gradients<dim>(*rpe_, dof_handler_, solution_);
+    const auto grads = VectorTools::point_gradients<dim>(*rpe_, dof_handler_, solution_);
     std::vector<SymmetricTensor<2, dim>> sigma(grads.size());
     for (unsigned int p = 0; p < grads.size(); ++p)
       {
@@ -1121,13 +1133,14 @@ namespace cairn::fem
   ElasticFarField<dim>::compute_errors(
     const std::function<Tensor<1, dim>(const Point<dim> &)>          &u_exact,
     const std::function<SymmetricTensor<2, dim>(const Point<dim> &)> &s_exact,
-    const std::function<bool(const Point<dim> &)>                    &inside)
-    const
+    const std::function<bool(const Point<dim> &)>                    &inside) const
   {
-    const QGauss<dim> quad(prm_.degree + 2);
-    FEValues<dim>     fev(mapping_, fe_, quad,
-                      update_values | update_gradients |
-                        update_quadrature_points | update_JxW_values);
+    const QGauss<dim>                quad(prm_.degree + 2);
+    FEValues<dim>                    fev(mapping_,
+                      fe_,
+                      quad,
+                      update_values | update_gradients | update_quadrature_points |
+                        update_JxW_values);
     const FEValuesExtractors::Vector u(0);
     std::vector<Tensor<1, dim>>      uq(quad.size());
     std::vector<Tensor<2, dim>>      gq(quad.size());
@@ -1154,8 +1167,7 @@ namespace cairn::fem
             }
         }
     Utilities::MPI::sum(s, comm_, s);
-    return {std::sqrt(s[0]), std::sqrt(s[1]), std::sqrt(s[2]),
-            std::sqrt(s[3])};
+    return {std::sqrt(s[0]), std::sqrt(s[1]), std::sqrt(s[2]), std::sqrt(s[3])};
   }
 
   namespace
@@ -1175,9 +1187,8 @@ namespace cairn::fem
       {}
 
       void
-      evaluate_vector_field(
-        const DataPostprocessorInputs::Vector<dim> &in,
-        std::vector<Vector<double>> &out) const override
+      evaluate_vector_field(const DataPostprocessorInputs::Vector<dim> &in,
+                            std::vector<Vector<double>>                &out) const override
       {
         for (unsigned int q = 0; q < in.solution_gradients.size(); ++q)
           {
@@ -1187,14 +1198,13 @@ namespace cairn::fem
             const SymmetricTensor<2, dim> eps = symmetrize(g);
             // Compression positive for output, as at the user interface.
             const SymmetricTensor<2, dim> s =
-              -(sigma0_ + lambda_ * trace(eps) * unit_symmetric_tensor<dim>() +
-                2. * mu_ * eps);
+              -(sigma0_ + lambda_ * trace(eps) * unit_symmetric_tensor<dim>() + 2. * mu_ * eps);
             const auto ev = eigenvectors(s);
             out[q](0)     = s[0][0];
             out[q](1)     = s[1][1];
             out[q](2)     = s[0][1];
-            out[q](3)     = ev[0].first;         // sigma_1 (largest)
-            out[q](4)     = ev[dim - 1].first;   // sigma_3
+            out[q](3)     = ev[0].first;       // sigma_1 (largest)
+            out[q](4)     = ev[dim - 1].first; // sigma_3
             for (unsigned int d = 0; d < dim; ++d)
               out[q](5 + d) = ev[0].second[d]; // direction of sigma_1
           }
@@ -1203,8 +1213,7 @@ namespace cairn::fem
       std::vector<std::string>
       get_names() const override
       {
-        std::vector<std::string> n = {"stress_xx", "stress_yy", "stress_xy",
-                                      "sigma_1", "sigma_3"};
+        std::vector<std::string> n = {"stress_xx", "stress_yy", "stress_xy", "sigma_1", "sigma_3"};
         for (unsigned int d = 0; d < dim; ++d)
           n.emplace_back("sigma_1_direction");
         return n;
@@ -1213,8 +1222,8 @@ namespace cairn::fem
       std::vector<DataComponentInterpretation::DataComponentInterpretation>
       get_data_component_interpretation() const override
       {
-        std::vector<DataComponentInterpretation::DataComponentInterpretation>
-          v(5, DataComponentInterpretation::component_is_scalar);
+        std::vector<DataComponentInterpretation::DataComponentInterpretation> v(
+          5, DataComponentInterpretation::component_is_scalar);
         for (unsigned int d = 0; d < dim; ++d)
           v.push_back(DataComponentInterpretation::component_is_part_of_vector);
         return v;
@@ -1238,15 +1247,14 @@ namespace cairn::fem
                                        const unsigned int stage,
                                        const double       relaxation)
   {
-    TimerOutput::Scope t(timer_, "output");
+    TimerOutput::Scope       t(timer_, "output");
     StressPostprocessor<dim> stress(sigma0_, lame_lambda_, mu_);
     DataOut<dim>             data_out;
     data_out.attach_dof_handler(dof_handler_);
     const std::vector<std::string> names(dim, "displacement");
-    const std::vector<DataComponentInterpretation::DataComponentInterpretation>
-      interp(dim, DataComponentInterpretation::component_is_part_of_vector);
-    data_out.add_data_vector(solution_, names, DataOut<dim>::type_dof_data,
-                             interp);
+    const std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
+      dim, DataComponentInterpretation::component_is_part_of_vector);
+    data_out.add_data_vector(solution_, names, DataOut<dim>::type_dof_data, interp);
     data_out.add_data_vector(solution_, stress);
     Vector<float> subdomain(triangulation_.n_active_cells());
     subdomain = static_cast<float>(triangulation_.locally_owned_subdomain());
@@ -1257,11 +1265,9 @@ namespace cairn::fem
     DataOutBase::VtkFlags flags;
     flags.write_higher_order_cells = prm_.degree > 1;
     data_out.set_flags(flags);
-    data_out.build_patches(mapping_, prm_.degree,
-                           DataOut<dim>::curved_inner_cells);
+    data_out.build_patches(mapping_, prm_.degree, DataOut<dim>::curved_inner_cells);
     const std::string pvtu =
-      data_out.write_vtu_with_pvtu_record(dir + "/", "far_field", stage,
-                                          comm_, 3);
+      data_out.write_vtu_with_pvtu_record(dir + "/", "far_field", stage, comm_, 3);
     pvd_records_.emplace_back(relaxation, pvtu);
     if (Utilities::MPI::this_mpi_process(comm_) == 0)
       {
@@ -1275,16 +1281,16 @@ namespace cairn::fem
   ElasticFarField<dim>::write_hole_csv(const std::string &file) const
   {
     // Values at the support points of the hole faces, from the owning cell.
-    const std::vector<Point<dim - 1>> &unit = fe_.base_element(0)
-                                                .get_unit_face_support_points();
-    const Quadrature<dim - 1> q(unit);
-    FEFaceValues<dim>         fefv(mapping_, fe_, q,
-                           update_values | update_gradients |
-                             update_quadrature_points);
-    const FEValuesExtractors::Vector u(0);
-    std::vector<Tensor<1, dim>>      uq(q.size());
-    std::vector<Tensor<2, dim>>      gq(q.size());
-    std::vector<double> rows; // 7 values per point
+    const std::vector<Point<dim - 1>> &unit = fe_.base_element(0).get_unit_face_support_points();
+    const Quadrature<dim - 1>          q(unit);
+    FEFaceValues<dim>                  fefv(mapping_,
+                           fe_,
+                           q,
+                           update_values | update_gradients | update_quadrature_points);
+    const FEValuesExtractors::Vector   u(0);
+    std::vector<Tensor<1, dim>>        uq(q.size());
+    std::vector<Tensor<2, dim>>        gq(q.size());
+    std::vector<double>                rows; // 7 values per point
     for (const auto &cell : dof_handler_.active_cell_iterators())
       if (cell->is_locally_owned())
         for (const auto &face : cell->face_iterators())
@@ -1295,16 +1301,19 @@ namespace cairn::fem
               fefv[u].get_function_gradients(solution_, gq);
               for (unsigned int i = 0; i < q.size(); ++i)
                 {
-                  const Point<dim> &x  = fefv.quadrature_point(i);
-                  const double      th = std::atan2(x[1], x[0]);
+                  const Point<dim>     &x  = fefv.quadrature_point(i);
+                  const double          th = std::atan2(x[1], x[0]);
                   SymmetricTensor<2, 2> sig;
                   if constexpr (dim == 2)
                     sig = -(sigma0_ + stress_change(gq[i]));
                   const auto   p = to_polar(sig, th);
                   const double c = std::cos(th), s = std::sin(th);
                   rows.insert(rows.end(),
-                              {th * 180. / pi, x.norm(), p.sigma_r,
-                               p.sigma_theta, p.tau_rtheta,
+                              {th * 180. / pi,
+                               x.norm(),
+                               p.sigma_r,
+                               p.sigma_theta,
+                               p.tau_rtheta,
                                uq[i][0] * c + uq[i][1] * s,
                                -uq[i][0] * s + uq[i][1] * c});
                 }
@@ -1315,10 +1324,10 @@ namespace cairn::fem
     std::vector<std::array<double, 7>> merged;
     for (const auto &r : all)
       for (std::size_t i = 0; i + 7 <= r.size(); i += 7)
-        merged.push_back({{r[i], r[i + 1], r[i + 2], r[i + 3], r[i + 4],
-                           r[i + 5], r[i + 6]}});
+        merged.push_back({{r[i], r[i + 1], r[i + 2], r[i + 3], r[i + 4], r[i + 5], r[i + 6]}});
     std::sort(merged.begin(), merged.end());
-    merged.erase(std::unique(merged.begin(), merged.end(),
+    merged.erase(std::unique(merged.begin(),
+                             merged.end(),
                              [](const auto &x, const auto &y) {
                                return std::abs(x[0] - y[0]) < 1e-9;
                              }),

@@ -8,20 +8,14 @@
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/timer.h>
-
 #include <deal.II/distributed/tria.h>
-
 #include <deal.II/dofs/dof_handler.h>
-
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/mapping_q_cache.h>
-
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/generic_linear_algebra.h>
 #include <deal.II/lac/petsc_solver.h>
 #include <deal.II/lac/solver_control.h>
-
-#include "canonical_direct_solver.h"
 
 #include <mpi.h>
 
@@ -30,6 +24,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "canonical_direct_solver.h"
 
 namespace cairn::fem
 {
@@ -88,9 +84,9 @@ namespace cairn::fem
     double poisson_ratio  = 0.25;  ///< nu, in (-1, 0.5)
 
     // In-situ stress, compression positive
-    double        sigma1       = 20.e6; ///< major principal stress [Pa]
-    double        sigma3       = 10.e6; ///< minor principal stress [Pa]
-    double        sigma1_angle = 0.;    ///< from horizontal [deg]
+    double        sigma1         = 20.e6; ///< major principal stress [Pa]
+    double        sigma3         = 10.e6; ///< minor principal stress [Pa]
+    double        sigma1_angle   = 0.;    ///< from horizontal [deg]
     OuterBoundary outer_boundary = OuterBoundary::traction;
 
     // Excavation: the hole traction is released by lambda_k =
@@ -113,7 +109,7 @@ namespace cairn::fem
       std::string method         = "Solver/method";
       std::string max_iterations = "Solver/max iterations";
     } parameter_names;
-    unsigned int max_iterations     = 5000;
+    unsigned int max_iterations       = 5000;
     double       amg_strong_threshold = 0.5;
     std::string  amg_options; ///< extra PETSc options, e.g. hypre settings
 
@@ -151,7 +147,9 @@ namespace cairn::fem
   class SolveError : public std::runtime_error
   {
   public:
-    explicit SolveError(const std::string &what) : std::runtime_error(what) {}
+    explicit SolveError(const std::string &what)
+      : std::runtime_error(what)
+    {}
   };
 
   struct SolveStats
@@ -163,10 +161,10 @@ namespace cairn::fem
   /// L2 errors over a region, and the L2 norms of the reference there.
   struct FieldErrors
   {
-    double displacement = 0.; ///< ||u_h - u||_L2 [m^2... m * m]
+    double displacement      = 0.; ///< ||u_h - u||_L2 [m^2... m * m]
     double displacement_norm = 0.;
-    double stress      = 0.; ///< ||sigma_h - sigma||_L2 (Frobenius) [Pa m]
-    double stress_norm = 0.; ///< ||sigma - sigma_0||_L2: excavation change
+    double stress            = 0.; ///< ||sigma_h - sigma||_L2 (Frobenius) [Pa m]
+    double stress_norm       = 0.; ///< ||sigma - sigma_0||_L2: excavation change
   };
 
   /**
@@ -264,18 +262,13 @@ namespace cairn::fem
     /// points where `inside` is true.
     FieldErrors
     compute_errors(
-      const std::function<dealii::Tensor<1, dim>(const dealii::Point<dim> &)>
-        &u_exact,
-      const std::function<
-        dealii::SymmetricTensor<2, dim>(const dealii::Point<dim> &)>
-                                                           &sigma_exact,
+      const std::function<dealii::Tensor<1, dim>(const dealii::Point<dim> &)>          &u_exact,
+      const std::function<dealii::SymmetricTensor<2, dim>(const dealii::Point<dim> &)> &sigma_exact,
       const std::function<bool(const dealii::Point<dim> &)> &inside) const;
 
     /// Writes <dir>/far_field_<stage>.pvtu and appends to the .pvd record.
     void
-    output_results(const std::string &dir,
-                   unsigned int       stage,
-                   double             relaxation);
+    output_results(const std::string &dir, unsigned int stage, double relaxation);
     /// CSV of stresses (compression positive) and displacement along the hole
     /// wall, one row per hole-face support point: theta, r, sigma_r,
     /// sigma_theta, tau_rtheta, u_r, u_theta. Written by rank 0.
@@ -315,10 +308,10 @@ namespace cairn::fem
     dealii::SymmetricTensor<2, dim>
     stress_change(const dealii::Tensor<2, dim> &grad_u) const;
 
-    MPI_Comm                         comm_;
-    const ElasticFarFieldParameters  prm_;
-    dealii::ConditionalOStream       pcout_;
-    mutable dealii::TimerOutput      timer_;
+    MPI_Comm                        comm_;
+    const ElasticFarFieldParameters prm_;
+    dealii::ConditionalOStream      pcout_;
+    mutable dealii::TimerOutput     timer_;
 
     dealii::parallel::distributed::Triangulation<dim> triangulation_;
     dealii::MappingQCache<dim>                        mapping_;
@@ -328,9 +321,9 @@ namespace cairn::fem
     dealii::IndexSet                                  locally_relevant_;
     dealii::AffineConstraints<double>                 constraints_;
 
-    LA::MPI::SparseMatrix          system_matrix_;
-    LA::MPI::Vector                unit_rhs_; ///< lambda = 1
-    LA::MPI::Vector                solution_; ///< ghosted
+    LA::MPI::SparseMatrix                     system_matrix_;
+    LA::MPI::Vector                           unit_rhs_; ///< lambda = 1
+    LA::MPI::Vector                           solution_; ///< ghosted
     std::unique_ptr<LA::MPI::PreconditionAMG> preconditioner_;
     /// Solver/method = direct: assembly and solve in a rank-independent order (the same
     /// bits on any rank count and on every run).
@@ -340,23 +333,20 @@ namespace cairn::fem
     double                          lame_lambda_;
     double                          mu_;
 
-    mutable std::unique_ptr<
-      dealii::Utilities::MPI::RemotePointEvaluation<dim>>
-                                    rpe_;
-    mutable std::vector<dealii::Point<dim>> rpe_points_;
-    mutable std::unique_ptr<
-      dealii::Utilities::MPI::RemotePointEvaluation<dim>>
-                                    force_rpe_; ///< add_point_forces' unique mapping
+    mutable std::unique_ptr<dealii::Utilities::MPI::RemotePointEvaluation<dim>> rpe_;
+    mutable std::vector<dealii::Point<dim>>                                     rpe_points_;
+    mutable std::unique_ptr<dealii::Utilities::MPI::RemotePointEvaluation<dim>>
+                                            force_rpe_; ///< add_point_forces' unique mapping
     mutable std::vector<dealii::Point<dim>> force_rpe_points_;
     /// (Re)builds rpe_ for `points` if any rank's points changed; throws if one is outside.
-    void prepare_evaluation(const std::vector<dealii::Point<dim>> &points,
-                            const char *caller) const;
+    void
+    prepare_evaluation(const std::vector<dealii::Point<dim>> &points, const char *caller) const;
 
-    std::vector<dealii::Point<dim>>              spring_points_;
-    std::vector<double>                          spring_k_;
-    bool                                         springs_ = false;
-    SolveStats                                   last_solve_;
-    double                                       preconditioner_seconds_ = 0.;
+    std::vector<dealii::Point<dim>>             spring_points_;
+    std::vector<double>                         spring_k_;
+    bool                                        springs_ = false;
+    SolveStats                                  last_solve_;
+    double                                      preconditioner_seconds_ = 0.;
     std::vector<std::pair<double, std::string>> pvd_records_;
   };
 } // namespace cairn::fem

@@ -63,27 +63,23 @@ namespace cairn::fem
       const double s  = std::sin(2. * (theta - angle));
       const double f  = a * a / (2. * shear_modulus * r);
       const double a2 = a * a / (r * r);
-      return {-f * (P + Q * (4. * (1. - nu) - a2) * c),
-              f * Q * (2. * (1. - 2. * nu) + a2) * s};
+      return {-f * (P + Q * (4. * (1. - nu) - a2) * c), f * Q * (2. * (1. - 2. * nu) + a2) * s};
     }
 
     /// Total Cartesian stress, continuum convention (tension positive).
     dealii::SymmetricTensor<2, 2>
     stress(const dealii::Point<2> &x) const
     {
-      const double r  = x.norm();
-      const double th = std::atan2(x[1], x[0]);
-      const Polar  p  = polar_stress(r, th);
-      const double c = std::cos(th), s = std::sin(th);
+      const double                  r  = x.norm();
+      const double                  th = std::atan2(x[1], x[0]);
+      const Polar                   p  = polar_stress(r, th);
+      const double                  c = std::cos(th), s = std::sin(th);
       dealii::SymmetricTensor<2, 2> sigma;
       // Rotation of the polar components to x, y; sign flip to tension
       // positive.
-      sigma[0][0] = -(p.sigma_r * c * c + p.sigma_theta * s * s -
-                      2. * p.tau_rtheta * s * c);
-      sigma[1][1] = -(p.sigma_r * s * s + p.sigma_theta * c * c +
-                      2. * p.tau_rtheta * s * c);
-      sigma[0][1] = -((p.sigma_r - p.sigma_theta) * s * c +
-                      p.tau_rtheta * (c * c - s * s));
+      sigma[0][0] = -(p.sigma_r * c * c + p.sigma_theta * s * s - 2. * p.tau_rtheta * s * c);
+      sigma[1][1] = -(p.sigma_r * s * s + p.sigma_theta * c * c + 2. * p.tau_rtheta * s * c);
+      sigma[0][1] = -((p.sigma_r - p.sigma_theta) * s * c + p.tau_rtheta * (c * c - s * s));
       return sigma;
     }
 
@@ -91,7 +87,7 @@ namespace cairn::fem
     dealii::SymmetricTensor<2, 2>
     far_field_stress() const
     {
-      const double c = std::cos(angle), s = std::sin(angle);
+      const double                  c = std::cos(angle), s = std::sin(angle);
       dealii::SymmetricTensor<2, 2> sigma;
       sigma[0][0] = -(p1 * c * c + p3 * s * s);
       sigma[1][1] = -(p1 * s * s + p3 * c * c);
@@ -119,11 +115,8 @@ namespace cairn::fem
   to_polar(const dealii::SymmetricTensor<2, 2> &sigma, const double theta)
   {
     const double c = std::cos(theta), s = std::sin(theta);
-    return {sigma[0][0] * c * c + sigma[1][1] * s * s +
-              2. * sigma[0][1] * s * c,
-            sigma[0][0] * s * s + sigma[1][1] * c * c -
-              2. * sigma[0][1] * s * c,
-            (sigma[1][1] - sigma[0][0]) * s * c +
-              sigma[0][1] * (c * c - s * s)};
+    return {sigma[0][0] * c * c + sigma[1][1] * s * s + 2. * sigma[0][1] * s * c,
+            sigma[0][0] * s * s + sigma[1][1] * c * c - 2. * sigma[0][1] * s * c,
+            (sigma[1][1] - sigma[0][0]) * s * c + sigma[0][1] * (c * c - s * s)};
   }
 } // namespace cairn::fem

@@ -1,5 +1,6 @@
 #include "checkpoint.h"
 
+#include <cairn/revision.h>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -14,18 +15,23 @@
 
 #include "dem/error.h"
 
-#include <cairn/revision.h>
-
 namespace cairn
 {
-  ParameterBlock checkpoint_block(CheckpointSettings &s)
+  ParameterBlock
+  checkpoint_block(CheckpointSettings &s)
   {
     ParameterBlock b("Checkpoint");
-    b.add("interval steps", s.interval_steps, "0", dealii::Patterns::Integer(0),
+    b.add("interval steps",
+          s.interval_steps,
+          "0",
+          dealii::Patterns::Integer(0),
           "Write DIR/checkpoint/checkpoint.bin at the first safe point of "
           "the scene at least this many steps after the last one; 0 = "
           "not by steps. Resume with --resume DIR.");
-    b.add("interval minutes", s.interval_minutes, "0", dealii::Patterns::Double(0),
+    b.add("interval minutes",
+          s.interval_minutes,
+          "0",
+          dealii::Patterns::Double(0),
           "... or this many minutes of wall time after it; 0 = not by "
           "time. SIGTERM and SIGINT always write a final checkpoint.");
     return b;
@@ -33,17 +39,22 @@ namespace cairn
 
   namespace
   {
-    constexpr char          file_magic[8] = {'C', 'A', 'I', 'R', 'N', 'C', 'K', 'P'};
+    constexpr char file_magic[8] = {'C', 'A', 'I', 'R', 'N', 'C', 'K', 'P'};
     // Version 3: after the parameters the writer's git revision and the scene's phase.
     // Version 2 (no phase) and 1 (no revision either) are still read: checkpoints of the
     // scene's main loop.
-    constexpr std::uint32_t file_version  = 3;
+    constexpr std::uint32_t file_version = 3;
 
     volatile std::sig_atomic_t stop_signal = 0;
-    extern "C" void            on_stop_signal(int sig) { stop_signal = sig; }
+    extern "C" void
+    on_stop_signal(int sig)
+    {
+      stop_signal = sig;
+    }
 
     /// Writes all bytes to a new file and fsyncs it; "" on success, else the reason.
-    std::string write_synced(const std::filesystem::path &path, const std::vector<char> &bytes)
+    std::string
+    write_synced(const std::filesystem::path &path, const std::vector<char> &bytes)
     {
       const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (fd < 0)
@@ -73,7 +84,8 @@ namespace cairn
       return "";
     }
 
-    void sync_directory(const std::filesystem::path &dir)
+    void
+    sync_directory(const std::filesystem::path &dir)
     {
       const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
       if (fd >= 0)
@@ -94,7 +106,8 @@ namespace cairn
     };
 
     /// Reads and checks one checkpoint file; "" on success, else what is wrong with it.
-    std::string read_file(const std::filesystem::path &path, FileContents &c)
+    std::string
+    read_file(const std::filesystem::path &path, FileContents &c)
     {
       std::ifstream in(path, std::ios::binary);
       if (!in)
@@ -109,7 +122,7 @@ namespace cairn
       try
         {
           dem::ByteReader r(b.data() + 8, b.size() - 16);
-          const auto v = r.get<std::uint32_t>();
+          const auto      v = r.get<std::uint32_t>();
           if (v != file_version && v != 1)
             return "has format version " + std::to_string(v) + ", this build reads 1 to " +
                    std::to_string(file_version);
@@ -131,14 +144,16 @@ namespace cairn
       return "";
     }
 
-    void broadcast(std::vector<char> &b, MPI_Comm comm)
+    void
+    broadcast(std::vector<char> &b, MPI_Comm comm)
     {
       long long n = static_cast<long long>(b.size());
       MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, comm);
       b.resize(n);
       MPI_Bcast(b.data(), static_cast<int>(n), MPI_BYTE, 0, comm);
     }
-    void broadcast(std::string &s, MPI_Comm comm)
+    void
+    broadcast(std::string &s, MPI_Comm comm)
     {
       std::vector<char> b(s.begin(), s.end());
       broadcast(b, comm);
@@ -146,8 +161,10 @@ namespace cairn
     }
   } // namespace
 
-  std::string resume_parameters(const std::string &short_prm, const std::vector<std::string> &reading,
-                                std::map<std::string, std::string> *reading_values)
+  std::string
+  resume_parameters(const std::string                  &short_prm,
+                    const std::vector<std::string>     &reading,
+                    std::map<std::string, std::string> *reading_values)
   {
     std::istringstream       in(short_prm);
     std::string              line, out;
@@ -197,7 +214,8 @@ namespace cairn
     return out;
   }
 
-  void Checkpointer::begin_phase(const std::string &phase)
+  void
+  Checkpointer::begin_phase(const std::string &phase)
   {
     if (phase == phase_)
       return;
@@ -205,13 +223,14 @@ namespace cairn
     last_step_ = 0;
   }
 
-  dem::GenesisCheckpoints genesis_checkpoints(Checkpointer *checkpoint)
+  dem::GenesisCheckpoints
+  genesis_checkpoints(Checkpointer *checkpoint)
   {
     dem::GenesisCheckpoints g;
     if (!checkpoint)
       return g;
     checkpoint->begin_phase("genesis");
-    g.safe_point = [checkpoint](const dem::Simulation &sim,
+    g.safe_point = [checkpoint](const dem::Simulation                      &sim,
                                 const dem::GenesisCheckpoints::StateWriter &state) {
       checkpoint->safe_point(sim, state);
     };
@@ -223,19 +242,26 @@ namespace cairn
     return g;
   }
 
-  void Checkpointer::install_signal_handlers()
+  void
+  Checkpointer::install_signal_handlers()
   {
     std::signal(SIGTERM, on_stop_signal);
     std::signal(SIGINT, on_stop_signal);
   }
 
-  Checkpointer::Checkpointer(MPI_Comm comm, const std::filesystem::path &output_dir,
-                             const CheckpointSettings &settings, const std::string &scene,
-                             const std::string &parameters,
-                             const std::filesystem::path &resume_from,
+  Checkpointer::Checkpointer(MPI_Comm                        comm,
+                             const std::filesystem::path    &output_dir,
+                             const CheckpointSettings       &settings,
+                             const std::string              &scene,
+                             const std::string              &parameters,
+                             const std::filesystem::path    &resume_from,
                              const std::vector<std::string> &reading)
-    : comm_(comm), dir_(output_dir / "checkpoint"), settings_(settings), scene_(scene),
-      parameters_(parameters), last_time_(std::chrono::steady_clock::now())
+    : comm_(comm)
+    , dir_(output_dir / "checkpoint")
+    , settings_(settings)
+    , scene_(scene)
+    , parameters_(parameters)
+    , last_time_(std::chrono::steady_clock::now())
   {
     MPI_Comm_rank(comm_, &rank_);
     install_signal_handlers();
@@ -248,9 +274,9 @@ namespace cairn
     FileContents c;
     if (rank_ == 0)
       {
-        const auto dir    = resume_from / "checkpoint";
-        const auto latest = dir / "checkpoint.bin", previous = dir / "checkpoint.1.bin";
-        std::string why = read_file(latest, c);
+        const auto      dir    = resume_from / "checkpoint";
+        const auto      latest = dir / "checkpoint.bin", previous = dir / "checkpoint.1.bin";
+        std::string     why = read_file(latest, c);
         std::error_code ec;
         if (!std::filesystem::exists(latest, ec) && !std::filesystem::exists(previous, ec))
           error = "--resume " + resume_from.string() + ": no checkpoint there (" +
@@ -262,19 +288,18 @@ namespace cairn
           {
             const std::string why_previous = read_file(previous, c);
             if (why_previous.empty())
-              std::cerr << "cairn: warning: " << latest.string() << " " << why
-                        << "; resuming from " << previous.string() << std::endl;
+              std::cerr << "cairn: warning: " << latest.string() << " " << why << "; resuming from "
+                        << previous.string() << std::endl;
             else
               error = "--resume " + resume_from.string() + ": " + latest.string() + " " + why;
           }
         if (error.empty() && c.scene != scene_)
-          error = "--resume " + resume_from.string() + ": the checkpoint is of scene " +
-                  c.scene + ", the case file is for scene " + scene_;
+          error = "--resume " + resume_from.string() + ": the checkpoint is of scene " + c.scene +
+                  ", the case file is for scene " + scene_;
         if (error.empty() && c.ranks != static_cast<std::uint32_t>(ranks))
           error = "--resume " + resume_from.string() + ": the checkpoint was written on " +
-                  std::to_string(c.ranks) + " rank" + (c.ranks > 1 ? "s" : "") +
-                  ", this run has " + std::to_string(ranks) +
-                  " (resume on the same number of ranks)";
+                  std::to_string(c.ranks) + " rank" + (c.ranks > 1 ? "s" : "") + ", this run has " +
+                  std::to_string(ranks) + " (resume on the same number of ranks)";
         if (error.empty() && c.revision != CAIRN_GIT_REVISION)
           // The parameter check compares the entries as written: a default or a derived value
           // that changed between the two builds passes it unseen, hence the line.
@@ -284,8 +309,8 @@ namespace cairn
         if (error.empty())
           {
             std::map<std::string, std::string> then, now;
-            const std::string a = resume_parameters(c.parameters, reading, &then),
-                              b = resume_parameters(parameters_, reading, &now);
+            const std::string                  a = resume_parameters(c.parameters, reading, &then),
+                              b                  = resume_parameters(parameters_, reading, &now);
             if (a == b)
               for (const auto &[name, value] : now)
                 if (then.count(name) && then[name] != value)
@@ -315,14 +340,15 @@ namespace cairn
     MPI_Bcast(&c.step, 1, MPI_UINT64_T, 0, comm_);
     broadcast(c.scene_bytes, comm_);
     broadcast(c.phase, comm_);
-    resumed_step_ = c.step;
+    resumed_step_  = c.step;
     resumed_phase_ = phase_ = c.phase;
-    last_step_    = c.step;
-    scene_bytes_  = std::move(c.scene_bytes);
-    sim_bytes_    = std::move(c.sim_bytes); // rank 0 only
+    last_step_              = c.step;
+    scene_bytes_            = std::move(c.scene_bytes);
+    sim_bytes_              = std::move(c.sim_bytes); // rank 0 only
   }
 
-  void Checkpointer::restore(dem::Simulation &sim)
+  void
+  Checkpointer::restore(dem::Simulation &sim)
   {
     std::istringstream in(std::string(sim_bytes_.begin(), sim_bytes_.end()));
     sim.read_checkpoint(in);
@@ -330,24 +356,25 @@ namespace cairn
     sim_bytes_.shrink_to_fit();
   }
 
-  bool Checkpointer::due(const dem::Simulation &sim)
+  bool
+  Checkpointer::due(const dem::Simulation &sim)
   {
     int flags[2] = {stop_signal != 0, 0}, any[2];
     if (rank_ == 0)
       {
         const double minutes =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_time_).count() /
-          60;
-        flags[1] = (settings_.interval_steps > 0 &&
-                    sim.step() - last_step_ >= settings_.interval_steps) ||
-                   (settings_.interval_minutes > 0 && minutes >= settings_.interval_minutes);
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_time_).count() / 60;
+        flags[1] =
+          (settings_.interval_steps > 0 && sim.step() - last_step_ >= settings_.interval_steps) ||
+          (settings_.interval_minutes > 0 && minutes >= settings_.interval_minutes);
       }
     MPI_Allreduce(flags, any, 2, MPI_INT, MPI_MAX, comm_);
     stop_requested_ = any[0] != 0;
     return any[0] || any[1];
   }
 
-  void Checkpointer::safe_point(const dem::Simulation &sim, const SceneState &scene_state)
+  void
+  Checkpointer::safe_point(const dem::Simulation &sim, const SceneState &scene_state)
   {
     if (!due(sim))
       return;
@@ -358,7 +385,8 @@ namespace cairn
                         dir_.parent_path().string());
   }
 
-  void Checkpointer::write(const dem::Simulation &sim, const SceneState &scene_state)
+  void
+  Checkpointer::write(const dem::Simulation &sim, const SceneState &scene_state)
   {
     dem::ByteWriter scene;
     scene_state(scene);
@@ -392,8 +420,7 @@ namespace cairn
           {
             std::filesystem::remove(tmp, ec);
             error = "checkpoint: cannot write " + tmp.string() + " (" + why + ")" +
-                    (std::filesystem::exists(latest()) ? "; the previous checkpoint is kept" :
-                                                         "");
+                    (std::filesystem::exists(latest()) ? "; the previous checkpoint is kept" : "");
           }
         else
           {

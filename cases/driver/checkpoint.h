@@ -22,7 +22,9 @@ namespace cairn
   class Interrupted : public std::runtime_error
   {
   public:
-    explicit Interrupted(const std::string &what) : std::runtime_error(what) {}
+    explicit Interrupted(const std::string &what)
+      : std::runtime_error(what)
+    {}
   };
 
   /// Exit code of a run stopped by a signal after its final checkpoint.
@@ -37,7 +39,8 @@ namespace cairn
 
   /// The Checkpoint entries, read into `s` (the block keeps a reference to it); the driver
   /// declares them for every resumable scene.
-  ParameterBlock checkpoint_block(CheckpointSettings &s);
+  ParameterBlock
+  checkpoint_block(CheckpointSettings &s);
 
   /**
    * @brief Checkpoints of a resumable scene: `DIR/checkpoint/checkpoint.bin`, the one
@@ -49,9 +52,10 @@ namespace cairn
    * scene writes: its loop variables, histories, the byte length of its CSV files...), the DEM
    * state (Simulation::write_checkpoint) and an FNV-1a checksum. Rank 0 writes it to
    * `checkpoint.bin.tmp`, fsyncs, renames the previous one to `checkpoint.1.bin` and the new
-   * one into place: a crash while writing leaves the last good checkpoint. A scene calls safe_point() where its state is complete (between
-   * cycles, after its outputs for the step are written); resuming reads the scene state
-   * first (scene_state()), then the simulation (restore(), instead of Simulation::setup()).
+   * one into place: a crash while writing leaves the last good checkpoint. A scene calls
+   * safe_point() where its state is complete (between cycles, after its outputs for the step are
+   * written); resuming reads the scene state first (scene_state()), then the simulation (restore(),
+   * instead of Simulation::setup()).
    *
    * A scene with more than one engine (the coupled tunnel) writes its own state in the scene
    * bytes: the stage index, and whatever of the far field cannot be recomputed.
@@ -66,30 +70,59 @@ namespace cairn
     /// against the scene name, the rank count and the parameters (InputError if they differ;
     /// the entries in `reading` may differ, and a line says so). A checkpoint written by
     /// another revision of cairn is resumed with a warning line.
-    Checkpointer(MPI_Comm comm, const std::filesystem::path &output_dir,
-                 const CheckpointSettings &settings, const std::string &scene,
-                 const std::string &parameters, const std::filesystem::path &resume_from,
+    Checkpointer(MPI_Comm                        comm,
+                 const std::filesystem::path    &output_dir,
+                 const CheckpointSettings       &settings,
+                 const std::string              &scene,
+                 const std::string              &parameters,
+                 const std::filesystem::path    &resume_from,
                  const std::vector<std::string> &reading = {});
 
-    bool resuming() const { return resuming_; }
+    bool
+    resuming() const
+    {
+      return resuming_;
+    }
     /// Step of the checkpoint resumed from.
-    std::uint64_t resumed_step() const { return resumed_step_; }
+    std::uint64_t
+    resumed_step() const
+    {
+      return resumed_step_;
+    }
     /// The phase of the checkpoint resumed from ("" or "genesis").
-    const std::string &resumed_phase() const { return resumed_phase_; }
+    const std::string &
+    resumed_phase() const
+    {
+      return resumed_phase_;
+    }
     /// Resuming a checkpoint written in the main loop of the scene (not in its genesis).
-    bool resuming_main() const { return resuming_ && resumed_phase_.empty(); }
+    bool
+    resuming_main() const
+    {
+      return resuming_ && resumed_phase_.empty();
+    }
 
     /**
      * The phase the next checkpoints belong to (written in their header): "genesis" for a
      * specimen genesis, "" for what follows it. A phase other than the current one has a
      * simulation of its own, whose steps count from 0: the interval of steps starts again.
      */
-    void begin_phase(const std::string &phase);
+    void
+    begin_phase(const std::string &phase);
     /// The scene's own bytes of the checkpoint (the same on every rank).
-    dem::ByteReader scene_state() const { return dem::ByteReader(scene_bytes_); }
-    const std::vector<char> &scene_bytes() const { return scene_bytes_; }
+    dem::ByteReader
+    scene_state() const
+    {
+      return dem::ByteReader(scene_bytes_);
+    }
+    const std::vector<char> &
+    scene_bytes() const
+    {
+      return scene_bytes_;
+    }
     /// Restores the simulation (instead of setup()); the scene adds the same walls first.
-    void restore(dem::Simulation &sim);
+    void
+    restore(dem::Simulation &sim);
 
     /**
      * At a safe point of a scene's loop: writes a checkpoint if one is due (interval of steps
@@ -97,20 +130,40 @@ namespace cairn
      * Interrupted once the checkpoint is written. Collective (one small reduction).
      * `scene_state` is called only when a checkpoint is written.
      */
-    void safe_point(const dem::Simulation &sim, const SceneState &scene_state);
-    bool stop_requested() const { return stop_requested_; }
+    void
+    safe_point(const dem::Simulation &sim, const SceneState &scene_state);
+    bool
+    stop_requested() const
+    {
+      return stop_requested_;
+    }
     /// Writes a checkpoint now (collective).
-    void write(const dem::Simulation &sim, const SceneState &scene_state);
+    void
+    write(const dem::Simulation &sim, const SceneState &scene_state);
     /// True if a checkpoint is due at this step (collective, the same answer on every rank).
-    bool due(const dem::Simulation &sim);
+    bool
+    due(const dem::Simulation &sim);
 
-    std::filesystem::path latest() const { return dir_ / "checkpoint.bin"; }
-    std::size_t           last_size() const { return last_size_; }
-    int                   written() const { return written_; }
+    std::filesystem::path
+    latest() const
+    {
+      return dir_ / "checkpoint.bin";
+    }
+    std::size_t
+    last_size() const
+    {
+      return last_size_;
+    }
+    int
+    written() const
+    {
+      return written_;
+    }
 
     /// Installs the SIGTERM/SIGINT handler that requests a final checkpoint at the next safe
     /// point (done by the constructor: from the start of a run).
-    static void install_signal_handlers();
+    static void
+    install_signal_handlers();
 
   private:
     MPI_Comm                              comm_;
@@ -124,8 +177,8 @@ namespace cairn
     std::vector<char>                     scene_bytes_, sim_bytes_;
     std::uint64_t                         last_step_ = 0;
     std::chrono::steady_clock::time_point last_time_;
-    std::size_t                           last_size_ = 0;
-    int                                   written_   = 0;
+    std::size_t                           last_size_      = 0;
+    int                                   written_        = 0;
     bool                                  stop_requested_ = false;
   };
 
@@ -135,12 +188,15 @@ namespace cairn
    * "genesis" (begun here); resuming a genesis checkpoint, the genesis continues from it.
    * After the genesis the scene calls `checkpoint->begin_phase("")`.
    */
-  dem::GenesisCheckpoints genesis_checkpoints(Checkpointer *checkpoint);
+  dem::GenesisCheckpoints
+  genesis_checkpoints(Checkpointer *checkpoint);
 
   /// The parameters (ShortPRM text) with the `Checkpoint` subsection and the entries named in
   /// `reading` ("Subsection/entry", Scene::reading_parameters()) left out: what must be equal
   /// between a run and its resumption. The values of the `reading` entries go to
   /// `reading_values` if given.
-  std::string resume_parameters(const std::string &short_prm, const std::vector<std::string> &reading,
-                                std::map<std::string, std::string> *reading_values = nullptr);
+  std::string
+  resume_parameters(const std::string                  &short_prm,
+                    const std::vector<std::string>     &reading,
+                    std::map<std::string, std::string> *reading_values = nullptr);
 } // namespace cairn

@@ -4,7 +4,8 @@
 
 namespace cairn
 {
-  ParameterBlock creep_block(CreepSettings &s, const CreepDefaults &d)
+  ParameterBlock
+  creep_block(CreepSettings &s, const CreepDefaults &d)
   {
     using dealii::Patterns::Double;
     using dealii::Patterns::Integer;
@@ -14,23 +15,44 @@ namespace cairn
     b.add("initial step", c.initial_step, d.initial_step, Double(), "s");
     b.add("minimum step", c.minimum_step, d.minimum_step, Double(), "s");
     b.add("maximum step", c.maximum_step, d.maximum_step, Double(), "s");
-    b.add("growth", c.growth, d.growth, Double(),
+    b.add("growth",
+          c.growth,
+          d.growth,
+          Double(),
           "Largest growth factor of the step from one creep step to the next.");
-    b.add("force change tolerance", c.force_change_tolerance, d.force_change_tolerance, Double(),
+    b.add("force change tolerance",
+          c.force_change_tolerance,
+          d.force_change_tolerance,
+          Double(),
           "Largest change of a contact force over a creep step, over the mean "
           "force: above it the next step is halved.");
-    b.add("maximum drop", c.maximum_drop, d.maximum_drop, Double(),
+    b.add("maximum drop",
+          c.maximum_drop,
+          d.maximum_drop,
+          Double(),
           "Largest relative drop of a contact's force, |K_m du_c| of its two "
           "chains over |(f_n, f_s)|, in a creep step: the step is halved until "
           "it is below.");
-    b.add("crack budget", c.crack_budget, d.crack_budget, Integer(0),
+    b.add("crack budget",
+          c.crack_budget,
+          d.crack_budget,
+          Integer(0),
           "Bonds broken per creep step above which the next one is halved.");
-    b.add("equilibrium ratio", c.equilibrium_ratio, d.equilibrium_ratio, Double(),
+    b.add("equilibrium ratio",
+          c.equilibrium_ratio,
+          d.equilibrium_ratio,
+          Double(),
           "Unbalanced-force ratio of the equilibrium after a creep step.");
-    b.add("check interval", c.check_interval, d.check_interval, Integer(1),
+    b.add("check interval",
+          c.check_interval,
+          d.check_interval,
+          Integer(1),
           "Explicit steps between checks of the ratio.");
-    b.add("maximum equilibrium steps", c.maximum_equilibrium_steps, d.maximum_equilibrium_steps,
-          Integer(1), "");
+    b.add("maximum equilibrium steps",
+          c.maximum_equilibrium_steps,
+          d.maximum_equilibrium_steps,
+          Integer(1),
+          "");
     b.after_parse([&s] {
       require_positive("Creep/duration", s.duration);
       dem::CreepStepper check(s.stepper); // one-line InputError for a bad Creep/ entry

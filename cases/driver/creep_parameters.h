@@ -29,5 +29,6 @@ namespace cairn
   /// The Creep stepper's entries, read into `s` (the block keeps a reference to it) and checked
   /// (InputError naming the entry). A scene adds entries of its own to the same subsection
   /// in a block of its own.
-  ParameterBlock creep_block(CreepSettings &s, const CreepDefaults &d = {});
+  ParameterBlock
+  creep_block(CreepSettings &s, const CreepDefaults &d = {});
 } // namespace cairn

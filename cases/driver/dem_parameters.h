@@ -17,7 +17,7 @@ namespace cairn
   /// A scene's defaults for the engine parameters that every DEM scene has.
   struct DemDefaults
   {
-    std::string model          = "linear";
+    std::string model            = "linear";
     double      normal_stiffness = 1e8;
     double      shear_stiffness  = 1e8;
     double      friction         = 0.5;
@@ -32,7 +32,8 @@ namespace cairn
 
   /// The seed paper's Table 2 (Wang et al. 2009): E_c = 20 GPa (k_n = t E_c = 2e10 N/m),
   /// k_n/k_s = 1, friction 0.5, PFC's local damping 0.7; Kelvin springs K_m = K_k = 1e8 N/m.
-  inline DemDefaults seed_table2_defaults()
+  inline DemDefaults
+  seed_table2_defaults()
   {
     DemDefaults d;
     d.normal_stiffness = 2e10;
@@ -53,25 +54,28 @@ namespace cairn
     /// The linear law of the same Contact stiffness and friction, whatever the model: scenes
     /// that make a packing for several models make it with this one (the same specimen).
     dem::ContactModel genesis_law;
-    dem::ContactModel genesis_wall_law; ///< the same for the walls
-    double                    progress_interval_s = 2.0; ///< wall seconds between progress lines
-    unsigned int              vtk_interval        = 0;   ///< steps between ParaView snapshots
-    unsigned int              history_interval    = 100; ///< steps between CSV history rows
+    dem::ContactModel genesis_wall_law;          ///< the same for the walls
+    double            progress_interval_s = 2.0; ///< wall seconds between progress lines
+    unsigned int      vtk_interval        = 0;   ///< steps between ParaView snapshots
+    unsigned int      history_interval    = 100; ///< steps between CSV history rows
   };
 
   /// A default as ParameterHandler shows and parses it: the shortest text that reads back as
   /// the same double (2e+10, 0.7, 2.5e-06). std::to_string's fixed six decimals printed
   /// 20000000000.000000 and turn a default below 5e-7 into 0.
-  std::string format_default(double v);
+  std::string
+  format_default(double v);
 
   /**
    * @brief Declares the subsections "Contact", "Wall contact", "Damping", "Body force",
    * "Time stepping", "Contact detection" and "Output" with the scene's defaults.
    */
-  void declare_dem_parameters(dealii::ParameterHandler &prm, const DemDefaults &defaults = {});
+  void
+  declare_dem_parameters(dealii::ParameterHandler &prm, const DemDefaults &defaults = {});
 
   /// Reads them back and checks every value (InputError naming the parameter).
-  DemConfig parse_dem_parameters(dealii::ParameterHandler &prm);
+  DemConfig
+  parse_dem_parameters(dealii::ParameterHandler &prm);
 
   /**
    * @brief Flags a viscoelastic law updated by the trapezoidal integrator at a step much
@@ -79,8 +83,8 @@ namespace cairn
    * ..." on `err` (rank 0) if dt/tau > 1 for any chain of the ball or wall law. Call after
    * Simulation::setup(). Returns the largest dt/tau of the trapezoidal chains (0 if none).
    */
-  double warn_stiff_viscoelastic(const dem::Simulation &sim, const DemConfig &config,
-                                 std::ostream &err);
+  double
+  warn_stiff_viscoelastic(const dem::Simulation &sim, const DemConfig &config, std::ostream &err);
 
   /// The subsection Specimen: a bonded-particle specimen made by genesis or loaded from a file.
   struct SpecimenSettings
@@ -111,36 +115,42 @@ namespace cairn
 
   /// The Specimen entries, read into `s` (the block keeps a reference to it). A scene builds
   /// the block with the same defaults to declare and to parse.
-  ParameterBlock specimen_block(SpecimenSettings &s, const SpecimenDefaults &d = {});
+  ParameterBlock
+  specimen_block(SpecimenSettings &s, const SpecimenDefaults &d = {});
 
   /// Bonds/type, resolved at parse time.
   enum class BondType
   {
-    parallel, ///< Potyondy-Cundall parallel bonds (ParallelBondLaw)
-    contact,  ///< PFC's contact bonds (ContactBondLaw)
+    parallel,  ///< Potyondy-Cundall parallel bonds (ParallelBondLaw)
+    contact,   ///< PFC's contact bonds (ContactBondLaw)
     flat_joint ///< flat-jointed contacts (FlatJointLaw, Potyondy 2012)
   };
 
   /// The text of Bonds/type for `t` (as in the parameter file and summary.json).
-  std::string bond_type_name(BondType t);
+  std::string
+  bond_type_name(BondType t);
 
   /// The subsection Bonds: the bond model, its stiffness and its strengths.
   struct BondSettings
   {
-    BondType             type = BondType::parallel;
+    BondType type = BondType::parallel;
     /// Parallel bonds; contact bonds take its radius multiplier only.
     dem::ParallelBondLaw law;
     /// Flat joints: modulus, stiffness ratio and radius multiplier are the same entries as
     /// the parallel bond's (copied from `law` after parsing), the rest their own.
-    dem::FlatJointLaw    joint;
+    dem::FlatJointLaw joint;
     /// Parallel and contact bonds: tensile and shear strengths. Flat joints: tensile = sigma_b
     /// and shear = the cohesion c_b of the bonded elements (Bonds/cohesion mean, std).
-    dem::BondStrengths   strengths;
-    double               gap = 0; ///< bonds join balls closer than R_a + R_b + gap (m)
+    dem::BondStrengths strengths;
+    double             gap = 0; ///< bonds join balls closer than R_a + R_b + gap (m)
     /// Bonds/cohesion mean, std as read (Pa): the flat joints' shear strengths.
-    double               cohesion_mean = 0, cohesion_std = 0;
+    double cohesion_mean = 0, cohesion_std = 0;
 
-    bool contact() const { return type == BondType::contact; }
+    bool
+    contact() const
+    {
+      return type == BondType::contact;
+    }
   };
 
   /// A scene's defaults for the Bonds entries, and which of them it has; these are the lab's
@@ -156,12 +166,12 @@ namespace cairn
                     ///< the flat joints' cohesion, friction angle, residual friction and slit
                     ///< fraction, gap, seed
     };
-    Entries     entries         = Entries::all;
+    Entries entries = Entries::all;
     /// Whether Bonds/type offers flat joints (a scene that installs them through
     /// install_bonds(sim, settings, ...)).
-    bool        flat_joint      = true;
-    std::string modulus         = "62e9";
-    std::string stiffness_ratio = "2.5";
+    bool        flat_joint            = true;
+    std::string modulus               = "62e9";
+    std::string stiffness_ratio       = "2.5";
     std::string tensile_strength_mean = "157e6", tensile_strength_std = "36e6";
     std::string shear_strength_mean = "157e6", shear_strength_std = "36e6";
     std::string cohesion_mean = "157e6", cohesion_std = "36e6";
@@ -171,22 +181,29 @@ namespace cairn
 
   /// The Bonds entries, read into `s` (the block keeps a reference to it). A scene builds the
   /// block with the same defaults to declare and to parse: `d.entries` says which exist.
-  ParameterBlock bond_block(BondSettings &s, const BondDefaults &d = {});
+  ParameterBlock
+  bond_block(BondSettings &s, const BondDefaults &d = {});
 
   /// One-line InputError naming the Bonds/ parameter for settings the bond type cannot use
   /// (dem::check_bond_settings of its law, and the flat joints' cohesion).
-  void check_bond_settings(const BondSettings &s);
+  void
+  check_bond_settings(const BondSettings &s);
 
   /// Installs the bonds of `s.type` (strengths and gap as given, for scenes that override
   /// them) between the balls closer than R_a + R_b + gap; returns their number (all ranks).
-  long install_bonds(dem::Simulation &sim, const BondSettings &s,
-                     const dem::BondStrengths &strengths, double gap);
+  long
+  install_bonds(dem::Simulation          &sim,
+                const BondSettings       &s,
+                const dem::BondStrengths &strengths,
+                double                    gap);
   /// The same with the strengths and gap of `s`.
-  inline long install_bonds(dem::Simulation &sim, const BondSettings &s)
+  inline long
+  install_bonds(dem::Simulation &sim, const BondSettings &s)
   {
     return install_bonds(sim, s, s.strengths, s.gap);
   }
 
   /// Reads "a, b" into a 2-vector; InputError naming `name` otherwise.
-  dem::Vec2 parse_vec2(const std::string &name, const std::string &text);
+  dem::Vec2
+  parse_vec2(const std::string &name, const std::string &text);
 } // namespace cairn

@@ -7,7 +7,6 @@
 #include <deal.II/base/utilities.h>
 
 #include <cairn/revision.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -42,7 +41,8 @@ namespace cairn
       "(resumable scenes; continue with --resume DIR).\n";
 
     /// deal.II exceptions are multi-line; keep the user-facing part on one line.
-    std::string one_line_text(std::string s)
+    std::string
+    one_line_text(std::string s)
     {
       if (const auto p = s.find("Additional information:"); p != std::string::npos)
         s = s.substr(p + 23);
@@ -88,7 +88,8 @@ namespace cairn
         out.erase(out.begin());
       return out;
     }
-    std::string one_line(const std::exception &e)
+    std::string
+    one_line(const std::exception &e)
     {
       return one_line_text(e.what());
     }
@@ -96,7 +97,8 @@ namespace cairn
     /// An error line stays readable whatever the input: every word longer than 80 characters
     /// (a 1 MB value or name echoed by deal.II) is cut to its first 40 and last 30 characters
     /// (a long path keeps its file name) and its length.
-    std::string shorten_words(const std::string &msg)
+    std::string
+    shorten_words(const std::string &msg)
     {
       constexpr std::size_t max_word = 80, head = 40, tail = 30;
       std::string           out;
@@ -117,7 +119,8 @@ namespace cairn
       return out;
     }
 
-    const SceneInfo *find_scene(const std::string &name)
+    const SceneInfo *
+    find_scene(const std::string &name)
     {
       for (const auto &s : scene_registry())
         if (s.name == name)
@@ -125,7 +128,8 @@ namespace cairn
       return nullptr;
     }
 
-    std::string scene_names()
+    std::string
+    scene_names()
     {
       std::string s;
       for (const auto &info : scene_registry())
@@ -133,23 +137,27 @@ namespace cairn
       return s;
     }
 
-    bool is_space(char c)
+    bool
+    is_space(char c)
     {
       return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
     }
-    bool is_name_char(char c)
+    bool
+    is_name_char(char c)
     {
       return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
              c == '_' || c == '-';
     }
-    std::size_t skip_space(const std::string &t, std::size_t i)
+    std::size_t
+    skip_space(const std::string &t, std::size_t i)
     {
       while (i < t.size() && is_space(t[i]))
         ++i;
       return i;
     }
     /// The name [A-Za-z0-9_-]+ at t[i], empty if none; i moves past it.
-    std::string take_name(const std::string &t, std::size_t &i)
+    std::string
+    take_name(const std::string &t, std::size_t &i)
     {
       const std::size_t start = i;
       while (i < t.size() && is_name_char(t[i]))
@@ -158,7 +166,8 @@ namespace cairn
     }
 
     /// `set scene = NAME` at the start of a line (after blanks), as in a .prm file.
-    std::string prm_scene(const std::string &t)
+    std::string
+    prm_scene(const std::string &t)
     {
       for (std::size_t line = 0; line < t.size();)
         {
@@ -184,10 +193,10 @@ namespace cairn
     }
 
     /// "scene": "NAME" or "scene": {... "value": "NAME"}, as in a .json file.
-    std::string json_scene(const std::string &t)
+    std::string
+    json_scene(const std::string &t)
     {
-      for (auto k = t.find("\"scene\""); k != std::string::npos;
-           k      = t.find("\"scene\"", k + 1))
+      for (auto k = t.find("\"scene\""); k != std::string::npos; k = t.find("\"scene\"", k + 1))
         {
           std::size_t i = skip_space(t, k + 7);
           if (i >= t.size() || t[i] != ':')
@@ -219,7 +228,8 @@ namespace cairn
     /// and overflows the stack on 10^5 nested brackets; deeper input is refused before it is
     /// parsed.
     constexpr std::size_t max_json_depth = 64;
-    std::size_t           json_depth(const std::string &t)
+    std::size_t
+    json_depth(const std::string &t)
     {
       std::size_t depth = 0, deepest = 0;
       bool        in_string = false;
@@ -246,7 +256,8 @@ namespace cairn
     /// The scene named in a case file: `set scene = NAME` (prm) or "scene": "NAME" (json).
     /// Scanned by hand: std::regex recurses once per character and would overflow the stack on
     /// a case file with a 10^6-character scene name.
-    std::string scene_of_file(const std::string &file)
+    std::string
+    scene_of_file(const std::string &file)
     {
       std::ifstream in(file);
       if (!in)
@@ -258,18 +269,18 @@ namespace cairn
         return name;
       if (auto name = json_scene(text); !name.empty())
         return name;
-      throw InputError("case file " + file + ": no `set scene = NAME` entry (scenes: " +
-                       scene_names() + ")");
+      throw InputError("case file " + file +
+                       ": no `set scene = NAME` entry (scenes: " + scene_names() + ")");
     }
 
-    void apply_set(dealii::ParameterHandler &prm, const std::string &assignment)
+    void
+    apply_set(dealii::ParameterHandler &prm, const std::string &assignment)
     {
       const auto eq = assignment.find('=');
       if (eq == std::string::npos || eq == 0)
-        throw InputError("--set \"" + assignment +
-                         "\": expected \"subsection/.../name=value\"");
-      std::string path  = dealii::Utilities::trim(assignment.substr(0, eq));
-      std::string value = dealii::Utilities::trim(assignment.substr(eq + 1));
+        throw InputError("--set \"" + assignment + "\": expected \"subsection/.../name=value\"");
+      std::string              path  = dealii::Utilities::trim(assignment.substr(0, eq));
+      std::string              value = dealii::Utilities::trim(assignment.substr(eq + 1));
       std::vector<std::string> parts;
       std::size_t              start = 0;
       while (true)
@@ -320,15 +331,16 @@ namespace cairn
 
     /// Creates the output directory and writes a probe file, so that an unwritable or full
     /// output directory fails before the run.
-    void check_writable(const std::filesystem::path &dir)
+    void
+    check_writable(const std::filesystem::path &dir)
     {
       std::error_code ec;
       std::filesystem::create_directories(dir, ec);
       if (ec)
         throw InputError("--output " + dir.string() + ": cannot create the directory (" +
                          ec.message() + ")");
-      const auto space = std::filesystem::space(dir, ec);
-      const bool full  = !ec && space.available < minimum_free_bytes;
+      const auto        space = std::filesystem::space(dir, ec);
+      const bool        full  = !ec && space.available < minimum_free_bytes;
       const std::string free_text =
         full ? std::to_string(space.available / 1024) + " KiB free on its file system" : "";
       const auto    probe = dir / ".cairn-write-test";
@@ -345,7 +357,8 @@ namespace cairn
                          " KiB)");
     }
 
-    std::string compiler()
+    std::string
+    compiler()
     {
 #if defined(__clang__)
       return "clang " __clang_version__;
@@ -367,7 +380,8 @@ namespace cairn
      * duplicate communicator), else prints its message, flushes and calls MPI_Abort.
      * Returns the exit code of the first failing rank (0 if none).
      */
-    int agree_on_failure(MPI_Comm comm, MPI_Comm errors, int code, const std::string &message)
+    int
+    agree_on_failure(MPI_Comm comm, MPI_Comm errors, int code, const std::string &message)
     {
       int rank, ranks;
       MPI_Comm_rank(comm, &rank);
@@ -416,12 +430,13 @@ namespace cairn
     }
   } // namespace
 
-  int run_driver(int argc, char **argv, MPI_Comm comm)
+  int
+  run_driver(int argc, char **argv, MPI_Comm comm)
   {
-    const int rank  = dealii::Utilities::MPI::this_mpi_process(comm);
-    const int ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+    const int                  rank  = dealii::Utilities::MPI::this_mpi_process(comm);
+    const int                  ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
     dealii::ConditionalOStream pcout(std::cout, rank == 0);
-    auto fail = [&](const std::string &msg, int code) {
+    auto                       fail = [&](const std::string &msg, int code) {
       if (rank == 0)
         std::cerr << "cairn: error: " << shorten_words(one_line_text(msg)) << std::endl;
       return code;
@@ -434,7 +449,7 @@ namespace cairn
       {
         for (int a = 1; a < argc; ++a)
           {
-            const std::string arg = argv[a];
+            const std::string arg  = argv[a];
             auto              next = [&](const std::string &opt) {
               if (a + 1 >= argc)
                 throw InputError(opt + ": needs a value");
@@ -480,18 +495,19 @@ namespace cairn
               throw InputError("case file " + case_file + ": no such file");
             const std::string in_file = scene_of_file(case_file);
             if (!scene_name.empty() && scene_name != in_file)
-              throw InputError("--scene " + scene_name + ": the case file is for scene " +
-                               in_file);
+              throw InputError("--scene " + scene_name + ": the case file is for scene " + in_file);
             scene_name = in_file;
           }
         const SceneInfo *info = find_scene(scene_name);
         if (!info)
-          throw InputError("scene: unknown scene \"" + scene_name + "\" (scenes: " +
-                           scene_names() + ")");
+          throw InputError("scene: unknown scene \"" + scene_name + "\" (scenes: " + scene_names() +
+                           ")");
 
         auto                     scene = info->make();
         dealii::ParameterHandler prm;
-        prm.declare_entry("scene", scene_name, dealii::Patterns::Anything(),
+        prm.declare_entry("scene",
+                          scene_name,
+                          dealii::Patterns::Anything(),
                           "The scene this case runs (fixed by the case file).");
         scene->declare_parameters(prm);
         CheckpointSettings checkpoint_settings;
@@ -502,16 +518,15 @@ namespace cairn
           {
             try
               {
-                const bool json = case_file.size() > 5 &&
-                                  case_file.substr(case_file.size() - 5) == ".json";
+                const bool json =
+                  case_file.size() > 5 && case_file.substr(case_file.size() - 5) == ".json";
                 if (json)
                   {
                     std::ifstream     in(case_file);
                     std::stringstream text;
                     text << in.rdbuf();
                     if (json_depth(text.str()) > max_json_depth)
-                      throw InputError("nested deeper than " +
-                                       std::to_string(max_json_depth) +
+                      throw InputError("nested deeper than " + std::to_string(max_json_depth) +
                                        " levels (parameter files have a few)");
                     prm.parse_input_from_json(text, false);
                   }
@@ -522,8 +537,8 @@ namespace cairn
               {
                 // deal.II repeats the file name ("Line <3> of file <F>: ..."); keep one.
                 std::string msg = one_line(e);
-                for (const std::string &dup : {" of file <" + case_file + ">",
-                                               " of file <" + case_file})
+                for (const std::string &dup :
+                     {" of file <" + case_file + ">", " of file <" + case_file})
                   if (const auto p = msg.find(dup); p != std::string::npos)
                     msg.erase(p, dup.size());
                 throw InputError(case_file + ": " + msg);
@@ -549,18 +564,19 @@ namespace cairn
                            " cannot be resumed (resumable scenes: lab, deposition)");
         if (!resume.empty() && !output.empty() &&
             std::filesystem::weakly_canonical(output) != std::filesystem::weakly_canonical(resume))
-          throw InputError("--output " + output + ": a resumed run writes into its --resume "
-                           "directory " + resume);
+          throw InputError("--output " + output +
+                           ": a resumed run writes into its --resume "
+                           "directory " +
+                           resume);
         if (!resume.empty() && !std::filesystem::is_directory(resume))
           throw InputError("--resume " + resume + ": no such directory");
         if (!resume.empty())
           output = resume;
 
         const std::filesystem::path out =
-          !output.empty() ? std::filesystem::path(output)
-                          : std::filesystem::path("out") /
-                              std::filesystem::path(case_file).stem();
-        int ok = 1;
+          !output.empty() ? std::filesystem::path(output) :
+                            std::filesystem::path("out") / std::filesystem::path(case_file).stem();
+        int         ok = 1;
         std::string writable_error;
         if (rank == 0)
           {
@@ -592,8 +608,12 @@ namespace cairn
           {
             std::ostringstream used;
             prm.print_parameters(used, dealii::ParameterHandler::ShortPRM);
-            checkpointer = std::make_unique<Checkpointer>(comm, out, checkpoint_settings,
-                                                          scene_name, used.str(), resume,
+            checkpointer = std::make_unique<Checkpointer>(comm,
+                                                          out,
+                                                          checkpoint_settings,
+                                                          scene_name,
+                                                          used.str(),
+                                                          resume,
                                                           scene->reading_parameters());
           }
 
@@ -612,7 +632,7 @@ namespace cairn
         MPI_Comm errors = MPI_COMM_NULL;
         if (ranks > 1)
           MPI_Comm_dup(comm, &errors);
-        int        code = 0;
+        int         code = 0;
         std::string message;
         try
           {
@@ -638,7 +658,10 @@ namespace cairn
           MPI_Comm_free(&errors);
         const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        summary.set("status", code == 0 ? "ok" : code == exit_interrupted ? "interrupted" : "failed");
+        summary.set("status",
+                    code == 0                ? "ok" :
+                    code == exit_interrupted ? "interrupted" :
+                                               "failed");
         if (checkpointer && checkpointer->written() > 0)
           {
             summary.set("checkpoints_written", checkpointer->written());

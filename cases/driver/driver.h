@@ -11,5 +11,6 @@ namespace cairn
    * Returns the process exit code: 0 on success, 2 for bad input (one line on stderr naming the
    * parameter), 1 for a failure during the run.
    */
-  int run_driver(int argc, char **argv, MPI_Comm comm);
+  int
+  run_driver(int argc, char **argv, MPI_Comm comm);
 } // namespace cairn

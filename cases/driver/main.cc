@@ -4,7 +4,8 @@
 
 #include "driver.h"
 
-int main(int argc, char **argv)
+int
+main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   return cairn::run_driver(argc, argv, MPI_COMM_WORLD);

@@ -3,8 +3,8 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -18,14 +18,16 @@ namespace cairn
 {
   namespace
   {
-    int rank_of(MPI_Comm comm)
+    int
+    rank_of(MPI_Comm comm)
     {
       int r;
       MPI_Comm_rank(comm, &r);
       return r;
     }
 
-    std::string num(double v, int precision = 4)
+    std::string
+    num(double v, int precision = 4)
     {
       char buf[32];
       std::snprintf(buf, sizeof buf, "%.*g", precision, v);
@@ -33,7 +35,8 @@ namespace cairn
     }
   } // namespace
 
-  void check_written(std::ostream &out, const std::filesystem::path &path)
+  void
+  check_written(std::ostream &out, const std::filesystem::path &path)
   {
     errno = 0;
     out.flush();
@@ -42,9 +45,12 @@ namespace cairn
                                (errno != 0 ? std::strerror(errno) : "write failed") + ")");
   }
 
-  CsvWriter::CsvWriter(const std::filesystem::path &path, const std::vector<std::string> &columns,
-                       MPI_Comm comm)
-    : path_(path), active_(rank_of(comm) == 0), n_(columns.size())
+  CsvWriter::CsvWriter(const std::filesystem::path    &path,
+                       const std::vector<std::string> &columns,
+                       MPI_Comm                        comm)
+    : path_(path)
+    , active_(rank_of(comm) == 0)
+    , n_(columns.size())
   {
     if (!active_)
       return;
@@ -58,7 +64,9 @@ namespace cairn
   }
 
   CsvWriter::CsvWriter(const std::filesystem::path &path, MPI_Comm comm, std::uint64_t bytes)
-    : path_(path), active_(rank_of(comm) == 0), n_(0)
+    : path_(path)
+    , active_(rank_of(comm) == 0)
+    , n_(0)
   {
     if (!active_)
       return;
@@ -74,30 +82,44 @@ namespace cairn
       throw std::runtime_error("output: cannot write " + path.string());
   }
 
-  void CsvWriter::check() { check_written(out_, path_); }
+  void
+  CsvWriter::check()
+  {
+    check_written(out_, path_);
+  }
 
-  std::uint64_t CsvWriter::bytes()
+  std::uint64_t
+  CsvWriter::bytes()
   {
     return active_ ? static_cast<std::uint64_t>(out_.tellp()) : 0;
   }
 
-  void write_balls_csv(const std::filesystem::path &path,
-                       const std::vector<dem::Balls::Record> &balls)
+  void
+  write_balls_csv(const std::filesystem::path &path, const std::vector<dem::Balls::Record> &balls)
   {
     std::ofstream f(path);
     f << "id,x,y,vx,vy,omega,theta,radius\n";
     char buf[256];
     for (const auto &b : balls)
       {
-        std::snprintf(buf, sizeof buf, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                      static_cast<long long>(b.id), b.x.x(), b.x.y(), b.v.x(), b.v.y(), b.omega,
-                      b.theta, b.radius);
+        std::snprintf(buf,
+                      sizeof buf,
+                      "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                      static_cast<long long>(b.id),
+                      b.x.x(),
+                      b.x.y(),
+                      b.v.x(),
+                      b.v.y(),
+                      b.omega,
+                      b.theta,
+                      b.radius);
         f << buf;
       }
     check_written(f, path);
   }
 
-  void CsvWriter::row(const std::vector<double> &values)
+  void
+  CsvWriter::row(const std::vector<double> &values)
   {
     if (!active_)
       return;
@@ -111,13 +133,15 @@ namespace cairn
     check();
   }
 
-  void write_svg_plot(const std::filesystem::path &path, const PlotAxes &axes,
-                      const std::vector<PlotSeries> &series)
+  void
+  write_svg_plot(const std::filesystem::path   &path,
+                 const PlotAxes                &axes,
+                 const std::vector<PlotSeries> &series)
   {
     const double W = 720, H = 480, left = 80, right = 180, top = 40, bottom = 60;
-    auto tx = [&](double v) { return axes.log_x ? std::log10(std::max(v, 1e-300)) : v; };
-    auto ty = [&](double v) { return axes.log_y ? std::log10(std::max(v, 1e-300)) : v; };
-    double x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = x0, y1 = -x0;
+    auto         tx = [&](double v) { return axes.log_x ? std::log10(std::max(v, 1e-300)) : v; };
+    auto         ty = [&](double v) { return axes.log_y ? std::log10(std::max(v, 1e-300)) : v; };
+    double       x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = x0, y1 = -x0;
     for (const auto &s : series)
       for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
         {
@@ -145,11 +169,11 @@ namespace cairn
     const double pad = 0.04 * (y1 - y0);
     y0 -= pad;
     y1 += pad;
-    const double pw = W - left - right, ph = H - top - bottom;
-    auto px = [&](double v) { return left + (tx(v) - x0) / (x1 - x0) * pw; };
-    auto py = [&](double v) { return top + ph - (ty(v) - y0) / (y1 - y0) * ph; };
-    static const char *colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                   "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+    const double       pw = W - left - right, ph = H - top - bottom;
+    auto               px = [&](double v) { return left + (tx(v) - x0) / (x1 - x0) * pw; };
+    auto               py = [&](double v) { return top + ph - (ty(v) - y0) / (y1 - y0) * ph; };
+    static const char *colors[] = {
+      "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
     std::ostringstream svg;
     svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
         << "' font-family='sans-serif' font-size='12'>\n"
@@ -180,8 +204,8 @@ namespace cairn
         << ") rotate(-90)' text-anchor='middle'>" << axes.ylabel << "</text>\n";
     for (std::size_t s = 0; s < series.size(); ++s)
       {
-        const auto  &ser   = series[s];
-        const char *color = colors[s % 8];
+        const auto        &ser   = series[s];
+        const char        *color = colors[s % 8];
         std::ostringstream pts;
         for (std::size_t i = 0; i < ser.x.size() && i < ser.y.size(); ++i)
           {
@@ -212,17 +236,25 @@ namespace cairn
     check_written(f, path);
   }
 
-  void write_cracks_csv(const std::filesystem::path &path, const std::vector<dem::Crack> &cracks)
+  void
+  write_cracks_csv(const std::filesystem::path &path, const std::vector<dem::Crack> &cracks)
   {
     FILE *f = std::fopen(path.c_str(), "w");
     if (!f)
       throw InputError("output: cannot write " + path.string());
     std::fprintf(f, "step,t,x,y,angle_rad,length_m,mode,ball_a,ball_b\n");
     for (const auto &c : cracks)
-      std::fprintf(f, "%llu,%.9g,%.9g,%.9g,%.6g,%.6g,%s,%lld,%lld\n",
-                   static_cast<unsigned long long>(c.step), c.time, c.x, c.y, c.angle, c.length,
+      std::fprintf(f,
+                   "%llu,%.9g,%.9g,%.9g,%.6g,%.6g,%s,%lld,%lld\n",
+                   static_cast<unsigned long long>(c.step),
+                   c.time,
+                   c.x,
+                   c.y,
+                   c.angle,
+                   c.length,
                    c.mode == dem::BondFailure::tension ? "tension" : "shear",
-                   static_cast<long long>(c.ball_a), static_cast<long long>(c.ball_b));
+                   static_cast<long long>(c.ball_a),
+                   static_cast<long long>(c.ball_b));
     const bool failed = std::fflush(f) != 0 || std::ferror(f);
     const int  err    = errno;
     if (std::fclose(f) != 0 || failed)
@@ -230,10 +262,14 @@ namespace cairn
                                std::strerror(failed ? err : errno) + ")");
   }
 
-  void write_crack_map(const std::filesystem::path &path, const std::string &title,
-                       const std::vector<dem::Balls::Record> &balls,
-                       const std::vector<dem::Crack> &cracks, const dem::Vec2 &lo,
-                       const dem::Vec2 &hi, const std::string &overlay)
+  void
+  write_crack_map(const std::filesystem::path           &path,
+                  const std::string                     &title,
+                  const std::vector<dem::Balls::Record> &balls,
+                  const std::vector<dem::Crack>         &cracks,
+                  const dem::Vec2                       &lo,
+                  const dem::Vec2                       &hi,
+                  const std::string                     &overlay)
   {
     const double w = hi.x() - lo.x(), h = hi.y() - lo.y();
     const double scale = 700.0 / std::max(w, h);
@@ -263,12 +299,13 @@ namespace cairn
             ++out;
             continue;
           }
-        const double dx = 0.5 * c.length * std::cos(c.angle), dy = 0.5 * c.length * std::sin(c.angle);
-        const bool   t  = c.mode == dem::BondFailure::tension;
+        const double dx = 0.5 * c.length * std::cos(c.angle),
+                     dy = 0.5 * c.length * std::sin(c.angle);
+        const bool t    = c.mode == dem::BondFailure::tension;
         (t ? nt : ns) += 1;
-        f << "<line x1='" << c.x - dx << "' y1='" << c.y - dy << "' x2='" << c.x + dx
-          << "' y2='" << c.y + dy << "' stroke='" << (t ? "#d62728" : "#1f4fd6")
-          << "' stroke-width='" << 2.0 / scale << "'/>\n";
+        f << "<line x1='" << c.x - dx << "' y1='" << c.y - dy << "' x2='" << c.x + dx << "' y2='"
+          << c.y + dy << "' stroke='" << (t ? "#d62728" : "#1f4fd6") << "' stroke-width='"
+          << 2.0 / scale << "'/>\n";
       }
     f << overlay << "</g>\n<text x='10' y='40'><tspan fill='#d62728'>tension: " << nt
       << "</tspan>  <tspan fill='#1f4fd6'>shear: " << ns << "</tspan>"
@@ -278,17 +315,19 @@ namespace cairn
   }
 
   BallVtkSeries::BallVtkSeries(const std::filesystem::path &dir, MPI_Comm comm)
-    : dir_(dir), comm_(comm)
+    : dir_(dir)
+    , comm_(comm)
   {}
 
-  void BallVtkSeries::write(const dem::Simulation &sim)
+  void
+  BallVtkSeries::write(const dem::Simulation &sim)
   {
     const auto balls = sim.gather_balls();
     if (rank_of(comm_) != 0)
       return;
     char name[64];
     std::snprintf(name, sizeof name, "balls_%05zu.vtu", entries_.size());
-    std::ofstream f(dir_ / name);
+    std::ofstream     f(dir_ / name);
     const std::size_t n = balls.size();
     f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n"
       << "<UnstructuredGrid><Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\"" << n
@@ -346,14 +385,16 @@ namespace cairn
   namespace
   {
     /// A .vtu of line cells: points, segments (pairs of point indices), double cell arrays.
-    void write_line_vtu(const std::filesystem::path &path, const std::vector<dem::Vec2> &points,
-                        const std::vector<std::pair<std::size_t, std::size_t>> &lines,
-                        const std::vector<std::pair<std::string, std::vector<double>>> &cell_data)
+    void
+    write_line_vtu(const std::filesystem::path                                    &path,
+                   const std::vector<dem::Vec2>                                   &points,
+                   const std::vector<std::pair<std::size_t, std::size_t>>         &lines,
+                   const std::vector<std::pair<std::string, std::vector<double>>> &cell_data)
     {
       std::ofstream f(path);
       f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n"
-        << "<UnstructuredGrid><Piece NumberOfPoints=\"" << points.size()
-        << "\" NumberOfCells=\"" << lines.size()
+        << "<UnstructuredGrid><Piece NumberOfPoints=\"" << points.size() << "\" NumberOfCells=\""
+        << lines.size()
         << "\">\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
       char buf[96];
       for (const auto &p : points)
@@ -385,11 +426,13 @@ namespace cairn
       f << "</CellData>\n</Piece></UnstructuredGrid>\n</VTKFile>\n";
     }
 
-    void write_pvd(const std::filesystem::path &path,
-                   const std::vector<std::pair<double, std::string>> &entries)
+    void
+    write_pvd(const std::filesystem::path                       &path,
+              const std::vector<std::pair<double, std::string>> &entries)
     {
       std::ofstream pvd(path);
-      pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+      pvd
+        << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
       for (const auto &e : entries)
         pvd << "<DataSet timestep=\"" << e.first << "\" file=\"" << e.second << "\"/>\n";
       pvd << "</Collection>\n</VTKFile>\n";
@@ -397,10 +440,12 @@ namespace cairn
   } // namespace
 
   BondVtkSeries::BondVtkSeries(const std::filesystem::path &dir, MPI_Comm comm)
-    : dir_(dir), comm_(comm)
+    : dir_(dir)
+    , comm_(comm)
   {}
 
-  void BondVtkSeries::write(const dem::Simulation &sim)
+  void
+  BondVtkSeries::write(const dem::Simulation &sim)
   {
     const auto balls  = sim.gather_balls();
     const auto bonds  = sim.gather_bonds();
@@ -408,14 +453,14 @@ namespace cairn
     if (rank_of(comm_) != 0)
       return;
     std::unordered_map<std::int64_t, std::size_t> point; // ball id -> point index
-    std::vector<dem::Vec2> points;
+    std::vector<dem::Vec2>                        points;
     for (const auto &b : balls)
       {
         point.emplace(b.id, points.size());
         points.push_back(b.x);
       }
     std::vector<std::pair<std::size_t, std::size_t>> lines;
-    std::vector<double> fn, fs, m, intact;
+    std::vector<double>                              fn, fs, m, intact;
     auto add = [&](std::int64_t a, std::int64_t b, double n, double s, double mo, double ok) {
       const auto pa = point.find(a), pb = point.find(b);
       if (pa == point.end() || pb == point.end())
@@ -432,14 +477,16 @@ namespace cairn
       add(c.ball_a, c.ball_b, 0, 0, 0, 0);
     char name[64];
     std::snprintf(name, sizeof name, "bonds_%05zu.vtu", bonds_.size());
-    write_line_vtu(dir_ / name, points, lines,
+    write_line_vtu(dir_ / name,
+                   points,
+                   lines,
                    {{"normal_force", fn}, {"shear_force", fs}, {"moment", m}, {"intact", intact}});
     bonds_.emplace_back(sim.time(), name);
     write_pvd(dir_ / "bonds.pvd", bonds_);
 
-    std::vector<dem::Vec2> ends;
+    std::vector<dem::Vec2>                           ends;
     std::vector<std::pair<std::size_t, std::size_t>> segments;
-    std::vector<double> mode, step, ball_a, ball_b;
+    std::vector<double>                              mode, step, ball_a, ball_b;
     for (const auto &c : cracks)
       {
         const dem::Vec2 half = 0.5 * c.length * dem::Vec2(std::cos(c.angle), std::sin(c.angle));
@@ -453,22 +500,27 @@ namespace cairn
         ball_b.push_back(static_cast<double>(c.ball_b));
       }
     std::snprintf(name, sizeof name, "cracks_%05zu.vtu", cracks_.size());
-    write_line_vtu(dir_ / name, ends, segments,
+    write_line_vtu(dir_ / name,
+                   ends,
+                   segments,
                    {{"mode", mode}, {"step", step}, {"ball_a", ball_a}, {"ball_b", ball_b}});
     cracks_.emplace_back(sim.time(), name);
     write_pvd(dir_ / "cracks.pvd", cracks_);
   }
 
   Progress::Progress(MPI_Comm comm, double interval_s)
-    : active_(rank_of(comm) == 0 && interval_s > 0), interval_(interval_s),
-      start_(std::chrono::steady_clock::now()), last_(start_)
+    : active_(rank_of(comm) == 0 && interval_s > 0)
+    , interval_(interval_s)
+    , start_(std::chrono::steady_clock::now())
+    , last_(start_)
   {}
 
-  void Progress::update(const dem::Simulation &sim, double fraction, const char *phase)
+  void
+  Progress::update(const dem::Simulation &sim, double fraction, const char *phase)
   {
     if (!active_)
       return;
-    const auto   now = std::chrono::steady_clock::now();
+    const auto   now   = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
     if (since < interval_)
       return;
@@ -488,12 +540,16 @@ namespace cairn
     if (phase)
       std::printf("  %s:", phase);
     std::printf("  step %10llu  t = %-11.5g s  ratio %-9.3g  %8.0f steps/s  left %s\n",
-                static_cast<unsigned long long>(sim.step()), sim.time(),
-                sim.diagnostics().unbalanced_ratio, rate, eta);
+                static_cast<unsigned long long>(sim.step()),
+                sim.time(),
+                sim.diagnostics().unbalanced_ratio,
+                rate,
+                eta);
     std::fflush(stdout);
   }
 
-  double current_memory_bytes(MPI_Comm comm)
+  double
+  current_memory_bytes(MPI_Comm comm)
   {
     double        pages = 0, resident = 0;
     std::ifstream statm("/proc/self/statm");
@@ -503,7 +559,8 @@ namespace cairn
     return peak;
   }
 
-  double peak_memory_bytes(MPI_Comm comm)
+  double
+  peak_memory_bytes(MPI_Comm comm)
   {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);

@@ -18,31 +18,36 @@ namespace cairn
   class CsvWriter
   {
   public:
-    CsvWriter(const std::filesystem::path &path, const std::vector<std::string> &columns,
-              MPI_Comm comm);
+    CsvWriter(const std::filesystem::path    &path,
+              const std::vector<std::string> &columns,
+              MPI_Comm                        comm);
     /// Continues a file of a resumed run: cut to `bytes` (its length at the checkpoint), then
     /// appended to, so that it ends equal to an uninterrupted run's.
     CsvWriter(const std::filesystem::path &path, MPI_Comm comm, std::uint64_t bytes);
-    void row(const std::vector<double> &values);
+    void
+    row(const std::vector<double> &values);
     /// Bytes written so far (rank 0; 0 elsewhere): what a checkpoint records.
-    std::uint64_t bytes();
+    std::uint64_t
+    bytes();
 
   private:
-    void check();
+    void
+                          check();
     std::filesystem::path path_;
-    std::ofstream out_;
-    bool          active_;
-    std::size_t   n_;
+    std::ofstream         out_;
+    bool                  active_;
+    std::size_t           n_;
   };
 
   /// Flushes `out` and throws a one-line error naming `path` if any write to it failed (a
   /// full disk, a closed pipe): output writes are never silently lost.
-  void check_written(std::ostream &out, const std::filesystem::path &path);
+  void
+  check_written(std::ostream &out, const std::filesystem::path &path);
 
   /// balls.csv: id, x, y, vx, vy, omega, theta, radius at full precision (%.17g), sorted by id
   /// (rank 0), for bitwise comparisons of runs (tests/regression/compare_balls.py).
-  void write_balls_csv(const std::filesystem::path &path,
-                       const std::vector<dem::Balls::Record> &balls);
+  void
+  write_balls_csv(const std::filesystem::path &path, const std::vector<dem::Balls::Record> &balls);
 
   /// One curve of an SVG plot.
   struct PlotSeries
@@ -61,11 +66,14 @@ namespace cairn
   };
 
   /// Writes a line plot as a self-contained SVG file (no plotting library needed).
-  void write_svg_plot(const std::filesystem::path &path, const PlotAxes &axes,
-                      const std::vector<PlotSeries> &series);
+  void
+  write_svg_plot(const std::filesystem::path   &path,
+                 const PlotAxes                &axes,
+                 const std::vector<PlotSeries> &series);
 
   /// cracks.csv: one row per broken bond (step, time, position, angle, length, mode, balls).
-  void write_cracks_csv(const std::filesystem::path &path, const std::vector<dem::Crack> &cracks);
+  void
+  write_cracks_csv(const std::filesystem::path &path, const std::vector<dem::Crack> &cracks);
 
   /**
    * @brief A crack map as SVG: ball outlines in grey, each crack a segment perpendicular to the
@@ -74,10 +82,14 @@ namespace cairn
    * close-up's file holds only what it shows). `overlay`: SVG elements in the model's
    * coordinates (m) drawn over the cracks, e.g. the measuring sectors of the tunnel.
    */
-  void write_crack_map(const std::filesystem::path &path, const std::string &title,
-                       const std::vector<dem::Balls::Record> &balls,
-                       const std::vector<dem::Crack> &cracks, const dem::Vec2 &lo,
-                       const dem::Vec2 &hi, const std::string &overlay = "");
+  void
+  write_crack_map(const std::filesystem::path           &path,
+                  const std::string                     &title,
+                  const std::vector<dem::Balls::Record> &balls,
+                  const std::vector<dem::Crack>         &cracks,
+                  const dem::Vec2                       &lo,
+                  const dem::Vec2                       &hi,
+                  const std::string                     &overlay = "");
 
   /**
    * @brief ParaView output of the balls: `balls_NNNNN.vtu` files and a `balls.pvd` series
@@ -87,14 +99,23 @@ namespace cairn
   {
   public:
     BallVtkSeries(const std::filesystem::path &dir, MPI_Comm comm);
-    void write(const dem::Simulation &sim);
+    void
+    write(const dem::Simulation &sim);
     /// The snapshots so far (time, file name): what a checkpoint records.
-    const std::vector<std::pair<double, std::string>> &entries() const { return entries_; }
-    void restore_entries(const std::vector<std::pair<double, std::string>> &e) { entries_ = e; }
+    const std::vector<std::pair<double, std::string>> &
+    entries() const
+    {
+      return entries_;
+    }
+    void
+    restore_entries(const std::vector<std::pair<double, std::string>> &e)
+    {
+      entries_ = e;
+    }
 
   private:
-    std::filesystem::path                    dir_;
-    MPI_Comm                                 comm_;
+    std::filesystem::path                       dir_;
+    MPI_Comm                                    comm_;
     std::vector<std::pair<double, std::string>> entries_;
   };
 
@@ -111,7 +132,8 @@ namespace cairn
   {
   public:
     BondVtkSeries(const std::filesystem::path &dir, MPI_Comm comm);
-    void write(const dem::Simulation &sim);
+    void
+    write(const dem::Simulation &sim);
 
   private:
     std::filesystem::path                       dir_;
@@ -129,7 +151,8 @@ namespace cairn
     Progress(MPI_Comm comm, double interval_s);
     /// `fraction` in [0, 1] of the run done, or negative if unknown; `phase`, if given, opens
     /// the line (e.g. the genesis step under way).
-    void update(const dem::Simulation &sim, double fraction, const char *phase = nullptr);
+    void
+    update(const dem::Simulation &sim, double fraction, const char *phase = nullptr);
 
   private:
     bool                                  active_;
@@ -139,7 +162,9 @@ namespace cairn
   };
 
   /// Peak resident memory of this process (bytes); the maximum over ranks.
-  double peak_memory_bytes(MPI_Comm comm);
+  double
+  peak_memory_bytes(MPI_Comm comm);
   /// Current resident memory of this process (bytes); the maximum over ranks.
-  double current_memory_bytes(MPI_Comm comm);
+  double
+  current_memory_bytes(MPI_Comm comm);
 } // namespace cairn

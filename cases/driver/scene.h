@@ -19,9 +19,9 @@ namespace cairn
   /// What the driver hands a scene when it runs.
   struct RunContext
   {
-    MPI_Comm                  comm;
-    std::filesystem::path     output_dir; ///< exists and is writable
-    dealii::ConditionalOStream &pcout;    ///< prints on rank 0 only
+    MPI_Comm                    comm;
+    std::filesystem::path       output_dir; ///< exists and is writable
+    dealii::ConditionalOStream &pcout;      ///< prints on rank 0 only
     /// Checkpoints of a resumable scene (see Scene::resumable()); null for the others.
     Checkpointer *checkpoint = nullptr;
   };
@@ -40,18 +40,29 @@ namespace cairn
   class Scene
   {
   public:
-    virtual ~Scene()                                                = default;
-    virtual void declare_parameters(dealii::ParameterHandler &prm)  = 0;
-    virtual void parse_parameters(dealii::ParameterHandler &prm)    = 0;
-    virtual void run(const RunContext &ctx, Summary &summary)        = 0;
+    virtual ~Scene() = default;
+    virtual void
+    declare_parameters(dealii::ParameterHandler &prm) = 0;
+    virtual void
+    parse_parameters(dealii::ParameterHandler &prm) = 0;
+    virtual void
+    run(const RunContext &ctx, Summary &summary) = 0;
     /// A resumable scene gets the `Checkpoint` parameters, calls ctx.checkpoint->safe_point()
     /// in its loop and, when ctx.checkpoint->resuming(), restores its state instead of
     /// building it (cases/driver/checkpoint.h).
-    virtual bool resumable() const { return false; }
+    virtual bool
+    resumable() const
+    {
+      return false;
+    }
     /// Entries ("Subsection/entry") that only change how a resumable scene reads its results
     /// at the end, not the state a checkpoint holds: a resumed run may set them differently
     /// (a finished run resumed from its last checkpoint re-reads its results in seconds).
-    virtual std::vector<std::string> reading_parameters() const { return {}; }
+    virtual std::vector<std::string>
+    reading_parameters() const
+    {
+      return {};
+    }
   };
 
   struct SceneInfo
@@ -63,7 +74,8 @@ namespace cairn
 
   /// All scenes linked into the program, sorted by name. Each scene's file registers itself
   /// with a SceneRegistration; there is no list to edit.
-  const std::vector<SceneInfo> &scene_registry();
+  const std::vector<SceneInfo> &
+  scene_registry();
 
   /**
    * @brief Adds a scene to scene_registry() when the program starts: one object per scene
@@ -82,7 +94,8 @@ namespace cairn
 
   /// The factory of a SceneRegistration.
   template <typename SceneType>
-  std::unique_ptr<Scene> make_scene()
+  std::unique_ptr<Scene>
+  make_scene()
   {
     return std::make_unique<SceneType>();
   }

@@ -7,17 +7,28 @@
 
 namespace cairn
 {
-  std::string json_quote(const std::string &s)
+  std::string
+  json_quote(const std::string &s)
   {
     std::string out = "\"";
     for (const char c : s)
       switch (c)
         {
-          case '"': out += "\\\""; break;
-          case '\\': out += "\\\\"; break;
-          case '\n': out += "\\n"; break;
-          case '\t': out += "\\t"; break;
-          case '\r': out += "\\r"; break;
+          case '"':
+            out += "\\\"";
+            break;
+          case '\\':
+            out += "\\\\";
+            break;
+          case '\n':
+            out += "\\n";
+            break;
+          case '\t':
+            out += "\\t";
+            break;
+          case '\r':
+            out += "\\r";
+            break;
           default:
             if (static_cast<unsigned char>(c) < 0x20)
               {
@@ -31,7 +42,8 @@ namespace cairn
     return out + "\"";
   }
 
-  std::string json_number(const double v)
+  std::string
+  json_number(const double v)
   {
     if (!std::isfinite(v))
       return "null";
@@ -48,7 +60,8 @@ namespace cairn
     return buf;
   }
 
-  void Summary::set_raw(const std::string &key, const std::string &json)
+  void
+  Summary::set_raw(const std::string &key, const std::string &json)
   {
     for (auto &e : entries_)
       if (e.first == key)
@@ -59,22 +72,26 @@ namespace cairn
     entries_.emplace_back(key, json);
   }
 
-  void Summary::set(const std::string &key, const double value)
+  void
+  Summary::set(const std::string &key, const double value)
   {
     set_raw(key, json_number(value));
   }
 
-  void Summary::set(const std::string &key, const bool value)
+  void
+  Summary::set(const std::string &key, const bool value)
   {
     set_raw(key, value ? "true" : "false");
   }
 
-  void Summary::set(const std::string &key, const std::string &value)
+  void
+  Summary::set(const std::string &key, const std::string &value)
   {
     set_raw(key, json_quote(value));
   }
 
-  void Summary::set(const std::string &key, const std::vector<double> &values)
+  void
+  Summary::set(const std::string &key, const std::vector<double> &values)
   {
     std::string s = "[";
     for (std::size_t i = 0; i < values.size(); ++i)
@@ -82,7 +99,8 @@ namespace cairn
     set_raw(key, s + "]");
   }
 
-  std::string Summary::to_json() const
+  std::string
+  Summary::to_json() const
   {
     std::string out = "{\n";
     for (std::size_t i = 0; i < entries_.size(); ++i)
@@ -91,7 +109,8 @@ namespace cairn
     return out + "}\n";
   }
 
-  void Summary::write(const std::string &path) const
+  void
+  Summary::write(const std::string &path) const
   {
     const std::string tmp = path + ".tmp";
     {

@@ -12,8 +12,8 @@
 
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
-#include "dem/error.h"
 #include "cases/driver/scene.h"
+#include "dem/error.h"
 
 namespace cairn
 {
@@ -22,7 +22,8 @@ namespace cairn
     class CollisionScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         DemDefaults d;
         d.normal_stiffness = 1e7;
@@ -34,30 +35,37 @@ namespace cairn
         prm.declare_entry("radius 1", "0.1", dealii::Patterns::Double(), "m");
         prm.declare_entry("radius 2", "0.1", dealii::Patterns::Double(), "m");
         prm.declare_entry("density", "2700", dealii::Patterns::Double(), "kg/m^3");
-        prm.declare_entry("approach speed", "1", dealii::Patterns::Double(),
+        prm.declare_entry("approach speed",
+                          "1",
+                          dealii::Patterns::Double(),
                           "Relative speed before the contact (m/s); each ball moves at "
                           "half of it toward the other.");
-        prm.declare_entry("domain half width", "0", dealii::Patterns::Double(),
+        prm.declare_entry("domain half width",
+                          "0",
+                          dealii::Patterns::Double(),
                           "Half width of the (non-periodic) domain box (m); 0 = automatic.");
-        prm.declare_entry("steps per contact", "2000", dealii::Patterns::Integer(10),
+        prm.declare_entry("steps per contact",
+                          "2000",
+                          dealii::Patterns::Integer(10),
                           "Time step = analytic contact duration / this, unless "
                           "Time stepping/time step is set.");
         prm.leave_subsection();
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         if (!std::holds_alternative<dem::LinearLaw>(dem_.ball_law))
           throw InputError("Contact/model: the collision reference is for the linear law, got " +
                            dem::model_name(dem_.ball_law));
         prm.enter_subsection("Collision");
-        r1_      = prm.get_double("radius 1");
-        r2_      = prm.get_double("radius 2");
-        rho_     = prm.get_double("density");
-        v0_      = prm.get_double("approach speed");
-        per_     = prm.get_integer("steps per contact");
-        half_    = prm.get_double("domain half width");
+        r1_   = prm.get_double("radius 1");
+        r2_   = prm.get_double("radius 2");
+        rho_  = prm.get_double("density");
+        v0_   = prm.get_double("approach speed");
+        per_  = prm.get_integer("steps per contact");
+        half_ = prm.get_double("domain half width");
         prm.leave_subsection();
         require_positive("Collision/radius 1", r1_);
         require_positive("Collision/radius 2", r2_);
@@ -68,10 +76,11 @@ namespace cairn
                            std::to_string(dem_.sim.viscous_normal));
       }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
-        const double kn    = std::get<dem::LinearLaw>(dem_.ball_law).kn;
-        const double m1    = rho_ * M_PI * r1_ * r1_, m2 = rho_ * M_PI * r2_ * r2_;
+        const double kn = std::get<dem::LinearLaw>(dem_.ball_law).kn;
+        const double m1 = rho_ * M_PI * r1_ * r1_, m2 = rho_ * M_PI * r2_ * r2_;
         const double mstar = m1 * m2 / (m1 + m2);
         const double beta  = dem_.sim.viscous_normal;
         const double w0    = std::sqrt(kn / mstar);
@@ -91,8 +100,8 @@ namespace cairn
             domain.hi = dem::Vec2(half_, half_);
           }
         dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
-        auto a = dem::Simulation::make_ball(0, dem::Vec2(-r1_ - gap / 2, 0), r1_, rho_);
-        auto b = dem::Simulation::make_ball(1, dem::Vec2(r2_ + gap / 2, 0), r2_, rho_);
+        auto            a = dem::Simulation::make_ball(0, dem::Vec2(-r1_ - gap / 2, 0), r1_, rho_);
+        auto            b = dem::Simulation::make_ball(1, dem::Vec2(r2_ + gap / 2, 0), r2_, rho_);
         // Velocities inversely proportional to mass: zero total momentum.
         a.v = dem::Vec2(v0_ * m2 / (m1 + m2), 0);
         b.v = dem::Vec2(-v0_ * m1 / (m1 + m2), 0);
@@ -100,16 +109,17 @@ namespace cairn
         sim.add_ball(b);
         sim.setup();
 
-        CsvWriter history(ctx.output_dir / "history.csv",
-                          {"t", "overlap", "relative_velocity", "kinetic_J"}, ctx.comm);
+        CsvWriter           history(ctx.output_dir / "history.csv",
+                          {"t", "overlap", "relative_velocity", "kinetic_J"},
+                          ctx.comm);
         std::vector<double> ts, overlaps;
         // Overlap and relative velocity from the gathered balls, every step.
-        double t_start = -1, t_end = -1, prev_overlap = -1, prev_t = 0, v_after = 0;
+        double              t_start = -1, t_end = -1, prev_overlap = -1, prev_t = 0, v_after = 0;
         const std::uint64_t max_steps = 100 + 4 * per_;
         for (std::uint64_t s = 0; s < max_steps; ++s)
           {
             sim.cycle(1);
-            const auto all = sim.gather_balls();
+            const auto all     = sim.gather_balls();
             double     vals[3] = {0, 0, 0};
             if (!all.empty())
               {
@@ -140,9 +150,8 @@ namespace cairn
                                    std::to_string(max_steps) + " steps");
         const double duration    = t_end - t_start;
         const double restitution = std::abs(v_after) / v0_;
-        ctx.pcout << "collision: duration " << duration << " s (analytic " << T
-                  << "), restitution " << restitution << " (analytic " << e << ")"
-                  << std::endl;
+        ctx.pcout << "collision: duration " << duration << " s (analytic " << T << "), restitution "
+                  << restitution << " (analytic " << e << ")" << std::endl;
         summary.set("contact_duration_s", duration);
         summary.set("contact_duration_analytic_s", T);
         summary.set("contact_duration_relative_error", std::abs(duration / T - 1));
@@ -153,7 +162,7 @@ namespace cairn
 
         // Analytic overlap: (v0/omega_d) exp(-beta w0 t) sin(omega_d t) during the contact.
         std::vector<double> ta, oa;
-        const double wd = w0 * std::sqrt(1 - beta * beta);
+        const double        wd = w0 * std::sqrt(1 - beta * beta);
         for (int k = 0; k <= 200; ++k)
           {
             const double t = t_start + k * T / 200;
@@ -176,8 +185,9 @@ namespace cairn
 
   namespace
   {
-    const SceneRegistration registration(
-      "collision", "two balls colliding head-on: contact duration and restitution",
-      make_scene<CollisionScene>);
+    const SceneRegistration
+      registration("collision",
+                   "two balls colliding head-on: contact duration and restitution",
+                   make_scene<CollisionScene>);
   } // namespace
 } // namespace cairn

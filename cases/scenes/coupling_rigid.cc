@@ -17,9 +17,9 @@
 #include <sstream>
 
 #include "cases/driver/dem_parameters.h"
+#include "cases/driver/scene.h"
 #include "coupling/overlap_coupling.h"
 #include "dem/error.h"
-#include "cases/driver/scene.h"
 #include "fem/elastic_far_field.h"
 
 namespace cairn
@@ -31,7 +31,8 @@ namespace cairn
     class CouplingRigidScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         // Seed Table 2: E_c = 20 GPa (k_n = t E_c), k_n/k_s = 1, bond modulus 20 GPa.
         DemDefaults d = seed_table2_defaults();
@@ -39,45 +40,55 @@ namespace cairn
         prm.enter_subsection("Rigid motion");
         prm.declare_entry("radius", "0.2", dealii::Patterns::Double(), "ball radius (m)");
         prm.declare_entry("density", "2700", dealii::Patterns::Double(), "kg/m^3");
-        prm.declare_entry("zone radius", "7", dealii::Patterns::Double(),
-                          "band inner radius (m)");
+        prm.declare_entry("zone radius", "7", dealii::Patterns::Double(), "band inner radius (m)");
         prm.declare_entry("band width", "3", dealii::Patterns::Double(), "m");
         prm.declare_entry("far field width", "40", dealii::Patterns::Double(), "m");
-        prm.declare_entry("translation", "1e-3", dealii::Patterns::Double(),
+        prm.declare_entry("translation",
+                          "1e-3",
+                          dealii::Patterns::Double(),
                           "|c| (m), along (0.6, -0.8)");
-        prm.declare_entry("rotation", "1e-6", dealii::Patterns::Double(),
+        prm.declare_entry("rotation",
+                          "1e-6",
+                          dealii::Patterns::Double(),
                           "theta (rad); small: the far field is linear, u = theta e_z x X, "
                           "and the balls' straight paths differ from the arc by theta^2 r / 2");
-        prm.declare_entry("steps", "100", dealii::Patterns::Integer(1),
+        prm.declare_entry("steps",
+                          "100",
+                          dealii::Patterns::Integer(1),
                           "steps over which each motion is applied");
         prm.declare_entry("bond modulus", "20e9", dealii::Patterns::Double(), "Ebar_c (Pa)");
         prm.declare_entry("bond stiffness ratio", "1", dealii::Patterns::Double(), "");
-        prm.declare_entry("penalty factor", "1", dealii::Patterns::Double(),
+        prm.declare_entry("penalty factor",
+                          "1",
+                          dealii::Patterns::Double(),
                           "tie stiffness per ball / pair stiffness (contact + bond)");
-        prm.declare_entry("pin far field corners", "false", dealii::Patterns::Bool(),
+        prm.declare_entry("pin far field corners",
+                          "false",
+                          dealii::Patterns::Bool(),
                           "true: the far field held at two corners as the tunnel's is (then "
                           "the pins, not the coupling, resist the motion: measures how much)");
         prm.leave_subsection();
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         if (!std::holds_alternative<dem::LinearLaw>(dem_.ball_law))
           throw InputError("Contact/model: the far field's constants are the linear lattice's");
         prm.enter_subsection("Rigid motion");
-        R_       = prm.get_double("radius");
-        rho_     = prm.get_double("density");
-        r_in_    = prm.get_double("zone radius");
-        band_    = prm.get_double("band width");
-        box_     = prm.get_double("far field width");
-        c_       = prm.get_double("translation");
-        theta_   = prm.get_double("rotation");
-        steps_   = prm.get_integer("steps");
+        R_                    = prm.get_double("radius");
+        rho_                  = prm.get_double("density");
+        r_in_                 = prm.get_double("zone radius");
+        band_                 = prm.get_double("band width");
+        box_                  = prm.get_double("far field width");
+        c_                    = prm.get_double("translation");
+        theta_                = prm.get_double("rotation");
+        steps_                = prm.get_integer("steps");
         bond_.modulus         = prm.get_double("bond modulus");
         bond_.stiffness_ratio = prm.get_double("bond stiffness ratio");
-        penalty_ = prm.get_double("penalty factor");
-        pin_     = prm.get_bool("pin far field corners");
+        penalty_              = prm.get_double("penalty factor");
+        pin_                  = prm.get_bool("pin far field corners");
         prm.leave_subsection();
         require_positive("Rigid motion/radius", R_);
         require_positive("Rigid motion/density", rho_);
@@ -90,7 +101,8 @@ namespace cairn
           throw InputError("Rigid motion/far field width: must exceed the band's diameter");
       }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
         const double r_out = r_in_ + band_, L = 2 * R_;
         dem::Domain  domain;
@@ -157,7 +169,8 @@ namespace cairn
 
       /// Phase 1: the hexagonal lattice (touching balls, no force) clipped to the disc
       /// r <= r_out; returns the balls' positions, by id.
-      std::vector<Vec2> add_lattice(dem::Simulation &sim, double r_out) const
+      std::vector<Vec2>
+      add_lattice(dem::Simulation &sim, double r_out) const
       {
         const double      L = 2 * R_, h = L * std::sqrt(3.0) / 2;
         std::vector<Vec2> X;
@@ -168,8 +181,8 @@ namespace cairn
               const Vec2 x((i + 0.5 * (std::abs(j) % 2)) * L, j * h);
               if (x.norm() <= r_out)
                 {
-                  sim.add_ball(dem::Simulation::make_ball(static_cast<dem::BallId>(X.size()), x,
-                                                          R_, rho_));
+                  sim.add_ball(
+                    dem::Simulation::make_ball(static_cast<dem::BallId>(X.size()), x, R_, rho_));
                   X.push_back(x);
                 }
             }
@@ -177,12 +190,13 @@ namespace cairn
       }
 
       /// Phase 2: the traction-free far field around the band with the lattice's lambda, mu.
-      fem::ElasticFarFieldParameters far_field(double r_out, double lam, double mu) const
+      fem::ElasticFarFieldParameters
+      far_field(double r_out, double lam, double mu) const
       {
         fem::ElasticFarFieldParameters fp;
-        fp.hole_radius    = r_in_;
-        fp.band_outer     = r_out;
-        fp.box_width      = fp.box_height = box_;
+        fp.hole_radius = r_in_;
+        fp.band_outer  = r_out;
+        fp.box_width = fp.box_height = box_;
         // The same lambda and mu in the plane-strain far field (REFERENCE.md 3.4).
         fp.youngs_modulus = mu * (3 * lam + 2 * mu) / (lam + mu);
         fp.poisson_ratio  = lam / (2 * (lam + mu));
@@ -199,7 +213,8 @@ namespace cairn
       /// Phase 3: one rigid motion u(X) = a + theta e_z x X over `steps_` steps: every ball's
       /// velocity and spin prescribed (no force moves it), then one exchange; the tie and
       /// pair forces it leaves, against k |u|, in the summary under `what`.
-      void rigid_motion(const Motion &m, const char *what, const Vec2 &a, double theta) const
+      void
+      rigid_motion(const Motion &m, const char *what, const Vec2 &a, double theta) const
       {
         const RunContext          &ctx = m.ctx;
         dem::Simulation           &sim = m.sim;
@@ -225,14 +240,15 @@ namespace cairn
         set_spin(theta / T);
         sim.cycle(steps_);
         for (std::size_t id = 0; id < X.size(); ++id)
-          sim.prescribe_velocity(static_cast<dem::BallId>(id), dem::dof_x | dem::dof_y,
+          sim.prescribe_velocity(static_cast<dem::BallId>(id),
+                                 dem::dof_x | dem::dof_y,
                                  Vec2::Zero());
         set_spin(0);
         cpl.exchange();
         sim.refresh_forces();
         // What the ties would pull if the far field did not follow: k |u| summed over the
         // band balls (u of this motion only: the anchors followed the previous one).
-        double pull = 0, umax = 0, fmax = 0;
+        double            pull = 0, umax = 0, fmax = 0;
         const dem::Balls &b = sim.balls();
         for (std::size_t i = 0; i < b.n_owned; ++i)
           {
@@ -252,8 +268,8 @@ namespace cairn
         ctx.pcout << "coupling rigid motion: " << what << " (largest |u| " << glob[1]
                   << " m): tie forces sum |f| " << t.magnitude << " N, " << tie_ratio
                   << " of k sum |u|; net tie force (" << t.sum.x() << ", " << t.sum.y()
-                  << ") N, moment " << t.moment << " N m; largest contact + bond force "
-                  << glob[2] << " N, " << pair_ratio << " of k |u|_max" << std::endl;
+                  << ") N, moment " << t.moment << " N m; largest contact + bond force " << glob[2]
+                  << " N, " << pair_ratio << " of k |u|_max" << std::endl;
         summary.set(std::string(what) + "_tie_force_ratio", tie_ratio);
         summary.set(std::string(what) + "_pair_force_ratio", pair_ratio);
         summary.set(std::string(what) + "_net_tie_force_N", t.sum.norm());

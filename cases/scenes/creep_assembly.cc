@@ -34,9 +34,9 @@
 #include "cases/driver/creep_parameters.h"
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
+#include "cases/driver/scene.h"
 #include "dem/creep.h"
 #include "dem/error.h"
-#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -49,11 +49,13 @@ namespace cairn
     {
       double stiffness_ratio, retardation, inv_maxwell;
     };
-    Shape shape_of(const dem::ViscoelasticUnit &u)
+    Shape
+    shape_of(const dem::ViscoelasticUnit &u)
     {
       return {u.kk / u.km, u.ck / u.kk, u.km * u.inv_cm};
     }
-    bool same_shape(const Shape &a, const Shape &b)
+    bool
+    same_shape(const Shape &a, const Shape &b)
     {
       auto close = [](double x, double y) {
         return std::abs(x - y) <= 1e-12 * std::max(std::abs(x), std::abs(y));
@@ -63,7 +65,8 @@ namespace cairn
     }
 
     /// The normal and shear chains of a Kelvin or Burgers law.
-    const dem::viscoelastic_detail::ViscoelasticLawBase &chains(const dem::ContactModel &m)
+    const dem::viscoelastic_detail::ViscoelasticLawBase &
+    chains(const dem::ContactModel &m)
     {
       if (const auto *k = std::get_if<dem::KelvinLaw>(&m))
         return *k;
@@ -77,19 +80,20 @@ namespace cairn
       std::vector<double> t, ratio_yy, ratio_mid;      ///< at every creep step
       std::vector<double> sample_t, sample_yy, sample_mid;
       double              max_error_yy = 0, max_error_mid = 0; ///< against the closed form
-      double              min_step = HUGE_VAL, max_step = 0;  ///< creep steps but the last
-      double              last_step = 0;
+      double              min_step = HUGE_VAL, max_step = 0;   ///< creep steps but the last
+      double              last_step   = 0;
       std::uint64_t       creep_steps = 0, explicit_steps = 0, shrunk = 0;
       bool                converged = true;
       long                contacts0 = 0, contacts1 = 0;
       double              shear_over_normal = 0; ///< mean |f_s| / mean f_n, ball-ball contacts
-      double              wall_s = 0;            ///< creep phase
+      double              wall_s            = 0; ///< creep phase
     };
 
     class CreepAssemblyScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         DemDefaults d;
         d.model     = "kelvin";
@@ -103,7 +107,8 @@ namespace cairn
         table_block().declare(prm);
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         if (std::holds_alternative<dem::LinearLaw>(dem_.ball_law))
@@ -123,7 +128,8 @@ namespace cairn
         require_positive("Creep/error table reference step", reference_step_);
       }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
         const auto &law = chains(dem_.ball_law), &wlaw = chains(dem_.wall_law);
         const Shape shape = shape_of(law.normal);
@@ -132,20 +138,27 @@ namespace cairn
                        same_shape(shape, shape_of(wlaw.shear));
         const double tr = shape.retardation;
 
-        CsvWriter history(ctx.output_dir / "history.csv",
-                          {"t_s", "step_s", "ratio_strain", "ratio_middle", "closed_form",
-                           "force_change", "unbalanced_ratio", "explicit_steps", "cracks"},
+        CsvWriter      history(ctx.output_dir / "history.csv",
+                          {"t_s",
+                                "step_s",
+                                "ratio_strain",
+                                "ratio_middle",
+                                "closed_form",
+                                "force_change",
+                                "unbalanced_ratio",
+                                "explicit_steps",
+                                "cracks"},
                           ctx.comm);
-        const CreepRun main = simulate(ctx, creep_.stepper, {}, &history, true);
+        const CreepRun main  = simulate(ctx, creep_.stepper, {}, &history, true);
         const double   g_end = main.t.empty() ? 1.0 : closed_form(main.t.back(), main.t0);
         ctx.pcout << "creep_assembly: " << (homogeneous_ ? "same" : "different")
-                  << " chain shapes; instantaneous strain eps " << main.eyy0 << ", middle displacement "
-                  << main.emid0 << "; at t = " << (main.t.empty() ? 0.0 : main.t.back())
-                  << " s eps/eps_0 " << (main.ratio_yy.empty() ? 1.0 : main.ratio_yy.back())
-                  << " (closed form " << g_end << "); largest error " << main.max_error_yy
-                  << " (strain), " << main.max_error_mid << " (middle); " << main.creep_steps
-                  << " creep steps, " << main.explicit_steps << " explicit steps"
-                  << std::endl;
+                  << " chain shapes; instantaneous strain eps " << main.eyy0
+                  << ", middle displacement " << main.emid0
+                  << "; at t = " << (main.t.empty() ? 0.0 : main.t.back()) << " s eps/eps_0 "
+                  << (main.ratio_yy.empty() ? 1.0 : main.ratio_yy.back()) << " (closed form "
+                  << g_end << "); largest error " << main.max_error_yy << " (strain), "
+                  << main.max_error_mid << " (middle); " << main.creep_steps << " creep steps, "
+                  << main.explicit_steps << " explicit steps" << std::endl;
 
         summary.set("model", dem::model_name(dem_.ball_law));
         summary.set("homogeneous", homogeneous_);
@@ -156,7 +169,8 @@ namespace cairn
         summary.set("displacement_instantaneous_middle_m", main.emid0);
         summary.set("time_final_s", main.t.empty() ? main.t0 : main.t.back());
         summary.set("creep_ratio_final", main.ratio_yy.empty() ? 1.0 : main.ratio_yy.back());
-        summary.set("creep_ratio_final_middle", main.ratio_mid.empty() ? 1.0 : main.ratio_mid.back());
+        summary.set("creep_ratio_final_middle",
+                    main.ratio_mid.empty() ? 1.0 : main.ratio_mid.back());
         summary.set("creep_ratio_closed_form_final", g_end);
         summary.set("max_relative_error_strain", main.max_error_yy);
         summary.set("max_relative_error_middle", main.max_error_mid);
@@ -181,8 +195,11 @@ namespace cairn
             for (const double t : main.t)
               closed.push_back(closed_form(t, main.t0));
             write_svg_plot(ctx.output_dir / "creep.svg",
-                           {"Creep of the assembly: strain / instantaneous strain", "t (s)",
-                            "eps/eps_0", true, false},
+                           {"Creep of the assembly: strain / instantaneous strain",
+                            "t (s)",
+                            "eps/eps_0",
+                            true,
+                            false},
                            {{"eps", main.t, main.ratio_yy, true},
                             {"middle of the columns", main.t, main.ratio_mid, true},
                             {"closed form J(t)/J(0)", main.t, closed, false, true}});
@@ -190,31 +207,47 @@ namespace cairn
       }
 
     private:
-      ParameterBlock assembly_block()
+      ParameterBlock
+      assembly_block()
       {
         using dealii::Patterns::Double;
         using dealii::Patterns::Integer;
         ParameterBlock b("Assembly");
-        b.add("columns", cols_, "10", Integer(2),
+        b.add("columns",
+              cols_,
+              "10",
+              Integer(2),
               "Columns of the lattice (even: the box is periodic in x).");
         b.add("rows", rows_, "10", Integer(2), "Balls per column.");
         b.add("radius", R_, "0.01", Double(), "m");
         b.add("density", rho_, "2650", Double(), "kg/m^3");
-        b.add("vertical stress", p_, "1500", Double(),
+        b.add("vertical stress",
+              p_,
+              "1500",
+              Double(),
               "p (Pa, unit thickness): force p 2R down on every top-row ball.");
-        b.add("ramp steps", ramp_, "5000", Integer(100),
+        b.add("ramp steps",
+              ramp_,
+              "5000",
+              Integer(100),
               "Explicit steps over which the loads grow to their value.");
         return b;
       }
 
       /// The scene's own Creep entries: the error table's runs.
-      ParameterBlock table_block()
+      ParameterBlock
+      table_block()
       {
         ParameterBlock b("Creep");
-        b.add("samples", samples_, "10", dealii::Patterns::Integer(1),
+        b.add("samples",
+              samples_,
+              "10",
+              dealii::Patterns::Integer(1),
               "Times k duration/samples at which the runs of the error table are "
               "compared (their creep steps are cut to land on them).");
-        b.add_text("error table steps", "", dealii::Patterns::List(dealii::Patterns::Double(), 0),
+        b.add_text("error table steps",
+                   "",
+                   dealii::Patterns::List(dealii::Patterns::Double(), 0),
                    "Fixed creep steps, in retardation times C_k/K_k of the normal "
                    "chain, of the error table; empty: no table.",
                    [this](const std::string &text) {
@@ -222,17 +255,21 @@ namespace cairn
                      for (const auto &s : dealii::Utilities::split_string_list(text))
                        table_.push_back(dealii::Utilities::string_to_double(s));
                    });
-        b.add("error table reference step", reference_step_, "0.01", dealii::Patterns::Double(),
+        b.add("error table reference step",
+              reference_step_,
+              "0.01",
+              dealii::Patterns::Double(),
               "Fixed creep step of the table's reference run (retardation times).");
         return b;
       }
 
       /// J(t)/J(t0) of the normal ball chain (REFERENCE.md 2.2), K_m J(t) = 1 + (K_m/K_k)(1 -
       /// exp(-K_k t/C_k)) + K_m t/C_m.
-      double closed_form(double t, double t0) const
+      double
+      closed_form(double t, double t0) const
       {
-        const auto &u = chains(dem_.ball_law).normal;
-        auto kmj = [&](double s) {
+        const auto &u   = chains(dem_.ball_law).normal;
+        auto        kmj = [&](double s) {
           return 1 + u.km / u.kk * -std::expm1(-u.kk * s / u.ck) + u.km * s * u.inv_cm;
         };
         return kmj(t) / kmj(t0);
@@ -246,7 +283,8 @@ namespace cairn
        * scale (measured: 0.5 % off j(t)/j(0)). The prestress K_m 2R 1e-12 ~ 2e-6 N is 1e-7 of
        * the contact forces.
        */
-      Vec2 initial_position(long id) const
+      Vec2
+      initial_position(long id) const
       {
         const long   c = id / rows_, r = id % rows_;
         const double a = R_ * (1 - 1e-12);
@@ -254,7 +292,8 @@ namespace cairn
       }
 
       /// The constant force on ball `id`: p sqrt(3) R down on the top ball of every column.
-      Vec2 load(long id) const
+      Vec2
+      load(long id) const
       {
         return id % rows_ == rows_ - 1 ? Vec2(0, -p_ * std::sqrt(3.0) * R_) : Vec2::Zero();
       }
@@ -262,9 +301,10 @@ namespace cairn
       /// Two displacement measures, compression negative, on rank 0 and broadcast: the strain
       /// of the specimen (mean vertical displacement of the top balls over the height) and
       /// the mean vertical displacement of the balls in the middle of every column (m).
-      void strains(const dem::Simulation &sim, double &eyy, double &emid) const
+      void
+      strains(const dem::Simulation &sim, double &eyy, double &emid) const
       {
-        const auto all = sim.gather_balls();
+        const auto all  = sim.gather_balls();
         double     e[2] = {0, 0};
         if (!all.empty())
           {
@@ -279,14 +319,15 @@ namespace cairn
               }
           }
         MPI_Bcast(e, 2, MPI_DOUBLE, 0, sim.comm());
-        eyy = e[0];
+        eyy  = e[0];
         emid = e[1];
       }
 
       /// Touching contacts and mean |f_s| / mean f_n of the ball-ball contacts (rank 0, bcast).
-      static void contact_measures(const dem::Simulation &sim, long &contacts, double &ratio)
+      static void
+      contact_measures(const dem::Simulation &sim, long &contacts, double &ratio)
       {
-        const auto f  = sim.gather_pair_forces();
+        const auto f    = sim.gather_pair_forces();
         double     v[3] = {static_cast<double>(f.size()), 0, 0};
         for (const auto &c : f)
           if (c.key.a >= 0 && !c.bond)
@@ -304,9 +345,12 @@ namespace cairn
        * duration with `cp`. `sample_times` cut the creep steps (the error table's runs);
        * `history` gets one row per creep step; `verbose` prints progress lines.
        */
-      CreepRun simulate(const RunContext &ctx, const dem::CreepParameters &cp,
-                        const std::vector<double> &sample_times, CsvWriter *history,
-                        bool verbose) const
+      CreepRun
+      simulate(const RunContext           &ctx,
+               const dem::CreepParameters &cp,
+               const std::vector<double>  &sample_times,
+               CsvWriter                  *history,
+               bool                        verbose) const
       {
         dem::Domain domain;
         domain.lo       = Vec2(0, -2 * R_);
@@ -342,8 +386,8 @@ namespace cairn
         strains(sim, run.eyy0, run.emid0);
         contact_measures(sim, run.contacts0, run.shear_over_normal);
 
-        const auto start = std::chrono::steady_clock::now();
-        auto       last  = start;
+        const auto  start       = std::chrono::steady_clock::now();
+        auto        last        = start;
         std::size_t next_sample = 0;
         while (sim.time() < creep_.duration)
           {
@@ -352,14 +396,14 @@ namespace cairn
             const double target =
               next_sample < sample_times.size() ? sample_times[next_sample] : creep_.duration;
             const dem::CreepStepReport r = stepper.step(sim, target - sim.time());
-            run.converged = run.converged && r.converged;
+            run.converged                = run.converged && r.converged;
             double eyy, emid;
             strains(sim, eyy, emid);
             const double g = closed_form(r.time, run.t0);
             run.t.push_back(r.time);
             run.ratio_yy.push_back(eyy / run.eyy0);
             run.ratio_mid.push_back(emid / run.emid0);
-            run.max_error_yy = std::max(run.max_error_yy, std::abs(eyy / run.eyy0 / g - 1));
+            run.max_error_yy  = std::max(run.max_error_yy, std::abs(eyy / run.eyy0 / g - 1));
             run.max_error_mid = std::max(run.max_error_mid, std::abs(emid / run.emid0 / g - 1));
             if (sim.time() < creep_.duration)
               {
@@ -374,13 +418,19 @@ namespace cairn
                 run.sample_mid.push_back(emid / run.emid0);
               }
             if (history)
-              history->row({r.time, r.step, eyy / run.eyy0, emid / run.emid0, g, r.force_change,
-                            r.ratio, static_cast<double>(r.explicit_steps),
+              history->row({r.time,
+                            r.step,
+                            eyy / run.eyy0,
+                            emid / run.emid0,
+                            g,
+                            r.force_change,
+                            r.ratio,
+                            static_cast<double>(r.explicit_steps),
                             static_cast<double>(r.cracks_total)});
             const auto now = std::chrono::steady_clock::now();
-            if (verbose && (std::chrono::duration<double>(now - last).count() >=
-                              dem_.progress_interval_s ||
-                            !(sim.time() < creep_.duration)))
+            if (verbose &&
+                (std::chrono::duration<double>(now - last).count() >= dem_.progress_interval_s ||
+                 !(sim.time() < creep_.duration)))
               {
                 ctx.pcout << "  " << dem::progress_line(r) << std::endl;
                 last = now;
@@ -399,7 +449,8 @@ namespace cairn
       }
 
       /// Fixed creep steps (the table's) against the closed form and a small-step reference.
-      void error_table(const RunContext &ctx, const CreepRun &, Summary &summary) const
+      void
+      error_table(const RunContext &ctx, const CreepRun &, Summary &summary) const
       {
         const double        tr = shape_of(chains(dem_.ball_law).normal).retardation;
         std::vector<double> samples;
@@ -411,22 +462,28 @@ namespace cairn
           cp.growth                                           = 1;
           return simulate(ctx, cp, samples, nullptr, false);
         };
-        ctx.pcout << "creep_assembly: error table, reference run with steps of "
-                  << reference_step_ << " t_r" << std::endl;
-        const CreepRun ref = fixed(reference_step_);
-        CsvWriter      csv(ctx.output_dir / "creep_error.csv",
-                           {"step_over_retardation", "creep_steps", "explicit_steps", "wall_s",
-                            "error_closed_form", "error_reference"},
-                           ctx.comm);
+        ctx.pcout << "creep_assembly: error table, reference run with steps of " << reference_step_
+                  << " t_r" << std::endl;
+        const CreepRun      ref = fixed(reference_step_);
+        CsvWriter           csv(ctx.output_dir / "creep_error.csv",
+                      {"step_over_retardation",
+                                 "creep_steps",
+                                 "explicit_steps",
+                                 "wall_s",
+                                 "error_closed_form",
+                                 "error_reference"},
+                      ctx.comm);
         std::vector<double> steps, creep_steps, explicit_steps, wall, err_cf, err_ref;
-        auto errors = [&](const CreepRun &r, double &cf, double &rf) {
-          cf = rf = 0;
+        auto                errors = [&](const CreepRun &r, double &cf, double &rf) {
+          cf = rf             = 0;
           const std::size_t n = std::min(r.sample_t.size(), ref.sample_t.size());
           for (std::size_t k = 0; k < n; ++k)
             {
               const double g = closed_form(r.sample_t[k], r.t0);
-              cf = std::max({cf, std::abs(r.sample_yy[k] / g - 1), std::abs(r.sample_mid[k] / g - 1)});
-              rf = std::max({rf, std::abs(r.sample_yy[k] / ref.sample_yy[k] - 1),
+              cf =
+                std::max({cf, std::abs(r.sample_yy[k] / g - 1), std::abs(r.sample_mid[k] / g - 1)});
+              rf = std::max({rf,
+                             std::abs(r.sample_yy[k] / ref.sample_yy[k] - 1),
                              std::abs(r.sample_mid[k] / ref.sample_mid[k] - 1)});
             }
           if (n < static_cast<std::size_t>(samples_))
@@ -450,9 +507,15 @@ namespace cairn
             err_ref.push_back(rf);
             csv.row({s, double(r.creep_steps), double(r.explicit_steps), r.wall_s, cf, rf});
             char line[160];
-            std::snprintf(line, sizeof line, "  %8.3g  %11llu  %14llu  %7.3g  %19.3e  %17.3e", s,
+            std::snprintf(line,
+                          sizeof line,
+                          "  %8.3g  %11llu  %14llu  %7.3g  %19.3e  %17.3e",
+                          s,
                           static_cast<unsigned long long>(r.creep_steps),
-                          static_cast<unsigned long long>(r.explicit_steps), r.wall_s, cf, rf);
+                          static_cast<unsigned long long>(r.explicit_steps),
+                          r.wall_s,
+                          cf,
+                          rf);
             ctx.pcout << line << std::endl;
           }
         summary.set("table_reference_step_over_retardation", reference_step_);
@@ -466,14 +529,14 @@ namespace cairn
         summary.set("table_error_reference", err_ref);
       }
 
-      DemConfig            dem_;
-      CreepSettings        creep_;
-      long                 cols_ = 0, rows_ = 0, samples_ = 0;
-      std::uint64_t        ramp_ = 0;
-      double               R_ = 0, rho_ = 0, p_ = 0;
-      std::vector<double>  table_;
-      double               reference_step_ = 0;
-      bool                 homogeneous_    = false;
+      DemConfig           dem_;
+      CreepSettings       creep_;
+      long                cols_ = 0, rows_ = 0, samples_ = 0;
+      std::uint64_t       ramp_ = 0;
+      double              R_ = 0, rho_ = 0, p_ = 0;
+      std::vector<double> table_;
+      double              reference_step_ = 0;
+      bool                homogeneous_    = false;
     };
   } // namespace
 

@@ -10,9 +10,9 @@
 #include "cases/driver/checkpoint.h"
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
+#include "cases/driver/scene.h"
 #include "common.h"
 #include "dem/error.h"
-#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -27,7 +27,8 @@ namespace cairn
       std::vector<std::pair<double, std::string>> vtk_entries;
 
       /// The checkpoint's scene bytes, with the length of history.csv and the snapshots.
-      void write(dem::ByteWriter &w, CsvWriter &history, const BallVtkSeries &vtk) const
+      void
+      write(dem::ByteWriter &w, CsvWriter &history, const BallVtkSeries &vtk) const
       {
         w.put(weight);
         w.put(steps);
@@ -41,7 +42,8 @@ namespace cairn
           }
       }
 
-      void read(dem::ByteReader r)
+      void
+      read(dem::ByteReader r)
       {
         r.get(weight);
         r.get(steps);
@@ -59,7 +61,8 @@ namespace cairn
     class DepositionScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         DemDefaults d;
         d.normal_stiffness = 1e7;
@@ -71,7 +74,8 @@ namespace cairn
         deposition_block().declare(prm);
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         deposition_block().parse(prm);
@@ -87,9 +91,14 @@ namespace cairn
       }
 
       /// Resumable: checkpoints between history rows; the scene state is DepositionState.
-      bool resumable() const override { return true; }
+      bool
+      resumable() const override
+      {
+        return true;
+      }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
         Checkpointer *const checkpoint = ctx.checkpoint;
         const bool          resuming   = checkpoint && checkpoint->resuming();
@@ -116,39 +125,64 @@ namespace cairn
 
     private:
       /// The Deposition entries.
-      ParameterBlock deposition_block()
+      ParameterBlock
+      deposition_block()
       {
         using dealii::Patterns::Double;
         using dealii::Patterns::Integer;
         ParameterBlock b("Deposition");
-        b.add("columns", cols_, "100", Integer(2),
+        b.add("columns",
+              cols_,
+              "100",
+              Integer(2),
               "Balls per row of the initial staggered grid (sets the box width).");
         b.add("rows", rows_, "100", Integer(0), "Rows of the grid.");
         b.add("minimum radius", rmin_, "0.008", Double(), "m");
         b.add("maximum radius", rmax_, "0.012", Double(), "m");
         b.add("density", rho_, "2650", Double(), "kg/m^3");
-        b.add("grid gap", gap_, "0.1", Double(),
+        b.add("grid gap",
+              gap_,
+              "0.1",
+              Double(),
               "Gap between grid cells of size 2 R_max, as a fraction of R_max.");
-        b.add("ratio tolerance", tol_, "1e-5", Double(),
+        b.add("ratio tolerance",
+              tol_,
+              "1e-5",
+              Double(),
               "Stop when the unbalanced-force ratio is below this.");
-        b.add("maximum steps", max_, "400000", Integer(1),
+        b.add("maximum steps",
+              max_,
+              "400000",
+              Integer(1),
               "Give up (exit code 1) after this many steps.");
         b.add("seed", seed_, "7", Integer(0), "Random seed.");
-        b.add("top stress", top_, "0", Double(),
+        b.add("top stress",
+              top_,
+              "0",
+              Double(),
               "If positive: a servo wall on top presses the deposit with this "
               "stress (Pa, force per unit width); 0 = no top wall.");
-        b.add("servo speed", servo_speed_, "0.5", Double(),
-              "Largest speed of the servo wall (m/s).");
+        b.add(
+          "servo speed", servo_speed_, "0.5", Double(), "Largest speed of the servo wall (m/s).");
         return b;
       }
 
       /// Staggered (hexagonal) rows of cells of size 2 R_max (1 + gap): the balls start near
       /// their final density, so the deposition is settling rather than a long collapse.
-      double cell() const { return 2 * rmax_ * (1 + gap_); }
-      double row() const { return cell() * std::sqrt(3.0) / 2; }
+      double
+      cell() const
+      {
+        return 2 * rmax_ * (1 + gap_);
+      }
+      double
+      row() const
+      {
+        return cell() * std::sqrt(3.0) / 2;
+      }
 
       /// The box, periodic in x, tall enough for the grid.
-      dem::Domain box() const
+      dem::Domain
+      box() const
       {
         dem::Domain domain;
         domain.lo       = dem::Vec2(0, 0);
@@ -158,7 +192,8 @@ namespace cairn
       }
 
       /// Phase 1: the floor and, with a top stress, the servo wall on top.
-      void add_walls(dem::Simulation &sim, const dem::Domain &domain) const
+      void
+      add_walls(dem::Simulation &sim, const dem::Domain &domain) const
       {
         dem::Wall floor;
         floor.p0 = dem::Vec2(-domain.hi.x(), 0); // longer than the box: no seam at the ends
@@ -179,7 +214,8 @@ namespace cairn
       }
 
       /// Phase 2: the balls on their grid; returns their weight.
-      double add_balls(dem::Simulation &sim) const
+      double
+      add_balls(dem::Simulation &sim) const
       {
         const double cell = this->cell(), row = this->row();
         double       weight = 0;
@@ -200,7 +236,8 @@ namespace cairn
       /// Phase 3: cycles until the unbalanced-force ratio is below the tolerance (and the top
       /// wall at its stress) or Deposition/maximum steps; a row of history.csv and a
       /// possible checkpoint every `Output/history interval` steps. Returns the last ratio.
-      double settle(const RunContext &ctx, dem::Simulation &sim, DepositionState &state) const
+      double
+      settle(const RunContext &ctx, dem::Simulation &sim, DepositionState &state) const
       {
         const bool   resuming = ctx.checkpoint && ctx.checkpoint->resuming();
         const double width    = box().hi.x();
@@ -223,8 +260,8 @@ namespace cairn
             sim.cycle(chunk);
             const auto &d = sim.diagnostics();
             ratio         = d.unbalanced_ratio;
-            history.row({double(d.step), d.time, ratio, sim.walls()[0].normal_force(),
-                         d.kinetic_energy});
+            history.row(
+              {double(d.step), d.time, ratio, sim.walls()[0].normal_force(), d.kinetic_energy});
             state.steps.push_back(d.step);
             state.ratios.push_back(ratio);
             progress.update(sim, -1);
@@ -235,9 +272,8 @@ namespace cairn
             if (ratio < tol_ && servo_ok && d.contacts > 0 && sim.step() > 10 * chunk)
               break;
             if (ctx.checkpoint)
-              ctx.checkpoint->safe_point(sim, [&](dem::ByteWriter &w) {
-                state.write(w, history, vtk);
-              });
+              ctx.checkpoint->safe_point(sim,
+                                         [&](dem::ByteWriter &w) { state.write(w, history, vtk); });
           }
         vtk.write(sim);
         return ratio;
@@ -245,17 +281,21 @@ namespace cairn
 
       /// Phase 4: the floor reaction against the weight (and the top wall's force), in the
       /// summary; balls.csv and the ratio plot. A deposition that did not settle fails.
-      void report(const RunContext &ctx, dem::Simulation &sim, const DepositionState &state,
-                  double ratio, Summary &summary) const
+      void
+      report(const RunContext      &ctx,
+             dem::Simulation       &sim,
+             const DepositionState &state,
+             double                 ratio,
+             Summary               &summary) const
       {
         const double width       = box().hi.x();
         const double weight      = state.weight;
         const double floor_force = sim.walls()[0].normal_force();
         const double top_force   = top_ > 0 ? sim.walls()[1].normal_force() : 0.0;
         const double err         = std::abs(floor_force / (weight + top_ * width) - 1);
-        ctx.pcout << "deposition: ratio " << ratio << " after " << sim.step()
-                  << " steps; floor " << floor_force << " N, weight " << weight
-                  << " N, relative difference " << err << std::endl;
+        ctx.pcout << "deposition: ratio " << ratio << " after " << sim.step() << " steps; floor "
+                  << floor_force << " N, weight " << weight << " N, relative difference " << err
+                  << std::endl;
         summary.set("balls", sim.total_balls());
         summary.set("steps", static_cast<long>(sim.step()));
         summary.set("unbalanced_ratio", ratio);
@@ -287,8 +327,9 @@ namespace cairn
 
   namespace
   {
-    const SceneRegistration registration(
-      "deposition", "gravity deposition into a periodic box: floor reaction = weight",
-      make_scene<DepositionScene>);
+    const SceneRegistration
+      registration("deposition",
+                   "gravity deposition into a periodic box: floor reaction = weight",
+                   make_scene<DepositionScene>);
   } // namespace
 } // namespace cairn

@@ -9,9 +9,9 @@
 
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
+#include "cases/driver/scene.h"
 #include "common.h"
 #include "dem/error.h"
-#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -20,7 +20,8 @@ namespace cairn
     class GasScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         DemDefaults d;
         d.normal_stiffness = 1e7;
@@ -33,9 +34,13 @@ namespace cairn
         prm.declare_entry("rows", "40", dealii::Patterns::Integer(4), "");
         prm.declare_entry("minimum radius", "0.04", dealii::Patterns::Double(), "m");
         prm.declare_entry("maximum radius", "0.05", dealii::Patterns::Double(), "m");
-        prm.declare_entry("cell", "0.1", dealii::Patterns::Double(),
+        prm.declare_entry("cell",
+                          "0.1",
+                          dealii::Patterns::Double(),
                           "Grid cell size (m); one ball per cell.");
-        prm.declare_entry("speed", "2", dealii::Patterns::Double(),
+        prm.declare_entry("speed",
+                          "2",
+                          dealii::Patterns::Double(),
                           "Random velocity components in +- this (m/s).");
         prm.declare_entry("density", "2650", dealii::Patterns::Double(), "kg/m^3");
         prm.declare_entry("steps", "10000", dealii::Patterns::Integer(0), "");
@@ -43,7 +48,8 @@ namespace cairn
         prm.leave_subsection();
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         prm.enter_subsection("Gas");
@@ -64,24 +70,24 @@ namespace cairn
         require_non_negative("Gas/speed", speed_);
       }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
         dem::Domain domain;
         domain.lo       = dem::Vec2::Zero();
         domain.hi       = dem::Vec2(cols_ * cell_, rows_ * cell_);
         domain.periodic = {{true, true}};
         dem::Simulation sim(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
-        Random rng(seed_);
+        Random          rng(seed_);
         for (long r = 0; r < rows_; ++r)
           for (long c = 0; c < cols_; ++c)
             {
-              const double R = rng.uniform(rmin_, rmax_);
-              const double j = std::max(0.0, 0.5 * (cell_ - 2 * R));
+              const double    R = rng.uniform(rmin_, rmax_);
+              const double    j = std::max(0.0, 0.5 * (cell_ - 2 * R));
               const dem::Vec2 p((c + 0.5) * cell_ + rng.uniform(-j, j),
                                 (r + 0.5) * cell_ + rng.uniform(-j, j));
               // Ids in a scrambled order, so that no code path can rely on id = position.
-              auto b = dem::Simulation::make_ball((r * cols_ + c) * 7919 % 1000003,
-                                                  p, R, rho_);
+              auto b  = dem::Simulation::make_ball((r * cols_ + c) * 7919 % 1000003, p, R, rho_);
               b.v     = dem::Vec2(rng.uniform(-speed_, speed_), rng.uniform(-speed_, speed_));
               b.omega = rng.uniform(-speed_, speed_) / R;
               sim.add_ball(b);
@@ -89,9 +95,9 @@ namespace cairn
         if (long(rows_) * cols_ >= 1000003)
           throw InputError("Gas/rows: at most 1000002 balls (rows x columns)");
         sim.setup();
-        Progress progress(ctx.comm, dem_.progress_interval_s);
-        std::uint64_t done = 0;
-        long max_contacts = 0;
+        Progress      progress(ctx.comm, dem_.progress_interval_s);
+        std::uint64_t done         = 0;
+        long          max_contacts = 0;
         while (done < steps_)
           {
             const std::uint64_t k = std::min<std::uint64_t>(dem_.history_interval, steps_ - done);
@@ -108,8 +114,13 @@ namespace cairn
               throw std::runtime_error("cannot write balls.csv");
             std::fprintf(f, "id,x,y,vx,vy,omega\n");
             for (const auto &b : all)
-              std::fprintf(f, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                           static_cast<long long>(b.id), b.x.x(), b.x.y(), b.v.x(), b.v.y(),
+              std::fprintf(f,
+                           "%lld,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                           static_cast<long long>(b.id),
+                           b.x.x(),
+                           b.x.y(),
+                           b.v.x(),
+                           b.v.y(),
                            b.omega);
             std::fclose(f);
           }
@@ -132,8 +143,9 @@ namespace cairn
 
   namespace
   {
-    const SceneRegistration registration(
-      "gas", "dense colliding assembly in a periodic box (rank-count independence)",
-      make_scene<GasScene>);
+    const SceneRegistration
+      registration("gas",
+                   "dense colliding assembly in a periodic box (rank-count independence)",
+                   make_scene<GasScene>);
   } // namespace
 } // namespace cairn

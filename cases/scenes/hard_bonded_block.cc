@@ -26,9 +26,9 @@
 
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
+#include "cases/driver/scene.h"
 #include "common.h"
 #include "dem/error.h"
-#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -39,22 +39,39 @@ namespace cairn
     /// Geometry of a block of `rows` x `columns` balls on a hexagonal lattice of spacing 2R.
     struct Block
     {
-      long   columns = 10, rows = 12, bonded_rows = 6;
-      double radius = 0.01, density = 2650, shrink = 1e-3, spread = 0;
-      bool   periodic = true;
-      std::uint64_t seed = 1;
+      long          columns = 10, rows = 12, bonded_rows = 6;
+      double        radius = 0.01, density = 2650, shrink = 1e-3, spread = 0;
+      bool          periodic = true;
+      std::uint64_t seed     = 1;
 
-      double spacing() const { return 2 * radius; }
-      double row_height() const { return spacing() * std::sqrt(3.0) / 2; }
-      double width() const { return columns * spacing(); }
+      double
+      spacing() const
+      {
+        return 2 * radius;
+      }
+      double
+      row_height() const
+      {
+        return spacing() * std::sqrt(3.0) / 2;
+      }
+      double
+      width() const
+      {
+        return columns * spacing();
+      }
       /// y of the top of the highest ball.
-      double top() const { return (rows - 1) * row_height() + radius; }
+      double
+      top() const
+      {
+        return (rows - 1) * row_height() + radius;
+      }
 
       /// Balls: bonded rows of radius R, upper rows R (1 - shrink - spread u), u in [0, 1).
-      std::vector<dem::Balls::Record> balls() const
+      std::vector<dem::Balls::Record>
+      balls() const
       {
         std::vector<dem::Balls::Record> out;
-        Random rng(seed);
+        Random                          rng(seed);
         for (long r = 0; r < rows; ++r)
           for (long c = 0; c < columns; ++c)
             {
@@ -68,25 +85,32 @@ namespace cairn
       }
     };
 
-    void declare_block(dealii::ParameterHandler &prm, const Block &b)
+    void
+    declare_block(dealii::ParameterHandler &prm, const Block &b)
     {
       prm.enter_subsection("Block");
       prm.declare_entry("columns", std::to_string(b.columns), dealii::Patterns::Integer(2), "");
       prm.declare_entry("rows", std::to_string(b.rows), dealii::Patterns::Integer(2), "");
-      prm.declare_entry("bonded rows", std::to_string(b.bonded_rows), dealii::Patterns::Integer(0),
+      prm.declare_entry("bonded rows",
+                        std::to_string(b.bonded_rows),
+                        dealii::Patterns::Integer(0),
                         "The lowest rows, bonded; the rows above are unbonded.");
       prm.declare_entry("radius", format_default(b.radius), dealii::Patterns::Double(), "m");
-      prm.declare_entry("density", format_default(b.density), dealii::Patterns::Double(),
-                        "kg/m^3");
-      prm.declare_entry("shrink", format_default(b.shrink), dealii::Patterns::Double(),
+      prm.declare_entry("density", format_default(b.density), dealii::Patterns::Double(), "kg/m^3");
+      prm.declare_entry("shrink",
+                        format_default(b.shrink),
+                        dealii::Patterns::Double(),
                         "Unbonded balls are smaller by this fraction (a gap, so no bond forms).");
-      prm.declare_entry("radius spread", format_default(b.spread), dealii::Patterns::Double(),
+      prm.declare_entry("radius spread",
+                        format_default(b.spread),
+                        dealii::Patterns::Double(),
                         "... and by up to this fraction more, at random.");
       prm.declare_entry("seed", std::to_string(b.seed), dealii::Patterns::Integer(0), "");
       prm.leave_subsection();
     }
 
-    Block parse_block(dealii::ParameterHandler &prm, bool periodic)
+    Block
+    parse_block(dealii::ParameterHandler &prm, bool periodic)
     {
       Block b;
       prm.enter_subsection("Block");
@@ -112,8 +136,8 @@ namespace cairn
     }
 
     /// The Bonds entries of a block: one strength for tension and shear.
-    BondDefaults block_bonds(const char *modulus, const char *ratio, const char *strength,
-                             const char *std)
+    BondDefaults
+    block_bonds(const char *modulus, const char *ratio, const char *strength, const char *std)
     {
       BondDefaults d;
       d.entries         = BondDefaults::Entries::one_strength;
@@ -127,7 +151,8 @@ namespace cairn
 
     /// The platens: a floor at the block's bottom and a top wall at its top (both longer than
     /// the block), with the given velocities.
-    void add_platens(dem::Simulation &sim, const Block &b, double vb, double vt)
+    void
+    add_platens(dem::Simulation &sim, const Block &b, double vb, double vt)
     {
       const double w = b.width(), R = b.radius;
       dem::Wall    floor, top;
@@ -141,7 +166,8 @@ namespace cairn
       sim.add_wall(top);
     }
 
-    dem::Domain block_domain(const Block &b)
+    dem::Domain
+    block_domain(const Block &b)
     {
       dem::Domain d;
       if (b.periodic)
@@ -163,7 +189,8 @@ namespace cairn
     class StiffnessContrastScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         DemDefaults d;
         d.normal_stiffness = 1e8;
@@ -174,18 +201,27 @@ namespace cairn
         declare_block(prm, Block());
         bonds_block().declare(prm);
         prm.enter_subsection("Loading");
-        prm.declare_entry("platen speed", "0.02", dealii::Patterns::Double(),
+        prm.declare_entry("platen speed",
+                          "0.02",
+                          dealii::Patterns::Double(),
                           "Top platen speed, downward (m/s).");
-        prm.declare_entry("platen displacement", "1e-4", dealii::Patterns::Double(),
+        prm.declare_entry("platen displacement",
+                          "1e-4",
+                          dealii::Patterns::Double(),
                           "Total displacement of the top platen (m).");
-        prm.declare_entry("records", "5", dealii::Patterns::Integer(1),
+        prm.declare_entry("records",
+                          "5",
+                          dealii::Patterns::Integer(1),
                           "Equally spaced times at which the two runs are compared.");
-        prm.declare_entry("step ratio", "10", dealii::Patterns::Double(),
+        prm.declare_entry("step ratio",
+                          "10",
+                          dealii::Patterns::Double(),
                           "The reference run uses the automatic step divided by this.");
         prm.leave_subsection();
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         if (!std::holds_alternative<dem::LinearLaw>(dem_.ball_law))
@@ -222,7 +258,8 @@ namespace cairn
       };
 
       /// One run; dt = 0: the automatic step.
-      Run run_once(const RunContext &ctx, double dt, bool check_estimate)
+      Run
+      run_once(const RunContext &ctx, double dt, bool check_estimate)
       {
         Run                       out;
         dem::SimulationParameters p = dem_.sim;
@@ -262,8 +299,8 @@ namespace cairn
                 if (sim.step() % 1000 == 0)
                   progress.update(sim, sim.time() / T);
               }
-            out.records.push_back({sim.time(), impulse / (sim.time() - t_prev),
-                                   impulse_floor / (sim.time() - t_prev)});
+            out.records.push_back(
+              {sim.time(), impulse / (sim.time() - t_prev), impulse_floor / (sim.time() - t_prev)});
             t_prev = sim.time();
           }
         out.steps       = static_cast<long>(sim.step());
@@ -275,11 +312,12 @@ namespace cairn
       /// simulation.cc): per ball sqrt(m / sum k) and sqrt(I / sum k_rot) over the pairs
       /// within the skin (k_n + k_s of the contact law), the bonds ((kbar_n + kbar_s) A;
       /// kbar_n I + kbar_s A R^2) and the walls within the skin (k_n + k_s of the wall law).
-      double brute_force_estimate(dem::Simulation &sim) const
+      double
+      brute_force_estimate(dem::Simulation &sim) const
       {
         const auto   balls = sim.gather_balls();
-        const auto  &cl = std::get<dem::LinearLaw>(dem_.ball_law);
-        const auto  &wl = std::get<dem::LinearLaw>(dem_.wall_law);
+        const auto  &cl    = std::get<dem::LinearLaw>(dem_.ball_law);
+        const auto  &wl    = std::get<dem::LinearLaw>(dem_.wall_law);
         const double skin = sim.skin(), L = block_.width();
         double       dt = HUGE_VAL;
         for (std::size_t i = 0; i < balls.size(); ++i)
@@ -319,23 +357,26 @@ namespace cairn
         return dt;
       }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
         const Run a = run_once(ctx, 0, true);
         ctx.pcout << "hard_stiffness_contrast: " << a.final_balls.size() << " balls, " << a.bonds
                   << " bonds; critical step " << a.dt_before_bonds << " s before the bonds, "
                   << a.dt_crit << " s with them (brute force " << a.dt_expected
-                  << " s); automatic step " << a.dt0 << " s, " << a.steps << " steps"
-                  << std::endl;
+                  << " s); automatic step " << a.dt0 << " s, " << a.steps << " steps" << std::endl;
         const Run b = run_once(ctx, a.dt0 / ratio_, false);
         ctx.pcout << "hard_stiffness_contrast: reference at dt/" << ratio_ << ": " << b.steps
                   << " steps" << std::endl;
 
         CsvWriter csv(ctx.output_dir / "history.csv",
-                      {"t", "top_force_mean_N", "top_force_mean_small_step_N", "bottom_force_mean_N",
+                      {"t",
+                       "top_force_mean_N",
+                       "top_force_mean_small_step_N",
+                       "bottom_force_mean_N",
                        "bottom_force_mean_small_step_N"},
                       ctx.comm);
-        double max_force_diff = 0, f_scale = 0;
+        double    max_force_diff = 0, f_scale = 0;
         for (std::size_t k = 0; k < a.records.size(); ++k)
           {
             const auto &r = a.records[k], &s = b.records[k];
@@ -348,12 +389,13 @@ namespace cairn
             const auto &r = a.records[k], &s = b.records[k];
             if (std::abs(s.f_top) < 0.1 * f_scale)
               continue;
-            max_force_diff = std::max({max_force_diff, std::abs(r.f_top / s.f_top - 1),
+            max_force_diff = std::max({max_force_diff,
+                                       std::abs(r.f_top / s.f_top - 1),
                                        std::abs(r.f_bottom / s.f_bottom - 1)});
           }
-        double max_dx = 0, max_disp = 0, max_bonded_disp_diff = 0, max_bonded_disp = 0;
-        const auto start = block_.balls();
-        const double L   = block_.width();
+        double       max_dx = 0, max_disp = 0, max_bonded_disp_diff = 0, max_bonded_disp = 0;
+        const auto   start = block_.balls();
+        const double L     = block_.width();
         for (std::size_t k = 0; k < a.final_balls.size() && k < b.final_balls.size(); ++k)
           {
             Vec2 d = a.final_balls[k].x - b.final_balls[k].x;
@@ -368,9 +410,9 @@ namespace cairn
                 max_bonded_disp      = std::max(max_bonded_disp, u.norm());
               }
           }
-        const auto  &cl  = std::get<dem::LinearLaw>(dem_.ball_law);
-        const auto  &wl  = std::get<dem::LinearLaw>(dem_.wall_law);
-        const auto   sec = bonds_.law.section(block_.radius, block_.radius);
+        const auto &cl  = std::get<dem::LinearLaw>(dem_.ball_law);
+        const auto &wl  = std::get<dem::LinearLaw>(dem_.wall_law);
+        const auto  sec = bonds_.law.section(block_.radius, block_.radius);
         summary.set("balls", static_cast<long>(a.final_balls.size()));
         summary.set("bonds", a.bonds);
         summary.set("contact_normal_stiffness", cl.kn);
@@ -405,23 +447,25 @@ namespace cairn
 
     private:
       /// Bonds of 1e11 N/m between balls of 1e8 N/m contacts, unbreakable.
-      ParameterBlock bonds_block()
+      ParameterBlock
+      bonds_block()
       {
         return bond_block(bonds_, block_bonds("1e11", "10", "1e300", "0"));
       }
 
-      DemConfig            dem_;
-      Block                block_;
-      BondSettings         bonds_;
-      double               speed_ = 0, disp_ = 0, ratio_ = 10;
-      long                 records_ = 5;
+      DemConfig    dem_;
+      Block        block_;
+      BondSettings bonds_;
+      double       speed_ = 0, disp_ = 0, ratio_ = 10;
+      long         records_ = 5;
     };
 
     // ------------------------------------------------------------ hard_avalanche
     class AvalancheScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         // Lac du Bonnet-like contacts and bonds (lab scene, REFERENCE.md 5)
         DemDefaults d;
@@ -435,31 +479,42 @@ namespace cairn
         declare_block(prm, b);
         bonds_block().declare(prm);
         prm.enter_subsection("Loading");
-        prm.declare_entry("platen speed", "0.05", dealii::Patterns::Double(),
+        prm.declare_entry("platen speed",
+                          "0.05",
+                          dealii::Patterns::Double(),
                           "Speed of each platen toward the other (m/s).");
-        prm.declare_entry("post-peak fraction", "0.2", dealii::Patterns::Double(),
+        prm.declare_entry("post-peak fraction",
+                          "0.2",
+                          dealii::Patterns::Double(),
                           "Stop when the platen force has fallen below this fraction of the "
                           "peak.");
         prm.declare_entry("maximum strain", "0.01", dealii::Patterns::Double(), "");
         prm.declare_entry("record interval", "100", dealii::Patterns::Integer(1), "steps");
-        prm.declare_entry("extra records", "10", dealii::Patterns::Integer(0),
+        prm.declare_entry("extra records",
+                          "10",
+                          dealii::Patterns::Integer(0),
                           "Records run after the stop criterion is met.");
-        prm.declare_entry("energy guard", "0.1", dealii::Patterns::Double(0),
+        prm.declare_entry("energy guard",
+                          "0.1",
+                          dealii::Patterns::Double(0),
                           "Stop the run when the energy balance at a record is off by more than "
                           "this fraction of the platens' work (0 = off): energy created by an "
                           "integration above its stability limit (the spin mode of bonded "
                           "discs grows while the bonds it breaks keep the moves small, so the "
                           "move guards do not see it).");
-        prm.declare_entry("periodic sides", "false", dealii::Patterns::Bool(),
+        prm.declare_entry("periodic sides",
+                          "false",
+                          dealii::Patterns::Bool(),
                           "false: free sides (a UCS test; failure spreads from the edges). "
                           "true: periodic in x (uniaxial strain): every bond of a kind carries "
                           "the same force, so they fail together, an avalanche.");
         prm.leave_subsection();
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
-        dem_ = parse_dem_parameters(prm);
+        dem_                  = parse_dem_parameters(prm);
         dem_.sim.track_energy = true;
         prm.enter_subsection("Loading");
         const bool periodic = prm.get_bool("periodic sides");
@@ -467,10 +522,10 @@ namespace cairn
         block_ = parse_block(prm, periodic);
         bonds_block().parse(prm);
         prm.enter_subsection("Loading");
-        speed_      = prm.get_double("platen speed");
-        post_peak_  = prm.get_double("post-peak fraction");
-        max_strain_ = prm.get_double("maximum strain");
-        every_      = prm.get_integer("record interval");
+        speed_         = prm.get_double("platen speed");
+        post_peak_     = prm.get_double("post-peak fraction");
+        max_strain_    = prm.get_double("maximum strain");
+        every_         = prm.get_integer("record interval");
         extra_records_ = prm.get_integer("extra records");
         energy_guard_  = prm.get_double("energy guard");
         prm.leave_subsection();
@@ -480,10 +535,10 @@ namespace cairn
           throw InputError("Loading/post-peak fraction: must be in (0, 1)");
       }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
-        dem::Simulation sim(ctx.comm, block_domain(block_), dem_.sim, dem_.ball_law,
-                            dem_.wall_law);
+        dem::Simulation sim(ctx.comm, block_domain(block_), dem_.sim, dem_.ball_law, dem_.wall_law);
         for (const auto &b : block_.balls())
           sim.add_ball(b);
         add_platens(sim, block_, speed_, speed_);
@@ -511,7 +566,8 @@ namespace cairn
 
       /// The right-hand side of the energy balance since the state d0: strain, kinetic,
       /// local damping, slip, viscous and broken-bond energies.
-      static double balance_rhs(const dem::Diagnostics &d, const dem::Diagnostics &d0)
+      static double
+      balance_rhs(const dem::Diagnostics &d, const dem::Diagnostics &d0)
       {
         return (d.strain_energy - d0.strain_energy) + (d.kinetic_energy - d0.kinetic_energy) +
                (d.damping_work - d0.damping_work) + (d.slip_work - d0.slip_work) +
@@ -521,37 +577,58 @@ namespace cairn
       /// Phase 1: the platens crush the block past its peak (and Loading/extra records more
       /// records); a row of energy.csv every Loading/record interval steps. A balance off by
       /// more than Loading/energy guard stops the run.
-      Records crush(const RunContext &ctx, dem::Simulation &sim, const dem::Diagnostics &d0) const
+      Records
+      crush(const RunContext &ctx, dem::Simulation &sim, const dem::Diagnostics &d0) const
       {
         const double H0     = block_.top() + block_.radius;
         auto         rhs_of = [&](const dem::Diagnostics &d) { return balance_rhs(d, d0); };
-        CsvWriter csv(ctx.output_dir / "energy.csv",
-                      {"step", "t", "axial_strain", "platen_force_N", "bonds", "boundary_work_J",
-                       "strain_J", "kinetic_J", "local_damping_J", "slip_J", "viscous_J",
-                       "broken_bonds_J", "residual_J", "residual_relative"},
+        CsvWriter    csv(ctx.output_dir / "energy.csv",
+                      {"step",
+                          "t",
+                          "axial_strain",
+                          "platen_force_N",
+                          "bonds",
+                          "boundary_work_J",
+                          "strain_J",
+                          "kinetic_J",
+                          "local_damping_J",
+                          "slip_J",
+                          "viscous_J",
+                          "broken_bonds_J",
+                          "residual_J",
+                          "residual_relative"},
                       ctx.comm);
-        Progress progress(ctx.comm, dem_.progress_interval_s);
-        Records  r;
-        double  &peak = r.peak, &w_peak = r.w_peak, &ke_max = r.ke_max;
-        auto    &strain = r.strain, &force = r.force, &resid = r.resid, &works = r.works;
-        auto    &peak_step  = r.peak_step;
-        long     after_peak = -1;
+        Progress     progress(ctx.comm, dem_.progress_interval_s);
+        Records      r;
+        double      &peak = r.peak, &w_peak = r.w_peak, &ke_max = r.ke_max;
+        auto        &strain = r.strain, &force = r.force, &resid = r.resid, &works = r.works;
+        auto        &peak_step  = r.peak_step;
+        long         after_peak = -1;
         while (true)
           {
             sim.cycle(every_);
-            const auto  &d = sim.diagnostics();
-            const auto  &w = sim.walls();
-            const double F = 0.5 * (w[0].normal_force() + w[1].normal_force());
-            const double H = w[1].p0.y() - w[0].p0.y();
+            const auto  &d   = sim.diagnostics();
+            const auto  &w   = sim.walls();
+            const double F   = 0.5 * (w[0].normal_force() + w[1].normal_force());
+            const double H   = w[1].p0.y() - w[0].p0.y();
             const double eps = (H0 - H) / H0;
             const double W   = d.boundary_work - d0.boundary_work;
             const double res = W - rhs_of(d);
             const double rel = W > 0 ? res / W : 0.0;
-            csv.row({double(d.step), d.time, eps, F, double(d.bonds), W,
-                     d.strain_energy - d0.strain_energy, d.kinetic_energy,
-                     d.damping_work - d0.damping_work, d.slip_work - d0.slip_work,
+            csv.row({double(d.step),
+                     d.time,
+                     eps,
+                     F,
+                     double(d.bonds),
+                     W,
+                     d.strain_energy - d0.strain_energy,
+                     d.kinetic_energy,
+                     d.damping_work - d0.damping_work,
+                     d.slip_work - d0.slip_work,
                      d.viscous_work - d0.viscous_work,
-                     d.bond_break_energy - d0.bond_break_energy, res, rel});
+                     d.bond_break_energy - d0.bond_break_energy,
+                     res,
+                     rel});
             strain.push_back(eps);
             force.push_back(F);
             resid.push_back(rel);
@@ -585,8 +662,8 @@ namespace cairn
 
       /// The largest number of bonds broken within `window` steps, and the step that window
       /// starts at.
-      static std::pair<long, long> largest_burst(const std::vector<dem::Crack> &cracks,
-                                                 long window)
+      static std::pair<long, long>
+      largest_burst(const std::vector<dem::Crack> &cracks, long window)
       {
         long burst = 0, burst_step = 0;
         if (!cracks.empty())
@@ -605,17 +682,22 @@ namespace cairn
 
       /// Phase 2: the energy balance, the peak and the avalanche (most bonds broken within 10
       /// and 100 steps) in the summary; the residual's plot.
-      void report(const RunContext &ctx, dem::Simulation &sim, const dem::Diagnostics &d0,
-                  const Records &r, long bonds0, Summary &summary) const
+      void
+      report(const RunContext       &ctx,
+             dem::Simulation        &sim,
+             const dem::Diagnostics &d0,
+             const Records          &r,
+             long                    bonds0,
+             Summary                &summary) const
       {
-        auto rhs_of = [&](const dem::Diagnostics &d) { return balance_rhs(d, d0); };
+        auto         rhs_of = [&](const dem::Diagnostics &d) { return balance_rhs(d, d0); };
         const auto  &strain = r.strain, &resid = r.resid, &works = r.works;
         const double peak = r.peak, w_peak = r.w_peak, ke_max = r.ke_max;
         const auto   peak_step = r.peak_step;
         double       max_rel   = 0;
-        const auto  &d   = sim.diagnostics();
-        const double W   = d.boundary_work - d0.boundary_work;
-        const double res = W - rhs_of(d);
+        const auto  &d         = sim.diagnostics();
+        const double W         = d.boundary_work - d0.boundary_work;
+        const double res       = W - rhs_of(d);
         // largest |residual| / W over the records once the platens have done 1 % of the work
         // at the peak (before that W is small and its relative residual meaningless)
         for (std::size_t k = 0; k < resid.size(); ++k)
@@ -650,29 +732,31 @@ namespace cairn
         summary.set("energy_residual_relative_max", max_rel);
         ctx.pcout << "hard_avalanche: peak " << peak / block_.width() / 1e6 << " MPa at step "
                   << peak_step << "; " << cracks.size() << " of " << bonds0
-                  << " bonds broken, at most " << burst << " within " << window
-                  << " steps (step " << burst_step << "); platen work " << W
-                  << " J, residual " << res / W << " (largest " << max_rel << ")" << std::endl;
+                  << " bonds broken, at most " << burst << " within " << window << " steps (step "
+                  << burst_step << "); platen work " << W << " J, residual " << res / W
+                  << " (largest " << max_rel << ")" << std::endl;
         if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
           write_svg_plot(ctx.output_dir / "energy_residual.svg",
-                         {"Bond avalanche: energy residual / platen work", "axial strain",
+                         {"Bond avalanche: energy residual / platen work",
+                          "axial strain",
                           "residual"},
                          {{"(W - sum) / W", strain, resid}});
       }
 
       /// Lac du Bonnet-like bonds, strengths 100 +- 10 MPa.
-      ParameterBlock bonds_block()
+      ParameterBlock
+      bonds_block()
       {
         return bond_block(bonds_, block_bonds("62e9", "2.5", "100e6", "10e6"));
       }
 
-      DemConfig            dem_;
-      Block                block_;
-      BondSettings         bonds_;
-      double               speed_ = 0, post_peak_ = 0, max_strain_ = 0;
-      unsigned int         every_ = 100;
-      long                 extra_records_ = 10;
-      double               energy_guard_  = 0.1;
+      DemConfig    dem_;
+      Block        block_;
+      BondSettings bonds_;
+      double       speed_ = 0, post_peak_ = 0, max_strain_ = 0;
+      unsigned int every_         = 100;
+      long         extra_records_ = 10;
+      double       energy_guard_  = 0.1;
     };
   } // namespace
 
@@ -686,7 +770,8 @@ namespace cairn
   namespace
   {
     const SceneRegistration avalanche_registration(
-      "hard_avalanche", "bonded block crushed past its peak: energy balance of the bond avalanche",
+      "hard_avalanche",
+      "bonded block crushed past its peak: energy balance of the bond avalanche",
       make_scene<AvalancheScene>);
   } // namespace
 } // namespace cairn

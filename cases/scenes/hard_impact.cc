@@ -21,8 +21,8 @@
 
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
-#include "dem/error.h"
 #include "cases/driver/scene.h"
+#include "dem/error.h"
 
 namespace cairn
 {
@@ -33,7 +33,8 @@ namespace cairn
     class HardImpactScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         DemDefaults d;
         d.normal_stiffness = 1e8;
@@ -42,41 +43,54 @@ namespace cairn
         d.local_damping    = 0;
         declare_dem_parameters(prm, d);
         prm.enter_subsection("Impact");
-        prm.declare_entry("target", "wall", dealii::Patterns::Selection("wall|slab"),
+        prm.declare_entry("target",
+                          "wall",
+                          dealii::Patterns::Selection("wall|slab"),
                           "A floor wall, or a bonded slab of balls (bottom row fixed).");
         prm.declare_entry("radius", "0.01", dealii::Patterns::Double(), "All balls (m).");
         prm.declare_entry("density", "2650", dealii::Patterns::Double(), "kg/m^3");
-        prm.declare_entry("overlap per step", "0.2", dealii::Patterns::Double(),
+        prm.declare_entry("overlap per step",
+                          "0.2",
+                          dealii::Patterns::Double(),
                           "f: the impact speed is f R / dt (dt the engine's step at setup).");
-        prm.declare_entry("step divisor", "1", dealii::Patterns::Double(),
+        prm.declare_entry("step divisor",
+                          "1",
+                          dealii::Patterns::Double(),
                           "Run at the automatic step divided by this, at the same speed (the "
                           "reference at a smaller step).");
         prm.declare_entry("slab columns", "11", dealii::Patterns::Integer(3), "");
         prm.declare_entry("slab rows", "3", dealii::Patterns::Integer(1), "");
-        prm.declare_entry("bond modulus", "1e8", dealii::Patterns::Double(),
+        prm.declare_entry("bond modulus",
+                          "1e8",
+                          dealii::Patterns::Double(),
                           "Ebar (Pa) of the slab's bonds (kbar_n A = Ebar, equal balls).");
-        prm.declare_entry("bond strength", "1e300", dealii::Patterns::Double(),
+        prm.declare_entry("bond strength",
+                          "1e300",
+                          dealii::Patterns::Double(),
                           "Tensile and shear strength of the slab's bonds (Pa).");
-        prm.declare_entry("contact durations", "6", dealii::Patterns::Double(),
+        prm.declare_entry("contact durations",
+                          "6",
+                          dealii::Patterns::Double(),
                           "Run time after the impact, in contact durations pi sqrt(m/k_n).");
         prm.leave_subsection();
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         if (!std::holds_alternative<dem::LinearLaw>(dem_.ball_law))
           throw InputError("Contact/model: the impact references are for the linear law");
         prm.enter_subsection("Impact");
-        target_   = prm.get("target");
-        R_        = prm.get_double("radius");
-        rho_      = prm.get_double("density");
-        f_        = prm.get_double("overlap per step");
-        divisor_  = prm.get_double("step divisor");
-        cols_     = prm.get_integer("slab columns");
-        rows_     = prm.get_integer("slab rows");
-        modulus_  = prm.get_double("bond modulus");
-        strength_ = prm.get_double("bond strength");
+        target_    = prm.get("target");
+        R_         = prm.get_double("radius");
+        rho_       = prm.get_double("density");
+        f_         = prm.get_double("overlap per step");
+        divisor_   = prm.get_double("step divisor");
+        cols_      = prm.get_integer("slab columns");
+        rows_      = prm.get_integer("slab rows");
+        modulus_   = prm.get_double("bond modulus");
+        strength_  = prm.get_double("bond strength");
         durations_ = prm.get_double("contact durations");
         prm.leave_subsection();
         require_positive("Impact/radius", R_);
@@ -90,7 +104,8 @@ namespace cairn
           throw InputError("Time stepping/time step: must be 0 (automatic) in this scene");
       }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
         if (dealii::Utilities::MPI::n_mpi_processes(ctx.comm) != 1)
           throw InputError("hard_impact: runs on one rank");
@@ -100,9 +115,9 @@ namespace cairn
         domain.lo = Vec2(-12 * R_, -(rows_ + 2) * h - 2 * R_);
         domain.hi = Vec2(cols_ * L + 12 * R_, 40 * R_);
         // First the step the engine chooses with the impactor at rest above the target.
-        const double dt_auto = automatic_step(ctx, domain);
-        const double v       = f_ * R_ / dt_auto;
-        dem::SimulationParameters p = dem_.sim;
+        const double              dt_auto = automatic_step(ctx, domain);
+        const double              v       = f_ * R_ / dt_auto;
+        dem::SimulationParameters p       = dem_.sim;
         if (divisor_ > 1)
           p.time_step = dt_auto / divisor_;
         dem::Simulation sim(ctx.comm, domain, p, dem_.ball_law, dem_.wall_law);
@@ -118,13 +133,13 @@ namespace cairn
             bond.modulus = modulus_;
             dem::BondStrengths s;
             s.tensile_mean = s.shear_mean = strength_;
-            bonds = sim.install_bonds(bond, s, 1e-9 * R_);
+            bonds                         = sim.install_bonds(bond, s, 1e-9 * R_);
           }
-        const double dt = sim.time_step();
+        const double dt          = sim.time_step();
         sim.balls().v[slot(sim)] = Vec2(0, -v);
         ctx.pcout << "hard_impact: " << target_ << ", R = " << R_ << " m, dt = " << dt
-                  << " s (automatic " << dt_auto << " s), impact speed " << v << " m/s = "
-                  << v * dt / R_ << " R per step" << std::endl;
+                  << " s (automatic " << dt_auto << " s), impact speed " << v
+                  << " m/s = " << v * dt / R_ << " R per step" << std::endl;
         const Impact impact = hit(sim, v, dt_auto);
         report(ctx, sim, impact, v, dt_auto, bonds, summary);
       }
@@ -140,16 +155,29 @@ namespace cairn
       };
 
       /// The impactor's id: after the slab's balls.
-      dem::BallId impactor() const { return target_ == "slab" ? cols_ * rows_ : 0; }
+      dem::BallId
+      impactor() const
+      {
+        return target_ == "slab" ? cols_ * rows_ : 0;
+      }
       /// The impactor's x: above the slab's middle ball.
-      double x0() const { return target_ == "slab" ? 0.5 * (cols_ - 1) * (2 * R_) : 0.0; }
+      double
+      x0() const
+      {
+        return target_ == "slab" ? 0.5 * (cols_ - 1) * (2 * R_) : 0.0;
+      }
       /// The impactor's centre height when it first touches: the target's surface line is
       /// y = 0, the wall or the centres of the slab's top row.
-      double y_touch() const { return target_ == "slab" ? 2 * R_ : R_; }
+      double
+      y_touch() const
+      {
+        return target_ == "slab" ? 2 * R_ : R_;
+      }
 
       /// The target: a bonded slab (its bottom row fixed, its top row's centres at y = 0) or a
       /// floor wall at y = 0.
-      void add_target(dem::Simulation &sim) const
+      void
+      add_target(dem::Simulation &sim) const
       {
         const double L = 2 * R_, h = L * std::sqrt(3.0) / 2;
         if (target_ == "slab")
@@ -176,7 +204,8 @@ namespace cairn
 
       /// Phase 1: the step the engine chooses with the impactor at rest half a radius above
       /// its first touch.
-      double automatic_step(const RunContext &ctx, const dem::Domain &domain) const
+      double
+      automatic_step(const RunContext &ctx, const dem::Domain &domain) const
       {
         dem::Simulation probe(ctx.comm, domain, dem_.sim, dem_.ball_law, dem_.wall_law);
         add_target(probe);
@@ -187,7 +216,8 @@ namespace cairn
       }
 
       /// Where the impactor is in the balls of its rank.
-      std::size_t slot(dem::Simulation &sim) const
+      std::size_t
+      slot(dem::Simulation &sim) const
       {
         const auto &b = sim.balls();
         for (std::size_t i = 0; i < b.n_owned; ++i)
@@ -197,7 +227,8 @@ namespace cairn
       }
 
       /// Phase 2: the impact at speed v and its rebound, Impact/durations contact times.
-      Impact hit(dem::Simulation &sim, double v, double dt_auto) const
+      Impact
+      hit(dem::Simulation &sim, double v, double dt_auto) const
       {
         const bool   slab = target_ == "slab";
         const double m    = rho_ * M_PI * R_ * R_;
@@ -206,8 +237,8 @@ namespace cairn
         auto        &b    = sim.balls();
         Impact       out;
         const double dt = out.dt = sim.time_step();
-        const double t_contact = M_PI * std::sqrt(m / (slab ? law.kn : wlaw.kn));
-        const double T         = 2.5 * v * dt_auto / v + durations_ * t_contact;
+        const double t_contact   = M_PI * std::sqrt(m / (slab ? law.kn : wlaw.kn));
+        const double T           = 2.5 * v * dt_auto / v + durations_ * t_contact;
         const auto   n_steps = out.n_steps = static_cast<std::uint64_t>(std::ceil(T / dt));
         double      &y_min = out.y_min, &max_overlap = out.max_overlap;
         for (std::uint64_t n = 0; n < n_steps; ++n)
@@ -229,21 +260,27 @@ namespace cairn
       }
 
       /// Phase 3: tunnelling, overlap and rebound in the summary.
-      void report(const RunContext &ctx, dem::Simulation &sim, const Impact &impact, double v,
-                  double dt_auto, long bonds, Summary &summary) const
+      void
+      report(const RunContext &ctx,
+             dem::Simulation  &sim,
+             const Impact     &impact,
+             double            v,
+             double            dt_auto,
+             long              bonds,
+             Summary          &summary) const
       {
-        const bool   slab = target_ == "slab";
-        const double m    = rho_ * M_PI * R_ * R_;
-        const double dt   = impact.dt;
-        const auto  &wlaw = std::get<dem::LinearLaw>(dem_.wall_law);
-        const auto  &b    = sim.balls();
+        const bool          slab    = target_ == "slab";
+        const double        m       = rho_ * M_PI * R_ * R_;
+        const double        dt      = impact.dt;
+        const auto         &wlaw    = std::get<dem::LinearLaw>(dem_.wall_law);
+        const auto         &b       = sim.balls();
         const std::uint64_t n_steps = impact.n_steps;
-        const double y_min = impact.y_min, max_overlap = impact.max_overlap;
-        const long   broken = sim.diagnostics().cracks_tension + sim.diagnostics().cracks_shear;
-        const std::size_t k        = slot(sim);
-        const double      y_end    = b.x[k].y();
-        const double      v_out    = b.v[k].y();
-        const bool        tunneled = y_min < 0 || y_end < 0;
+        const double        y_min = impact.y_min, max_overlap = impact.max_overlap;
+        const long broken       = sim.diagnostics().cracks_tension + sim.diagnostics().cracks_shear;
+        const std::size_t k     = slot(sim);
+        const double      y_end = b.x[k].y();
+        const double      v_out = b.v[k].y();
+        const bool        tunneled         = y_min < 0 || y_end < 0;
         const double      overlap_analytic = v * std::sqrt(m / wlaw.kn);
         summary.set("target", target_);
         summary.set("time_step_s", dt);
@@ -269,8 +306,8 @@ namespace cairn
                   << std::endl;
       }
 
-      DemConfig            dem_;
-      std::string          target_;
+      DemConfig   dem_;
+      std::string target_;
       double R_ = 0, rho_ = 0, f_ = 0, divisor_ = 1, modulus_ = 0, strength_ = 0, durations_ = 0;
       long   cols_ = 0, rows_ = 0;
     };
@@ -278,8 +315,9 @@ namespace cairn
 
   namespace
   {
-    const SceneRegistration registration(
-      "hard_impact", "a fast ball hits a wall or a bonded slab: refused or no tunnelling",
-      make_scene<HardImpactScene>);
+    const SceneRegistration
+      registration("hard_impact",
+                   "a fast ball hits a wall or a bonded slab: refused or no tunnelling",
+                   make_scene<HardImpactScene>);
   } // namespace
 } // namespace cairn

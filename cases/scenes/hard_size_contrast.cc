@@ -21,9 +21,9 @@
 
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
+#include "cases/driver/scene.h"
 #include "common.h"
 #include "dem/error.h"
-#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -32,7 +32,8 @@ namespace cairn
     class HardSizeContrastScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         DemDefaults d;
         d.normal_stiffness = 4e10;
@@ -41,50 +42,67 @@ namespace cairn
         d.local_damping    = 0.0;
         declare_dem_parameters(prm, d);
         prm.enter_subsection("Size contrast");
-        prm.declare_entry("large balls", "400", dealii::Patterns::Integer(4),
+        prm.declare_entry("large balls",
+                          "400",
+                          dealii::Patterns::Integer(4),
                           "Target number of large balls (the lattice is the nearest nx x ny, "
                           "ny even); two fines per large ball.");
         prm.declare_entry("radius", "0.2", dealii::Patterns::Double(), "Large radius R (m).");
-        prm.declare_entry("radius ratio", "10", dealii::Patterns::Double(),
+        prm.declare_entry("radius ratio",
+                          "10",
+                          dealii::Patterns::Double(),
                           "R / fine radius; above 6.46 a fine fits its void.");
-        prm.declare_entry("spacing", "0", dealii::Patterns::Double(),
+        prm.declare_entry("spacing",
+                          "0",
+                          dealii::Patterns::Double(),
                           "Distance between neighbouring large balls (m); 0 = sqrt(3) (R + r - "
                           "fine overlap).");
-        prm.declare_entry("fine overlap", "1e-4", dealii::Patterns::Double(),
+        prm.declare_entry("fine overlap",
+                          "1e-4",
+                          dealii::Patterns::Double(),
                           "Overlap of a fine at its void's centre with each of its three large "
                           "balls (m), for the automatic spacing; negative = a gap, the fines "
                           "rattle in their cages.");
-        prm.declare_entry("perturbation", "1e-4", dealii::Patterns::Double(),
+        prm.declare_entry("perturbation",
+                          "1e-4",
+                          dealii::Patterns::Double(),
                           "Fines are placed at the void centres +- this in x and y (m).");
-        prm.declare_entry("fine speed", "40", dealii::Patterns::Double(),
+        prm.declare_entry("fine speed",
+                          "40",
+                          dealii::Patterns::Double(),
                           "Uniform random velocity components of the fines, +- this (m/s).");
-        prm.declare_entry("large speed", "0.5", dealii::Patterns::Double(),
+        prm.declare_entry("large speed",
+                          "0.5",
+                          dealii::Patterns::Double(),
                           "Uniform random velocity components of the large balls (m/s).");
         prm.declare_entry("density", "2700", dealii::Patterns::Double(), "kg/m^3");
         prm.declare_entry("steps", "3000", dealii::Patterns::Integer(1), "Steps to run.");
-        prm.declare_entry("brute force check", "true", dealii::Patterns::Bool(),
+        prm.declare_entry("brute force check",
+                          "true",
+                          dealii::Patterns::Bool(),
                           "Recount the contacts over all pairs at every history record "
                           "(O(N^2): for small cases; off for the cost benchmark).");
         prm.declare_entry("seed", "3", dealii::Patterns::Integer(0), "Random seed.");
         prm.leave_subsection();
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         prm.enter_subsection("Size contrast");
-        n_large_ = prm.get_integer("large balls");
-        radius_  = prm.get_double("radius");
-        ratio_   = prm.get_double("radius ratio");
-        spacing_ = prm.get_double("spacing");
-        pert_    = prm.get_double("perturbation");
+        n_large_      = prm.get_integer("large balls");
+        radius_       = prm.get_double("radius");
+        ratio_        = prm.get_double("radius ratio");
+        spacing_      = prm.get_double("spacing");
+        pert_         = prm.get_double("perturbation");
         fine_overlap_ = prm.get_double("fine overlap");
-        v_fine_  = prm.get_double("fine speed");
-        v_large_ = prm.get_double("large speed");
-        rho_     = prm.get_double("density");
-        steps_   = prm.get_integer("steps");
-        brute_   = prm.get_bool("brute force check");
-        seed_    = prm.get_integer("seed");
+        v_fine_       = prm.get_double("fine speed");
+        v_large_      = prm.get_double("large speed");
+        rho_          = prm.get_double("density");
+        steps_        = prm.get_integer("steps");
+        brute_        = prm.get_bool("brute force check");
+        seed_         = prm.get_integer("seed");
         prm.leave_subsection();
         require_positive("Size contrast/radius", radius_);
         require_non_negative("Size contrast/spacing", spacing_);
@@ -97,10 +115,11 @@ namespace cairn
                            std::to_string(ratio_));
       }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
         const bool   root = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
-        const double rf = radius_ / ratio_;
+        const double rf   = radius_ / ratio_;
         const double s  = spacing_ > 0 ? spacing_ : std::sqrt(3.0) * (radius_ + rf - fine_overlap_);
         const double h  = s * std::sqrt(3.0) / 2;
         const long   nx = std::max(3L, std::lround(std::sqrt(n_large_ * std::sqrt(3.0) / 2)));
@@ -113,25 +132,32 @@ namespace cairn
         add_packing(sim, domain, s, h, nx, ny);
         sim.setup();
         const long n = sim.total_balls();
-        ctx.pcout << "hard_size_contrast: " << n << " balls (" << nx * ny << " large R = "
-                  << radius_ << " m, " << 2 * nx * ny << " fines R = " << rf << " m), dt = "
-                  << sim.time_step() << " s (critical " << sim.critical_time_step()
-                  << " s), spacing " << s << " m, skin " << sim.skin() << " m, " << steps_ << " steps" << std::endl;
+        ctx.pcout << "hard_size_contrast: " << n << " balls (" << nx * ny
+                  << " large R = " << radius_ << " m, " << 2 * nx * ny << " fines R = " << rf
+                  << " m), dt = " << sim.time_step() << " s (critical " << sim.critical_time_step()
+                  << " s), spacing " << s << " m, skin " << sim.skin() << " m, " << steps_
+                  << " steps" << std::endl;
 
-        CsvWriter history(ctx.output_dir / "history.csv",
-                          {"step", "t", "contacts_engine", "contacts_brute_force",
-                           "fine_large", "fine_fine", "large_large", "list_builds"},
+        CsvWriter     history(ctx.output_dir / "history.csv",
+                          {"step",
+                               "t",
+                               "contacts_engine",
+                               "contacts_brute_force",
+                               "fine_large",
+                               "fine_fine",
+                               "large_large",
+                               "list_builds"},
                           ctx.comm);
-        Progress progress(ctx.comm, dem_.progress_interval_s);
-        const double W = domain.hi.x(), H = domain.hi.y();
-        long   records = 0, mismatched = 0, max_mismatch = 0, fine_large_total = 0;
-        double contact_steps = 0, loop_s = 0;
-        long   last_engine = 0, last_brute = -1;
+        Progress      progress(ctx.comm, dem_.progress_interval_s);
+        const double  W = domain.hi.x(), H = domain.hi.y();
+        long          records = 0, mismatched = 0, max_mismatch = 0, fine_large_total = 0;
+        double        contact_steps = 0, loop_s = 0;
+        long          last_engine = 0, last_brute = -1;
         std::uint64_t done = 0;
         while (done < steps_)
           {
-            const std::uint64_t k = std::min<std::uint64_t>(dem_.history_interval, steps_ - done);
-            const auto t0 = std::chrono::steady_clock::now();
+            const std::uint64_t k  = std::min<std::uint64_t>(dem_.history_interval, steps_ - done);
+            const auto          t0 = std::chrono::steady_clock::now();
             sim.cycle(k);
             loop_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             done += k;
@@ -153,17 +179,22 @@ namespace cairn
               }
             last_engine = engine;
             last_brute  = counts[0];
-            history.row({double(sim.step()), sim.time(), double(engine), double(counts[0]),
-                         double(counts[1]), double(counts[2]), double(counts[3]),
+            history.row({double(sim.step()),
+                         sim.time(),
+                         double(engine),
+                         double(counts[0]),
+                         double(counts[1]),
+                         double(counts[2]),
+                         double(counts[3]),
                          double(sim.rebuilds())});
             progress.update(sim, double(done) / steps_);
           }
         const double ns_ball    = loop_s / (double(n) * steps_) * 1e9;
         const double ns_contact = contact_steps > 0 ? loop_s / contact_steps * 1e9 : 0;
         ctx.pcout << "hard_size_contrast: " << last_engine << " contacts (brute force "
-                  << last_brute << "), " << mismatched << " of " << records
-                  << " records differ; " << ns_ball << " ns per ball-step, " << ns_contact
-                  << " ns per contact-step, " << sim.rebuilds() << " list builds" << std::endl;
+                  << last_brute << "), " << mismatched << " of " << records << " records differ; "
+                  << ns_ball << " ns per ball-step, " << ns_contact << " ns per contact-step, "
+                  << sim.rebuilds() << " list builds" << std::endl;
         summary.set("balls", n);
         summary.set("large_balls", nx * ny);
         summary.set("fines", 2 * nx * ny);
@@ -178,7 +209,8 @@ namespace cairn
         summary.set("records_checked", records);
         summary.set("records_mismatched", mismatched);
         summary.set("max_mismatch", max_mismatch);
-        summary.set("mean_fine_large_contacts", records > 0 ? double(fine_large_total) / records : 0.0);
+        summary.set("mean_fine_large_contacts",
+                    records > 0 ? double(fine_large_total) / records : 0.0);
         summary.set("mean_contacts", contact_steps / steps_);
         summary.set("loop_wall_s", loop_s);
         summary.set("ns_per_ball_step", ns_ball);
@@ -189,29 +221,34 @@ namespace cairn
     private:
       /// The large balls on a periodic hexagonal lattice of spacing s (nx x ny), each with
       /// its two fines at the centroids of the triangles it starts, slightly perturbed.
-      void add_packing(dem::Simulation &sim, const dem::Domain &domain, double s, double h,
-                       long nx, long ny) const
+      void
+      add_packing(dem::Simulation   &sim,
+                  const dem::Domain &domain,
+                  double             s,
+                  double             h,
+                  long               nx,
+                  long               ny) const
       {
         const double rf = radius_ / ratio_;
-        Random          rng(seed_);
-        dem::BallId     id = 0;
+        Random       rng(seed_);
+        dem::BallId  id = 0;
         for (long r = 0; r < ny; ++r)
           for (long c = 0; c < nx; ++c)
             {
               const dem::Vec2 p((c + 0.25 + 0.5 * (r % 2)) * s, (r + 0.5) * h);
-              auto L = dem::Simulation::make_ball(id++, p, radius_, rho_);
-              L.v    = dem::Vec2(rng.uniform(-v_large_, v_large_), rng.uniform(-v_large_, v_large_));
+              auto            L = dem::Simulation::make_ball(id++, p, radius_, rho_);
+              L.v = dem::Vec2(rng.uniform(-v_large_, v_large_), rng.uniform(-v_large_, v_large_));
               sim.add_ball(L);
               // The centroids of the up and down triangles (p, p + a1, p + a2) and
               // (p + a1, p + a2, p + a1 + a2), a1 = (s, 0), a2 = (s/2, h).
               for (const dem::Vec2 &off : {dem::Vec2(0.5 * s, h / 3), dem::Vec2(s, 2 * h / 3)})
                 {
-                  dem::Vec2 q = p + off + dem::Vec2(rng.uniform(-pert_, pert_),
-                                                    rng.uniform(-pert_, pert_));
+                  dem::Vec2 q =
+                    p + off + dem::Vec2(rng.uniform(-pert_, pert_), rng.uniform(-pert_, pert_));
                   q.x() -= domain.hi.x() * std::floor(q.x() / domain.hi.x());
                   q.y() -= domain.hi.y() * std::floor(q.y() / domain.hi.y());
                   auto f = dem::Simulation::make_ball(id++, q, rf, rho_);
-                  f.v    = dem::Vec2(rng.uniform(-v_fine_, v_fine_), rng.uniform(-v_fine_, v_fine_));
+                  f.v = dem::Vec2(rng.uniform(-v_fine_, v_fine_), rng.uniform(-v_fine_, v_fine_));
                   sim.add_ball(f);
                 }
             }
@@ -220,8 +257,12 @@ namespace cairn
       /// The touching pairs counted by brute force at the positions the last force loop saw
       /// (minimum image in the W x H periodic box): counts = {total, fine-large, fine-fine,
       /// large-large}.
-      void count_pairs(const std::vector<dem::Balls::Record> &all, double dt, double W, double H,
-                       long (&counts)[4]) const
+      void
+      count_pairs(const std::vector<dem::Balls::Record> &all,
+                  double                                 dt,
+                  double                                 W,
+                  double                                 H,
+                  long (&counts)[4]) const
       {
         std::vector<dem::Vec2> x(all.size());
         for (std::size_t i = 0; i < all.size(); ++i)
@@ -243,10 +284,10 @@ namespace cairn
             }
       }
 
-      DemConfig     dem_;
-      long          n_large_ = 0;
-      double        radius_ = 0, ratio_ = 0, spacing_ = 0, pert_ = 0, fine_overlap_ = 0, v_fine_ = 0, v_large_ = 0,
-                    rho_ = 0;
+      DemConfig dem_;
+      long      n_large_ = 0;
+      double    radius_ = 0, ratio_ = 0, spacing_ = 0, pert_ = 0, fine_overlap_ = 0, v_fine_ = 0,
+             v_large_ = 0, rho_ = 0;
       std::uint64_t steps_ = 0, seed_ = 0;
       bool          brute_ = true;
     };
@@ -254,8 +295,8 @@ namespace cairn
 
   namespace
   {
-    const SceneRegistration registration(
-      "hard_size_contrast", "radius ratio 10 packing: engine contacts = brute force",
-      make_scene<HardSizeContrastScene>);
+    const SceneRegistration registration("hard_size_contrast",
+                                         "radius ratio 10 packing: engine contacts = brute force",
+                                         make_scene<HardSizeContrastScene>);
   } // namespace
 } // namespace cairn

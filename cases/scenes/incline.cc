@@ -13,8 +13,8 @@
 
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
-#include "dem/error.h"
 #include "cases/driver/scene.h"
+#include "dem/error.h"
 
 namespace cairn
 {
@@ -23,7 +23,8 @@ namespace cairn
     class InclineScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         DemDefaults d;
         d.normal_stiffness = 1e8;
@@ -33,17 +34,22 @@ namespace cairn
         d.gravity          = "0, -9.81";
         declare_dem_parameters(prm, d);
         prm.enter_subsection("Incline");
-        prm.declare_entry("angle", "20", dealii::Patterns::Double(),
+        prm.declare_entry("angle",
+                          "20",
+                          dealii::Patterns::Double(),
                           "Inclination of the wall from horizontal (degrees).");
         prm.declare_entry("radius", "0.1", dealii::Patterns::Double(), "m");
         prm.declare_entry("density", "2700", dealii::Patterns::Double(), "kg/m^3");
-        prm.declare_entry("fix rotation", "false", dealii::Patterns::Bool(),
+        prm.declare_entry("fix rotation",
+                          "false",
+                          dealii::Patterns::Bool(),
                           "Hold the disc's rotation at zero (it can then only stick or slide).");
         prm.declare_entry("duration", "0.5", dealii::Patterns::Double(), "Simulated time (s).");
         prm.leave_subsection();
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         if (!std::holds_alternative<dem::LinearLaw>(dem_.ball_law))
@@ -64,18 +70,19 @@ namespace cairn
         require_positive("Incline/duration", duration_);
       }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
-        const Slope     slope = make_slope();
-        dem::Wall       wall;
-        wall.p0 = -2 * radius_ * slope.down;
-        wall.p1 = (slope.length + 2 * radius_) * slope.down;
+        const Slope slope = make_slope();
+        dem::Wall   wall;
+        wall.p0              = -2 * radius_ * slope.down;
+        wall.p1              = (slope.length + 2 * radius_) * slope.down;
         const auto      ball = place_disc(slope, wall.inward_normal());
         dem::Simulation sim(ctx.comm, domain(slope), dem_.sim, dem_.ball_law, dem_.wall_law);
         sim.add_wall(wall);
         sim.add_ball(ball);
         sim.setup();
-        const Reference ref = reference(slope);
+        const Reference ref     = reference(slope);
         const Descent   descent = descend(ctx, sim, ball.x, slope, ref);
         report(ctx, summary, sim, slope, ref, descent);
       }
@@ -88,7 +95,8 @@ namespace cairn
         dem::Vec2 down; ///< downhill along the wall
         double    length;
       };
-      Slope make_slope() const
+      Slope
+      make_slope() const
       {
         Slope s;
         s.th     = angle_ * M_PI / 180;
@@ -101,9 +109,10 @@ namespace cairn
       }
 
       /// The disc at rest on the wall with its static overlap m g cos(theta) / k_n.
-      dem::Balls::Record place_disc(const Slope &s, const dem::Vec2 &normal) const
+      dem::Balls::Record
+      place_disc(const Slope &s, const dem::Vec2 &normal) const
       {
-        auto ball = dem::Simulation::make_ball(0, dem::Vec2::Zero(), radius_, density_);
+        auto         ball     = dem::Simulation::make_ball(0, dem::Vec2::Zero(), radius_, density_);
         const double overlap0 = ball.mass * s.g * std::cos(s.th) / s.kn;
         ball.x                = (radius_ - overlap0) * normal;
         if (fix_)
@@ -111,7 +120,8 @@ namespace cairn
         return ball;
       }
 
-      dem::Domain domain(const Slope &s) const
+      dem::Domain
+      domain(const Slope &s) const
       {
         dem::Domain domain;
         domain.lo = dem::Vec2(-4 * radius_, -s.length - 4 * radius_);
@@ -125,7 +135,8 @@ namespace cairn
         std::string regime;
         double      a;
       };
-      Reference reference(const Slope &s) const
+      Reference
+      reference(const Slope &s) const
       {
         const double th = s.th, g = s.g, mu = s.mu;
         if (fix_)
@@ -143,11 +154,16 @@ namespace cairn
         std::vector<double> ts, ss, sa; ///< t, s and the analytic a t^2 / 2 of the samples
         double              M[3][3] = {}, rhs[3] = {};
       };
-      Descent descend(const RunContext &ctx, dem::Simulation &sim, const dem::Vec2 &x0,
-                      const Slope &slope, const Reference &ref) const
+      Descent
+      descend(const RunContext &ctx,
+              dem::Simulation  &sim,
+              const dem::Vec2  &x0,
+              const Slope      &slope,
+              const Reference  &ref) const
       {
-        CsvWriter history(ctx.output_dir / "history.csv",
-                          {"t", "downhill_m", "downhill_analytic_m", "omega"}, ctx.comm);
+        CsvWriter           history(ctx.output_dir / "history.csv",
+                          {"t", "downhill_m", "downhill_analytic_m", "omega"},
+                          ctx.comm);
         const std::uint64_t steps = std::ceil(duration_ / sim.time_step());
         const std::uint64_t every = std::max<std::uint64_t>(1, steps / 400);
         Descent             d;
@@ -181,7 +197,8 @@ namespace cairn
       }
 
       /// a = 2 c2 of the least-squares fit, the 3x3 normal equations solved by Cramer's rule.
-      static double fitted_acceleration(const Descent &d)
+      static double
+      fitted_acceleration(const Descent &d)
       {
         auto det3 = [](const double A[3][3]) {
           return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
@@ -195,8 +212,13 @@ namespace cairn
         return 2 * det3(A2) / det3(d.M);
       }
 
-      void report(const RunContext &ctx, Summary &summary, const dem::Simulation &sim,
-                  const Slope &slope, const Reference &ref, const Descent &d) const
+      void
+      report(const RunContext      &ctx,
+             Summary               &summary,
+             const dem::Simulation &sim,
+             const Slope           &slope,
+             const Reference       &ref,
+             const Descent         &d) const
       {
         const double g = slope.g, th = slope.th;
         const double a   = fitted_acceleration(d);
@@ -210,7 +232,8 @@ namespace cairn
         summary.set("time_step_s", sim.time_step());
         if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
           write_svg_plot(ctx.output_dir / "downhill.svg",
-                         {"Disc on an incline (" + ref.regime + ")", "t (s)",
+                         {"Disc on an incline (" + ref.regime + ")",
+                          "t (s)",
                           "downhill displacement (m)"},
                          {{"cairn", d.ts, d.ss}, {"analytic", d.ts, d.sa, false, true}});
       }
@@ -223,8 +246,8 @@ namespace cairn
 
   namespace
   {
-    const SceneRegistration registration(
-      "incline", "a disc on an inclined wall: sticking, sliding, rolling",
-      make_scene<InclineScene>);
+    const SceneRegistration registration("incline",
+                                         "a disc on an inclined wall: sticking, sliding, rolling",
+                                         make_scene<InclineScene>);
   } // namespace
 } // namespace cairn

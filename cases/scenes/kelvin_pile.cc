@@ -26,9 +26,9 @@
 
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
+#include "cases/driver/scene.h"
 #include "common.h"
 #include "dem/error.h"
-#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -37,7 +37,8 @@ namespace cairn
     class KelvinPileScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         DemDefaults d;
         d.model         = "kelvin";
@@ -49,23 +50,30 @@ namespace cairn
         d.gravity       = "0, -9.81";
         declare_dem_parameters(prm, d);
         prm.enter_subsection("Pile");
-        prm.declare_entry("columns", "20", dealii::Patterns::Integer(2),
+        prm.declare_entry("columns",
+                          "20",
+                          dealii::Patterns::Integer(2),
                           "Balls per row of the initial staggered grid (sets the box width).");
         prm.declare_entry("rows", "20", dealii::Patterns::Integer(1), "Rows of the grid.");
         prm.declare_entry("minimum radius", "0.008", dealii::Patterns::Double(), "m");
         prm.declare_entry("maximum radius", "0.012", dealii::Patterns::Double(), "m");
         prm.declare_entry("density", "2650", dealii::Patterns::Double(), "kg/m^3");
-        prm.declare_entry("grid gap", "0.3", dealii::Patterns::Double(),
+        prm.declare_entry("grid gap",
+                          "0.3",
+                          dealii::Patterns::Double(),
                           "Gap between grid cells of size 2 R_max, as a fraction of R_max.");
         prm.declare_entry("duration", "5", dealii::Patterns::Double(), "Simulated time (s).");
-        prm.declare_entry("settled ratio", "1e-3", dealii::Patterns::Double(),
+        prm.declare_entry("settled ratio",
+                          "1e-3",
+                          dealii::Patterns::Double(),
                           "The pile counts as settled (elastic, instantaneous state) at the "
                           "first record whose unbalanced-force ratio is below this.");
         prm.declare_entry("seed", "7", dealii::Patterns::Integer(0), "Random seed.");
         prm.leave_subsection();
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         prm.enter_subsection("Pile");
@@ -92,16 +100,17 @@ namespace cairn
         require_positive("Pile/settled ratio", settled_);
       }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
         double          width = 0;
         dem::Simulation sim(ctx.comm, domain(width), dem_.sim, dem_.ball_law, dem_.wall_law);
         add_floor_and_balls(sim, width);
         sim.setup();
-        const double dt_over_tau_trapezoidal = warn_stiff_viscoelastic(sim, dem_, std::cerr);
-        const auto         balls = sim.gather_balls();
-        const CriticalStep step  = critical_step(ctx, sim, balls, width);
-        const CreepRecords creep = creep_run(ctx, sim, balls, width);
+        const double       dt_over_tau_trapezoidal = warn_stiff_viscoelastic(sim, dem_, std::cerr);
+        const auto         balls                   = sim.gather_balls();
+        const CriticalStep step                    = critical_step(ctx, sim, balls, width);
+        const CreepRecords creep                   = creep_run(ctx, sim, balls, width);
         report(ctx, sim, step, creep, dt_over_tau_trapezoidal, summary);
         BallVtkSeries vtk(ctx.output_dir, ctx.comm);
         vtk.write(sim);
@@ -129,7 +138,8 @@ namespace cairn
       };
 
       /// The box, periodic in x, tall enough for the grid; its width in `width`.
-      dem::Domain domain(double &width) const
+      dem::Domain
+      domain(double &width) const
       {
         const double cell = 2 * rmax_ * (1 + gap_);
         const double row  = cell * std::sqrt(3.0) / 2;
@@ -142,7 +152,8 @@ namespace cairn
       }
 
       /// Phase 1: the floor and the balls on their loose staggered grid.
-      void add_floor_and_balls(dem::Simulation &sim, double width) const
+      void
+      add_floor_and_balls(dem::Simulation &sim, double width) const
       {
         const double cell = 2 * rmax_ * (1 + gap_);
         const double row  = cell * std::sqrt(3.0) / 2;
@@ -162,15 +173,17 @@ namespace cairn
 
       /// Phase 2: the critical step from K_m, PFC's estimate rebuilt from a brute-force pair
       /// count, against the engine's.
-      CriticalStep critical_step(const RunContext &ctx, const dem::Simulation &sim,
-                                 const std::vector<dem::Balls::Record> &balls,
-                                 double width) const
+      CriticalStep
+      critical_step(const RunContext                      &ctx,
+                    const dem::Simulation                 &sim,
+                    const std::vector<dem::Balls::Record> &balls,
+                    double                                 width) const
       {
         const auto  &law  = std::get<dem::KelvinLaw>(dem_.ball_law);
         const auto  &wlaw = std::get<dem::KelvinLaw>(dem_.wall_law);
         CriticalStep out;
         double      &dt_expected = out.from_km, &dt_relaxed = out.from_relaxed;
-        const double skin        = sim.skin();
+        const double skin = sim.skin();
         if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
           {
             const double kb = law.normal.km + law.shear.km, ksb = law.shear.km;
@@ -190,10 +203,11 @@ namespace cairn
                 double kt = n * kb + nw * kw, kr = (n * ksb + nw * ksw) * a.radius * a.radius;
                 if (n + nw == 0) // at least one contact (simulation.cc)
                   kt = kb, kr = ksb * a.radius * a.radius;
-                dt_expected = std::min({dt_expected, std::sqrt(a.mass / kt),
-                                        std::sqrt(a.inertia / kr)});
+                dt_expected =
+                  std::min({dt_expected, std::sqrt(a.mass / kt), std::sqrt(a.inertia / kr)});
                 const long m = std::max(1L, n + nw);
-                dt_relaxed   = std::min({dt_relaxed, std::sqrt(a.mass / (m * kbr)),
+                dt_relaxed   = std::min({dt_relaxed,
+                                         std::sqrt(a.mass / (m * kbr)),
                                          std::sqrt(a.inertia / (m * ksr * a.radius * a.radius))});
               }
           }
@@ -207,19 +221,29 @@ namespace cairn
 
       /// Phase 3: the pile settles and creeps for `Pile/duration`, a record (history.csv)
       /// every `Output/history interval` steps. `balls`: the balls at the start.
-      CreepRecords creep_run(const RunContext &ctx, dem::Simulation &sim,
-                             std::vector<dem::Balls::Record> balls, double width) const
+      CreepRecords
+      creep_run(const RunContext               &ctx,
+                dem::Simulation                &sim,
+                std::vector<dem::Balls::Record> balls,
+                double                          width) const
       {
         const bool      root = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
         const auto     &wlaw = std::get<dem::KelvinLaw>(dem_.wall_law);
         const dem::Vec2 g    = dem_.sim.gravity;
         CsvWriter       history(ctx.output_dir / "history.csv",
-                                {"step", "t", "kinetic_J", "strain_J", "potential_J", "total_J",
-                                 "mean_overlap_m", "contacts", "unbalanced_ratio"},
+                          {"step",
+                                 "t",
+                                 "kinetic_J",
+                                 "strain_J",
+                                 "potential_J",
+                                 "total_J",
+                                 "mean_overlap_m",
+                                 "contacts",
+                                 "unbalanced_ratio"},
                           ctx.comm);
-        Progress     progress(ctx.comm, dem_.progress_interval_s);
-        CreepRecords out;
-        double       prev_e = std::nan("");
+        Progress        progress(ctx.comm, dem_.progress_interval_s);
+        CreepRecords    out;
+        double          prev_e = std::nan("");
         // Floor: in static equilibrium the floor carries the whole weight W (periodic sides),
         // so K_m sum(floor overlaps)/W is 1 in the instantaneous state and (K_m+K_k)/K_k
         // relaxed, however the load is shared among the floor contacts (the chain is linear:
@@ -269,8 +293,15 @@ namespace cairn
                                                 (overlap - out.overlap_last) / out.overlap_settled);
             out.overlap_last = overlap;
             out.floor_last   = floor_sum * floor_km / weight;
-            history.row({double(d.step), d.time, d.kinetic_energy, d.strain_energy, pot, e,
-                         overlap, double(d.contacts), d.unbalanced_ratio});
+            history.row({double(d.step),
+                         d.time,
+                         d.kinetic_energy,
+                         d.strain_energy,
+                         pot,
+                         e,
+                         overlap,
+                         double(d.contacts),
+                         d.unbalanced_ratio});
             out.ts.push_back(d.time);
             out.energy.push_back(e);
             out.ratio_series.push_back(floor_sum * floor_km / weight);
@@ -281,14 +312,19 @@ namespace cairn
 
       /// Phase 4: the creep and the energy against Kelvin's constant-force creep, in the
       /// summary and the plots.
-      void report(const RunContext &ctx, const dem::Simulation &sim, const CriticalStep &step,
-                  const CreepRecords &r, double dt_over_tau_trapezoidal, Summary &summary) const
+      void
+      report(const RunContext      &ctx,
+             const dem::Simulation &sim,
+             const CriticalStep    &step,
+             const CreepRecords    &r,
+             double                 dt_over_tau_trapezoidal,
+             Summary               &summary) const
       {
-        const auto  &un = std::get<dem::KelvinLaw>(dem_.ball_law).normal;
-        const double tr = un.ck / un.kk; // retardation time of constant-force creep
+        const auto  &un            = std::get<dem::KelvinLaw>(dem_.ball_law).normal;
+        const double tr            = un.ck / un.kk; // retardation time of constant-force creep
         const double ratio_relaxed = (un.km + un.kk) / un.kk;
-        const double ratio_final = r.overlap_settled > 0 ? r.overlap_last / r.overlap_settled : 0;
-        const double t_settled   = r.t_settled, e_scale = r.e_scale;
+        const double ratio_final   = r.overlap_settled > 0 ? r.overlap_last / r.overlap_settled : 0;
+        const double t_settled = r.t_settled, e_scale = r.e_scale;
         const double floor_settled = r.floor_settled, floor_last = r.floor_last;
         const double e_max_increase = r.e_max_increase;
         const double dt_crit = step.engine, dt_expected = step.from_km;
@@ -296,7 +332,7 @@ namespace cairn
         // s in [0, t_settled] has the ratio (1 + c(T - s))/(1 + c(t_settled - s)) at the end T
         // against the settled record: between the two bounds s = 0 (loaded at the start, the
         // most creep already in the reference) and s = t_settled (loaded at the reference).
-        auto creep = [&](double t) { return un.km / un.kk * (1 - std::exp(-t / tr)); };
+        auto         creep      = [&](double t) { return un.km / un.kk * (1 - std::exp(-t / tr)); };
         const double T          = sim.time();
         const double ratio_low  = t_settled >= 0 ? (1 + creep(T)) / (1 + creep(t_settled)) : 0;
         const double ratio_high = t_settled >= 0 ? 1 + creep(T - t_settled) : 0;
@@ -307,8 +343,7 @@ namespace cairn
         summary.set("critical_time_step_s", dt_crit);
         summary.set("critical_time_step_from_km_s", dt_expected);
         summary.set("critical_time_step_from_relaxed_s", step.from_relaxed);
-        summary.set("critical_time_step_relative_error",
-                    std::abs(dt_crit / dt_expected - 1));
+        summary.set("critical_time_step_relative_error", std::abs(dt_crit / dt_expected - 1));
         summary.set("retardation_time_s", tr);
         summary.set("dt_over_tau_normal", sim.time_step() / un.tau());
         summary.set("dt_over_tau_trapezoidal_max", dt_over_tau_trapezoidal);
@@ -341,8 +376,7 @@ namespace cairn
                   << ratio_final << " (Kelvin creep " << ratio_low << " to " << ratio_high
                   << "); floor overlap K_m/W " << floor_settled << " -> " << floor_last
                   << " (Kelvin creep " << 1 + creep(T - t_settled) << " to " << 1 + creep(T)
-                  << ", relaxed "
-                  << ratio_relaxed << "); energy " << e0 << " -> " << e1
+                  << ", relaxed " << ratio_relaxed << "); energy " << e0 << " -> " << e1
                   << " J, largest increase between records " << e_max_increase / e_scale
                   << " of the kinetic + strain scale" << std::endl;
         if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
@@ -352,20 +386,26 @@ namespace cairn
             for (const double e : r.energy)
               e_rel.push_back(e - e1);
             write_svg_plot(ctx.output_dir / "overlap_ratio.svg",
-                           {"Kelvin pile: floor overlap / instantaneous (W/K_m)", "t (s)",
-                            "ratio"},
+                           {"Kelvin pile: floor overlap / instantaneous (W/K_m)", "t (s)", "ratio"},
                            {{"cairn", ts, r.ratio_series},
-                            {"relaxed (K_m+K_k)/K_k", {ts.front(), ts.back()},
-                             {ratio_relaxed, ratio_relaxed}, false, true}});
+                            {"relaxed (K_m+K_k)/K_k",
+                             {ts.front(), ts.back()},
+                             {ratio_relaxed, ratio_relaxed},
+                             false,
+                             true}});
             write_svg_plot(ctx.output_dir / "energy.svg",
-                           {"Kelvin pile: total energy above its final value", "t (s)",
-                            "E - E_final (J)", false, true},
+                           {"Kelvin pile: total energy above its final value",
+                            "t (s)",
+                            "E - E_final (J)",
+                            false,
+                            true},
                            {{"kinetic + springs + gravity", ts, e_rel}});
           }
       }
 
       /// Surface gap between two balls, minimum image along the periodic x axis.
-      static double gap(const dem::Balls::Record &a, const dem::Balls::Record &b, double width)
+      static double
+      gap(const dem::Balls::Record &a, const dem::Balls::Record &b, double width)
       {
         dem::Vec2 d = b.x - a.x;
         d.x() -= width * std::round(d.x() / width);
@@ -373,8 +413,11 @@ namespace cairn
       }
 
       /// Mean overlap over the touching ball-ball and ball-floor contacts (brute force).
-      static void mean_overlap(const std::vector<dem::Balls::Record> &b, double width,
-                               double &mean, long &count)
+      static void
+      mean_overlap(const std::vector<dem::Balls::Record> &b,
+                   double                                 width,
+                   double                                &mean,
+                   long                                  &count)
       {
         double sum = 0;
         count      = 0;
@@ -398,8 +441,9 @@ namespace cairn
 
   namespace
   {
-    const SceneRegistration registration(
-      "kelvin_pile", "gravity pile with Kelvin contacts creeping to its relaxed state",
-      make_scene<KelvinPileScene>);
+    const SceneRegistration
+      registration("kelvin_pile",
+                   "gravity pile with Kelvin contacts creeping to its relaxed state",
+                   make_scene<KelvinPileScene>);
   } // namespace
 } // namespace cairn

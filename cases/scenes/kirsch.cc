@@ -10,7 +10,7 @@
 // (Verification/annulus outer radius = c, default 5): displacement, and the
 // total stress (Frobenius norm), relative to the L2 norm of the Kirsch
 // displacement and of the Kirsch stress change sigma_K - sigma_0.
-#include "cases/driver/scene.h"
+#include "fem/kirsch.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
@@ -22,9 +22,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cases/driver/scene.h"
 #include "dem/error.h"
 #include "fem/elastic_far_field.h"
-#include "fem/kirsch.h"
 
 namespace cairn
 {
@@ -40,11 +40,11 @@ namespace cairn
     /// What one solve gives against Kirsch.
     struct KirschComparison
     {
-      double sigma_theta_crown, sigma_theta_crown_kirsch;
-      double sigma_theta_sidewall, sigma_theta_sidewall_kirsch;
-      double u_r_crown, u_r_crown_kirsch;
-      double u_r_sidewall, u_r_sidewall_kirsch;
-      double sigma_r_crown, sigma_r_sidewall; ///< Kirsch: 0
+      double           sigma_theta_crown, sigma_theta_crown_kirsch;
+      double           sigma_theta_sidewall, sigma_theta_sidewall_kirsch;
+      double           u_r_crown, u_r_crown_kirsch;
+      double           u_r_sidewall, u_r_sidewall_kirsch;
+      double           sigma_r_crown, sigma_r_sidewall; ///< Kirsch: 0
       fem::FieldErrors l2;
     };
 
@@ -55,8 +55,8 @@ namespace cairn
             const double                     annulus)
     {
       const double         a = p.hole_radius;
-      const KirschSolution k{a, p.sigma1, p.sigma3, p.sigma1_angle * pi / 180.,
-                             p.shear_modulus(), p.poisson_ratio};
+      const KirschSolution k{
+        a, p.sigma1, p.sigma3, p.sigma1_angle * pi / 180., p.shear_modulus(), p.poisson_ratio};
       const auto sigma0 = k.far_field_stress();
       // Every rank asks for both wall points: all ranks get the values.
       const std::vector<Point<2>> pts = {Point<2>(0., a), Point<2>(a, 0.)};
@@ -64,7 +64,7 @@ namespace cairn
       const auto                  s   = ff.evaluate_stress(pts);
       KirschComparison            c{};
       const double                th[2] = {0.5 * pi, 0.};
-      double sth[2], sth_k[2], ur[2], ur_k[2], sr[2];
+      double                      sth[2], sth_k[2], ur[2], ur_k[2], sr[2];
       for (unsigned int i = 0; i < 2; ++i)
         {
           const auto sp = fem::to_polar(-s[i], th[i]); // compression positive
@@ -73,8 +73,8 @@ namespace cairn
           sth[i]        = sp.sigma_theta;
           sth_k[i]      = s0.sigma_theta + lambda * (ks.sigma_theta - s0.sigma_theta);
           sr[i]         = sp.sigma_r;
-          ur[i] = u[i][0] * std::cos(th[i]) + u[i][1] * std::sin(th[i]);
-          ur_k[i] = lambda * k.polar_displacement(a, th[i]).u_r;
+          ur[i]         = u[i][0] * std::cos(th[i]) + u[i][1] * std::sin(th[i]);
+          ur_k[i]       = lambda * k.polar_displacement(a, th[i]).u_r;
         }
       c.sigma_theta_crown           = sth[0];
       c.sigma_theta_crown_kirsch    = sth_k[0];
@@ -86,13 +86,12 @@ namespace cairn
       c.u_r_sidewall_kirsch         = ur_k[1];
       c.sigma_r_crown               = sr[0];
       c.sigma_r_sidewall            = sr[1];
-      c.l2                          = ff.compute_errors(
-        [&](const Point<2> &x) { return lambda * k.displacement(x); },
-        [&](const Point<2> &x) {
-          return dealii::SymmetricTensor<2, 2>(sigma0 +
-                                               lambda * (k.stress(x) - sigma0));
-        },
-        [&](const Point<2> &x) { return x.norm() <= annulus * a; });
+      c.l2 = ff.compute_errors([&](const Point<2> &x) { return lambda * k.displacement(x); },
+                               [&](const Point<2> &x) {
+                                 return dealii::SymmetricTensor<2, 2>(
+                                   sigma0 + lambda * (k.stress(x) - sigma0));
+                               },
+                               [&](const Point<2> &x) { return x.norm() <= annulus * a; });
       return c;
     }
 
@@ -114,8 +113,9 @@ namespace cairn
             }
           catch (const std::exception &)
             {
-              throw InputError(path + ": expected a comma-separated list of "
-                                      "numbers, got '" +
+              throw InputError(path +
+                               ": expected a comma-separated list of "
+                               "numbers, got '" +
                                text + "'");
             }
         }
@@ -130,19 +130,27 @@ namespace cairn
       {
         ElasticFarFieldParameters::declare(prm);
         prm.enter_subsection("Verification");
-        prm.declare_entry("annulus outer radius", "5", dealii::Patterns::Double(),
+        prm.declare_entry("annulus outer radius",
+                          "5",
+                          dealii::Patterns::Double(),
                           "L2 errors over a <= r <= this * a");
-        prm.declare_entry("re-solves", "20", dealii::Patterns::Integer(),
+        prm.declare_entry("re-solves",
+                          "20",
+                          dealii::Patterns::Integer(),
                           "Re-solves on the same matrix and preconditioner "
                           "(point-force right-hand sides) to measure solves "
                           "per second; 0: none");
-        prm.declare_entry("convergence degrees", "", dealii::Patterns::Anything(),
+        prm.declare_entry("convergence degrees",
+                          "",
+                          dealii::Patterns::Anything(),
                           "Comma-separated FE degrees for a global-refinement "
                           "study (e.g. 1, 2); empty: no study");
-        prm.declare_entry("convergence refinements", "3",
+        prm.declare_entry("convergence refinements",
+                          "3",
                           dealii::Patterns::Integer(),
                           "The study runs global refinements 0..this");
-        prm.declare_entry("box study half widths", "",
+        prm.declare_entry("box study half widths",
+                          "",
                           dealii::Patterns::Anything(),
                           "Comma-separated box half widths in units of a for a "
                           "box-size study (square boxes); empty: none");
@@ -165,21 +173,18 @@ namespace cairn
             throw InputError(e.what());
           }
         prm.enter_subsection("Verification");
-        annulus_ = prm.get_double("annulus outer radius");
+        annulus_     = prm.get_double("annulus outer radius");
         const long n = prm.get_integer("re-solves");
-        degrees_     = parse_list("Verification/convergence degrees",
-                              prm.get("convergence degrees"));
+        degrees_ = parse_list("Verification/convergence degrees", prm.get("convergence degrees"));
         const long r = prm.get_integer("convergence refinements");
-        boxes_       = parse_list("Verification/box study half widths",
-                            prm.get("box study half widths"));
+        boxes_ = parse_list("Verification/box study half widths", prm.get("box study half widths"));
         prm.leave_subsection();
         if (!(annulus_ > 1.))
           throw InputError("Verification/annulus outer radius: must be > 1, "
                            "got " +
                            std::to_string(annulus_));
         if (n < 0)
-          throw InputError("Verification/re-solves: must be >= 0, got " +
-                           std::to_string(n));
+          throw InputError("Verification/re-solves: must be >= 0, got " + std::to_string(n));
         if (r < 0 || r > 8)
           throw InputError("Verification/convergence refinements: must be in "
                            "0..8, got " +
@@ -203,8 +208,7 @@ namespace cairn
       {
         const std::string dir    = ctx.output_dir.string();
         const double      lambda = prm_.final_relaxation;
-        const bool        root =
-          dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
+        const bool        root   = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
 
         // ---- the excavation, in stages
         ElasticFarField<2> ff(ctx.comm, prm_, std::cout);
@@ -216,19 +220,16 @@ namespace cairn
 
         ctx.pcout << std::setprecision(6) << "kirsch: crown sigma_theta "
                   << c.sigma_theta_crown / 1e6 << " MPa (Kirsch "
-                  << c.sigma_theta_crown_kirsch / 1e6 << "), side wall u_r "
-                  << c.u_r_sidewall << " m (Kirsch " << c.u_r_sidewall_kirsch
-                  << ")\n"
+                  << c.sigma_theta_crown_kirsch / 1e6 << "), side wall u_r " << c.u_r_sidewall
+                  << " m (Kirsch " << c.u_r_sidewall_kirsch << ")\n"
                   << "kirsch: L2 (a..." << annulus_ << "a) relative errors: "
-                  << "displacement " << c.l2.displacement / c.l2.displacement_norm
-                  << ", stress " << c.l2.stress / c.l2.stress_norm << std::endl;
+                  << "displacement " << c.l2.displacement / c.l2.displacement_norm << ", stress "
+                  << c.l2.stress / c.l2.stress_norm << std::endl;
 
         summary.set("sigma_theta_crown_MPa", c.sigma_theta_crown / 1e6);
-        summary.set("sigma_theta_crown_kirsch_MPa",
-                    c.sigma_theta_crown_kirsch / 1e6);
+        summary.set("sigma_theta_crown_kirsch_MPa", c.sigma_theta_crown_kirsch / 1e6);
         summary.set("sigma_theta_sidewall_MPa", c.sigma_theta_sidewall / 1e6);
-        summary.set("sigma_theta_sidewall_kirsch_MPa",
-                    c.sigma_theta_sidewall_kirsch / 1e6);
+        summary.set("sigma_theta_sidewall_kirsch_MPa", c.sigma_theta_sidewall_kirsch / 1e6);
         summary.set("u_r_crown_m", c.u_r_crown);
         summary.set("u_r_crown_kirsch_m", c.u_r_crown_kirsch);
         summary.set("u_r_sidewall_m", c.u_r_sidewall);
@@ -239,14 +240,11 @@ namespace cairn
                     rel(c.sigma_theta_crown, c.sigma_theta_crown_kirsch));
         summary.set("relative_error_sigma_theta_sidewall",
                     rel(c.sigma_theta_sidewall, c.sigma_theta_sidewall_kirsch));
-        summary.set("relative_error_u_r_crown",
-                    rel(c.u_r_crown, c.u_r_crown_kirsch));
-        summary.set("relative_error_u_r_sidewall",
-                    rel(c.u_r_sidewall, c.u_r_sidewall_kirsch));
+        summary.set("relative_error_u_r_crown", rel(c.u_r_crown, c.u_r_crown_kirsch));
+        summary.set("relative_error_u_r_sidewall", rel(c.u_r_sidewall, c.u_r_sidewall_kirsch));
         summary.set("l2_error_displacement", c.l2.displacement);
         summary.set("l2_error_stress", c.l2.stress);
-        summary.set("relative_error_l2_displacement",
-                    c.l2.displacement / c.l2.displacement_norm);
+        summary.set("relative_error_l2_displacement", c.l2.displacement / c.l2.displacement_norm);
         summary.set("relative_error_l2_stress", c.l2.stress / c.l2.stress_norm);
         summary.set("l2_annulus_outer_radius_m", annulus_ * prm_.hole_radius);
         summary.set("dofs", static_cast<unsigned long>(ff.n_dofs()));
@@ -266,10 +264,9 @@ namespace cairn
                   const double th = 2. * pi * i / 16.;
                   pts.emplace_back(2. * prm_.hole_radius * std::cos(th),
                                    2. * prm_.hole_radius * std::sin(th));
-                  f.push_back(-1e6 * dealii::Tensor<1, 2>(
-                                       {std::cos(th), std::sin(th)}));
+                  f.push_back(-1e6 * dealii::Tensor<1, 2>({std::cos(th), std::sin(th)}));
                 }
-            auto          x = ff.make_rhs();
+            auto          x   = ff.make_rhs();
             unsigned int  its = 0;
             dealii::Timer clock;
             for (unsigned int k = 0; k < resolves_; ++k)
@@ -283,10 +280,9 @@ namespace cairn
             const double t = clock.wall_time();
             summary.set("resolves", resolves_);
             summary.set("resolves_per_s", resolves_ / t);
-            summary.set("resolve_cg_iterations_mean",
-                        static_cast<double>(its) / resolves_);
-            ctx.pcout << "kirsch: " << resolves_ << " re-solves in " << t
-                      << " s: " << resolves_ / t << " solves/s" << std::endl;
+            summary.set("resolve_cg_iterations_mean", static_cast<double>(its) / resolves_);
+            ctx.pcout << "kirsch: " << resolves_ << " re-solves in " << t << " s: " << resolves_ / t
+                      << " solves/s" << std::endl;
           }
 
         if (!degrees_.empty())
@@ -331,22 +327,18 @@ namespace cairn
                 ec.push_back(rel(c.sigma_theta_crown, c.sigma_theta_crown_kirsch));
                 ew.push_back(rel(c.u_r_sidewall, c.u_r_sidewall_kirsch));
                 const auto rate = [](const std::vector<double> &e) {
-                  return e.size() < 2 ? 0. :
-                                        std::log2(e[e.size() - 2] / e.back());
+                  return e.size() < 2 ? 0. : std::log2(e[e.size() - 2] / e.back());
                 };
-                ctx.pcout << std::setw(2) << d << std::setw(5) << r
-                          << std::setw(10) << ff.n_dofs() << std::setw(5)
-                          << s.iterations << std::setw(10)
-                          << std::setprecision(3) << tp.back() << std::setw(10)
-                          << s.seconds << std::setw(12)
+                ctx.pcout << std::setw(2) << d << std::setw(5) << r << std::setw(10) << ff.n_dofs()
+                          << std::setw(5) << s.iterations << std::setw(10) << std::setprecision(3)
+                          << tp.back() << std::setw(10) << s.seconds << std::setw(12)
                           << std::setprecision(4) << eu.back() << std::setw(7)
                           << std::setprecision(3) << rate(eu) << std::setw(12)
                           << std::setprecision(4) << es.back() << std::setw(7)
                           << std::setprecision(3) << rate(es) << std::endl;
-                csv << d << "," << r << "," << ff.n_dofs() << ","
-                    << ff.n_active_cells() << "," << s.iterations << ","
-                    << tp.back() << "," << s.seconds << "," << eu.back() << "," << es.back() << ","
-                    << ec.back() << "," << ew.back() << "\n";
+                csv << d << "," << r << "," << ff.n_dofs() << "," << ff.n_active_cells() << ","
+                    << s.iterations << "," << tp.back() << "," << s.seconds << "," << eu.back()
+                    << "," << es.back() << "," << ec.back() << "," << ew.back() << "\n";
               }
             const std::string q = "convergence_q" + std::to_string(d) + "_";
             summary.set(q + "dofs", dofs);
@@ -358,10 +350,8 @@ namespace cairn
             summary.set(q + "rel_err_u_r_sidewall", ew);
             if (eu.size() >= 2)
               {
-                summary.set(q + "rate_displacement",
-                            std::log2(eu[eu.size() - 2] / eu.back()));
-                summary.set(q + "rate_stress",
-                            std::log2(es[es.size() - 2] / es.back()));
+                summary.set(q + "rate_displacement", std::log2(eu[eu.size() - 2] / eu.back()));
+                summary.set(q + "rate_stress", std::log2(es[es.size() - 2] / es.back()));
               }
           }
         if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
@@ -392,22 +382,17 @@ namespace cairn
             ff.solve(1.);
             const auto c = compare(ff, p, 1., annulus_);
             es.push_back(c.sigma_theta_crown / c.sigma_theta_crown_kirsch - 1.);
-            ew.push_back(c.sigma_theta_sidewall / c.sigma_theta_sidewall_kirsch -
-                         1.);
+            ew.push_back(c.sigma_theta_sidewall / c.sigma_theta_sidewall_kirsch - 1.);
             eu.push_back(c.u_r_crown / c.u_r_crown_kirsch - 1.);
             const double euw = c.u_r_sidewall / c.u_r_sidewall_kirsch - 1.;
-            ctx.pcout << std::setw(6) << std::setprecision(4) << b
-                      << std::setw(10) << p.box_width << std::setw(14)
-                      << std::setprecision(3) << 100. * es.back() << "%"
-                      << std::setw(13) << 100. * ew.back() << "%"
-                      << std::setw(13) << 100. * eu.back() << "%"
-                      << std::setw(13) << 100. * euw << "%" << std::endl;
-            csv << b << "," << p.box_width << "," << ff.n_dofs() << ","
-                << c.sigma_theta_crown / 1e6 << ","
-                << c.sigma_theta_crown_kirsch / 1e6 << "," << c.u_r_crown
-                << "," << c.u_r_crown_kirsch << ","
-                << c.sigma_theta_sidewall / 1e6 << "," << c.u_r_sidewall << ","
-                << c.u_r_sidewall_kirsch << "\n";
+            ctx.pcout << std::setw(6) << std::setprecision(4) << b << std::setw(10) << p.box_width
+                      << std::setw(14) << std::setprecision(3) << 100. * es.back() << "%"
+                      << std::setw(13) << 100. * ew.back() << "%" << std::setw(13)
+                      << 100. * eu.back() << "%" << std::setw(13) << 100. * euw << "%" << std::endl;
+            csv << b << "," << p.box_width << "," << ff.n_dofs() << "," << c.sigma_theta_crown / 1e6
+                << "," << c.sigma_theta_crown_kirsch / 1e6 << "," << c.u_r_crown << ","
+                << c.u_r_crown_kirsch << "," << c.sigma_theta_sidewall / 1e6 << ","
+                << c.u_r_sidewall << "," << c.u_r_sidewall_kirsch << "\n";
           }
         summary.set("box_study_half_width_over_a", boxes_);
         summary.set("box_study_signed_error_sigma_theta_crown", es);
@@ -427,8 +412,8 @@ namespace cairn
 
   namespace
   {
-    const SceneRegistration registration(
-      "kirsch", "elastic far field around a circular hole vs Kirsch",
-      make_scene<KirschScene>);
+    const SceneRegistration registration("kirsch",
+                                         "elastic far field around a circular hole vs Kirsch",
+                                         make_scene<KirschScene>);
   } // namespace
 } // namespace cairn

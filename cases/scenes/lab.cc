@@ -15,9 +15,9 @@
 // from the Love-Weber average in the same region. Compression positive in all outputs.
 #include <deal.II/base/mpi.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <chrono>
 #include <functional>
 #include <sstream>
 
@@ -25,11 +25,11 @@
 #include "cases/driver/creep_parameters.h"
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
+#include "cases/driver/scene.h"
 #include "dem/creep.h"
 #include "dem/error.h"
 #include "dem/lab/genesis.h"
 #include "dem/lab/moduli.h"
-#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -38,10 +38,11 @@ namespace cairn
     using dem::Vec2;
 
     /// Slope of y against x (least squares).
-    double slope(const std::vector<double> &x, const std::vector<double> &y)
+    double
+    slope(const std::vector<double> &x, const std::vector<double> &y)
     {
-      const double n = x.size();
-      double sx = 0, sy = 0, sxx = 0, sxy = 0;
+      const double n  = x.size();
+      double       sx = 0, sy = 0, sxx = 0, sxy = 0;
       for (std::size_t i = 0; i < x.size(); ++i)
         sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
       const double d = n * sxx - sx * sx;
@@ -51,16 +52,16 @@ namespace cairn
     /// The scene's state between the phases of a test, and what a checkpoint keeps of it.
     struct LabState
     {
-      Vec2   lo, hi, c;                    ///< the specimen box and its centre
-      Vec2   dlo, dhi;                     ///< the simulation's domain
-      double W0 = 0, H0 = 0;               ///< the box's size when the bonds are installed
-      double D  = 0;                       ///< the Brazilian disc's diameter
-      double porosity = 0, specimen_porosity = 0, interior_porosity = 0;
-      double genesis_stress = NAN;         ///< Pa, the genesis' final mean stress; NaN: loaded
-      long   n_bonds        = 0;
-      std::vector<Vec2>   x0;              ///< reference positions of the strain fit (rank 0)
+      Vec2                lo, hi, c;      ///< the specimen box and its centre
+      Vec2                dlo, dhi;       ///< the simulation's domain
+      double              W0 = 0, H0 = 0; ///< the box's size when the bonds are installed
+      double              D        = 0;   ///< the Brazilian disc's diameter
+      double              porosity = 0, specimen_porosity = 0, interior_porosity = 0;
+      double              genesis_stress = NAN; ///< Pa, the genesis' final mean stress; NaN: loaded
+      long                n_bonds        = 0;
+      std::vector<Vec2>   x0; ///< reference positions of the strain fit (rank 0)
       std::vector<double> e_ax, e_lat, s_ax, cracks_n, e_pl;
-      std::vector<double> e_lat_walls;     ///< biaxial: lateral strain from the side walls
+      std::vector<double> e_lat_walls; ///< biaxial: lateral strain from the side walls
       double              peak = 0, peak_force = 0;
       std::size_t         peak_index    = 0;
       std::uint64_t       history_bytes = 0; ///< length of history.csv at the checkpoint
@@ -68,7 +69,8 @@ namespace cairn
 
       /// The checkpoint's scene bytes, with the length of history.csv and the ParaView
       /// snapshots so far.
-      void write(dem::ByteWriter &w, CsvWriter &history, const BallVtkSeries &vtk) const
+      void
+      write(dem::ByteWriter &w, CsvWriter &history, const BallVtkSeries &vtk) const
       {
         w.put(lo);
         w.put(hi);
@@ -100,7 +102,8 @@ namespace cairn
         w.put(genesis_stress);
       }
 
-      void read(dem::ByteReader r)
+      void
+      read(dem::ByteReader r)
       {
         r.get(lo);
         r.get(hi);
@@ -137,7 +140,8 @@ namespace cairn
     class LabScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         // Lac du Bonnet granite of Potyondy & Cundall (2004), REFERENCE.md 5:
         // E_c = 62 GPa gives k_n = t E_c = 6.2e10 N/m; k_n/k_s = 2.5.
@@ -153,7 +157,8 @@ namespace cairn
         creep_block(creep_, creep_defaults()).declare(prm);
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         specimen_block(specimen_).parse(prm);
@@ -173,15 +178,20 @@ namespace cairn
 
       /// Checkpoints between records (the scene state: LabState) and at the safe points of
       /// the specimen genesis (its own state: dem::GenesisCheckpoints).
-      bool resumable() const override { return true; }
+      bool
+      resumable() const override
+      {
+        return true;
+      }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
         Progress      progress(ctx.comm, dem_.progress_interval_s);
         Checkpointer *checkpoint = ctx.checkpoint;
         // Resuming the loading; a checkpoint of the genesis resumes in prepare_specimen().
-        const bool    resuming   = checkpoint && checkpoint->resuming_main();
-        LabState      state;
+        const bool                      resuming = checkpoint && checkpoint->resuming_main();
+        LabState                        state;
         std::vector<dem::Balls::Record> balls;
         if (resuming)
           {
@@ -196,8 +206,8 @@ namespace cairn
         const bool seat = specimen_.container == "periodic" && type_ != "brazilian";
         if (seat && !resuming)
           fit_box_to_balls(balls, state);
-        dem::Simulation sim(ctx.comm, domain(state, resuming), dem_.sim, dem_.ball_law,
-                            dem_.wall_law);
+        dem::Simulation sim(
+          ctx.comm, domain(state, resuming), dem_.sim, dem_.ball_law, dem_.wall_law);
         add_walls(sim, state, seat);
         if (resuming)
           checkpoint->restore(sim);
@@ -227,31 +237,44 @@ namespace cairn
 
     private:
       /// The Test entries.
-      ParameterBlock test_block()
+      ParameterBlock
+      test_block()
       {
         using dealii::Patterns::Double;
         ParameterBlock b("Test");
-        b.add("type", type_, "uniaxial",
+        b.add("type",
+              type_,
+              "uniaxial",
               dealii::Patterns::Selection("uniaxial|biaxial|brazilian|creep"),
               "creep: uniaxial loading to Test/creep stress, then that stress held for "
               "Creep/duration of physical time.");
-        b.add("platen speed", speed_, "0.05", Double(),
-              "Speed of each platen toward the other (m/s).");
-        b.add("confinement", confine_, "1e6", Double(),
-              "Confining stress of the biaxial test (Pa).");
-        b.add("post-peak fraction", post_peak_, "0.7", Double(),
+        b.add(
+          "platen speed", speed_, "0.05", Double(), "Speed of each platen toward the other (m/s).");
+        b.add(
+          "confinement", confine_, "1e6", Double(), "Confining stress of the biaxial test (Pa).");
+        b.add("post-peak fraction",
+              post_peak_,
+              "0.7",
+              Double(),
               "Stop when the stress has fallen below this fraction of the peak.");
-        b.add("maximum strain", max_strain_, "0.02", Double(),
+        b.add("maximum strain",
+              max_strain_,
+              "0.02",
+              Double(),
               "Stop at this axial strain (platens) in any case.");
         b.add("record interval", every_, "500", dealii::Patterns::Integer(1), "steps");
-        b.add("creep stress", creep_stress_, "100e6", Double(),
+        b.add("creep stress",
+              creep_stress_,
+              "100e6",
+              Double(),
               "Axial stress the creep test loads to and then holds (Pa).");
         return b;
       }
 
       /// The Creep entries' defaults of the lab's creep test: a first step of 1 s, equilibria to
       /// 1e-5 (a test of thousands of balls; the creep assembly's 1e-7 is for a closed form).
-      static CreepDefaults creep_defaults()
+      static CreepDefaults
+      creep_defaults()
       {
         CreepDefaults d;
         d.duration                  = "2592000";
@@ -263,8 +286,8 @@ namespace cairn
 
       /// Phase 1: the specimen, made by genesis or loaded (and saved if asked), its
       /// porosities and box in `state`; the Brazilian disc cut from it. Returns its balls.
-      std::vector<dem::Balls::Record> prepare_specimen(const RunContext &ctx, Progress &progress,
-                                                    LabState &state) const
+      std::vector<dem::Balls::Record>
+      prepare_specimen(const RunContext &ctx, Progress &progress, LabState &state) const
       {
         const std::string &save = specimen_.save_to, &load = specimen_.load_from;
         dem::Specimen      sp;
@@ -286,8 +309,8 @@ namespace cairn
         else
           {
             // Checkpoints at the genesis' safe points (Checkpoint/interval, a signal).
-            const dem::GenesisCheckpoints genesis = genesis_checkpoints(ctx.checkpoint);
-            const dem::GenesisCheckpoints *hooks  = ctx.checkpoint ? &genesis : nullptr;
+            const dem::GenesisCheckpoints  genesis = genesis_checkpoints(ctx.checkpoint);
+            const dem::GenesisCheckpoints *hooks   = ctx.checkpoint ? &genesis : nullptr;
             if (!genesis.saved.empty())
               ctx.pcout << "lab: resuming the specimen genesis at step "
                         << ctx.checkpoint->resumed_step() << std::endl;
@@ -299,8 +322,13 @@ namespace cairn
             if (specimen_.container == "periodic")
               sp = periodic_specimen(ctx, report, hooks);
             else
-              sp = dem::make_specimen(ctx.comm, specimen_.genesis, dem_.sim, dem_.genesis_law,
-                                      dem_.genesis_wall_law, report, hooks);
+              sp = dem::make_specimen(ctx.comm,
+                                      specimen_.genesis,
+                                      dem_.sim,
+                                      dem_.genesis_law,
+                                      dem_.genesis_wall_law,
+                                      report,
+                                      hooks);
             if (ctx.checkpoint)
               ctx.checkpoint->begin_phase(""); // the test's own simulation from here
             ctx.pcout << "lab: " << sp.balls.size() << " balls, porosity " << sp.porosity << ", "
@@ -308,21 +336,21 @@ namespace cairn
                       << (specimen_.genesis.keep_floaters ?
                             ", " + std::to_string(sp.floaters_grown) + " grown to touch" :
                             std::string())
-                      << ", " << sp.steps << " steps, box " << (sp.hi - sp.lo).transpose()
-                      << " m" << std::endl;
+                      << ", " << sp.steps << " steps, box " << (sp.hi - sp.lo).transpose() << " m"
+                      << std::endl;
             state.genesis_stress = sp.mean_stress;
           }
         if (!save_path.empty())
           dem::save_specimen(save_path, sp, ctx.comm);
         state.specimen_porosity = dem::porosity(sp.balls, sp.lo, sp.hi);
-        state.interior_porosity = dem::porosity_in(sp.balls, sp.lo + 0.1 * (sp.hi - sp.lo),
-                                                   sp.hi - 0.1 * (sp.hi - sp.lo));
+        state.interior_porosity =
+          dem::porosity_in(sp.balls, sp.lo + 0.1 * (sp.hi - sp.lo), sp.hi - 0.1 * (sp.hi - sp.lo));
 
         Vec2 &lo = state.lo, &hi = state.hi, &c = state.c;
-        lo                          = sp.lo;
-        hi                          = sp.hi;
-        c                           = 0.5 * (lo + hi);
-        state.porosity              = sp.porosity;
+        lo                                    = sp.lo;
+        hi                                    = sp.hi;
+        c                                     = 0.5 * (lo + hi);
+        state.porosity                        = sp.porosity;
         std::vector<dem::Balls::Record> balls = sp.balls;
         if (type_ == "brazilian")
           {
@@ -335,7 +363,7 @@ namespace cairn
             balls      = disc;
             double top = -1e300, bottom = 1e300;
             for (const auto &b : balls)
-              top = std::max(top, b.x.y() + b.radius),
+              top    = std::max(top, b.x.y() + b.radius),
               bottom = std::min(bottom, b.x.y() - b.radius);
             lo = Vec2(c.x() - 0.5 * D, bottom);
             hi = Vec2(c.x() + 0.5 * D, top);
@@ -344,7 +372,8 @@ namespace cairn
       }
 
       /// The box of a specimen with rough faces: the extents of its balls.
-      static void fit_box_to_balls(const std::vector<dem::Balls::Record> &balls, LabState &state)
+      static void
+      fit_box_to_balls(const std::vector<dem::Balls::Record> &balls, LabState &state)
       {
         state.lo = Vec2(1e300, 1e300);
         state.hi = -state.lo;
@@ -357,7 +386,8 @@ namespace cairn
 
       /// The simulation's domain: the box and its size again on every side (kept in a
       /// checkpoint: a resumed run has the domain of the run it continues).
-      static dem::Domain domain(LabState &state, bool resuming)
+      static dem::Domain
+      domain(LabState &state, bool resuming)
       {
         state.W0 = state.hi.x() - state.lo.x();
         state.H0 = state.hi.y() - state.lo.y();
@@ -375,10 +405,11 @@ namespace cairn
       /// Phase 2: the platens (moving toward each other) and, for the biaxial test or the
       /// seating of a rough specimen, the servo side walls. The same on a resumed run (the
       /// checkpoint then restores their state).
-      void add_walls(dem::Simulation &sim, const LabState &state, bool seat) const
+      void
+      add_walls(dem::Simulation &sim, const LabState &state, bool seat) const
       {
         const Vec2  &lo = state.lo, &hi = state.hi;
-        const double m  = 0.5 * std::max(state.W0, state.H0);
+        const double m = 0.5 * std::max(state.W0, state.H0);
         dem::Wall    bottom, top;
         bottom.p0       = Vec2(lo.x() - m, lo.y());
         bottom.p1       = Vec2(hi.x() + m, lo.y());
@@ -405,8 +436,11 @@ namespace cairn
       /// Phase 3 (a rough specimen): the four walls servo-controlled at the isotropic stress
       /// until the packing is seated, the box (`state`) taken from them; then the platens
       /// move at the test's speed and the side walls confine (biaxial) or leave.
-      void seat_platens(const RunContext &ctx, dem::Simulation &sim, Progress &progress,
-                        LabState &state) const
+      void
+      seat_platens(const RunContext &ctx,
+                   dem::Simulation  &sim,
+                   Progress         &progress,
+                   LabState         &state) const
       {
         auto &w = sim.walls();
         for (int k = 0; k < 2; ++k)
@@ -433,8 +467,8 @@ namespace cairn
           }
         sim.set_friction(std::visit([](const auto &l) { return l.mu; }, dem_.ball_law),
                          std::visit([](const auto &l) { return l.mu; }, dem_.wall_law));
-        state.lo       = Vec2(w[2].p0.x(), w[0].p0.y());
-        state.hi       = Vec2(w[3].p0.x(), w[1].p0.y());
+        state.lo        = Vec2(w[2].p0.x(), w[0].p0.y());
+        state.hi        = Vec2(w[3].p0.x(), w[1].p0.y());
         const double W0 = state.W0 = state.hi.x() - state.lo.x();
         const double H0 = state.H0 = state.hi.y() - state.lo.y();
         ctx.pcout << "lab: platens seated at " << s0 / 1e6 << " MPa after " << sim.step()
@@ -461,19 +495,24 @@ namespace cairn
       /// Phase 4: the loading, a record every `Test/record interval` steps (history.csv,
       /// the histories in `state`), until past the peak or at the maximum strain; a
       /// checkpoint may be written after each record.
-      void load(const RunContext &ctx, dem::Simulation &sim, Progress &progress,
-                LabState &state) const
+      void
+      load(const RunContext &ctx, dem::Simulation &sim, Progress &progress, LabState &state) const
       {
         const bool   resuming = ctx.checkpoint && ctx.checkpoint->resuming_main();
         const double W0 = state.W0, H0 = state.H0;
         // The measurement region: the central 80 % of the specimen.
         const Vec2 mlo = state.c - 0.4 * Vec2(W0, H0), mhi = state.c + 0.4 * Vec2(W0, H0);
 
-        const bool biaxial = type_ == "biaxial";
-        std::vector<std::string> columns = {"step", "t", "axial_strain_platens", "axial_strain",
-                                            "lateral_strain", "axial_stress_MPa",
+        const bool               biaxial = type_ == "biaxial";
+        std::vector<std::string> columns = {"step",
+                                            "t",
+                                            "axial_strain_platens",
+                                            "axial_strain",
+                                            "lateral_strain",
+                                            "axial_stress_MPa",
                                             "axial_stress_love_weber_MPa",
-                                            "lateral_stress_love_weber_MPa", "cracks_tension",
+                                            "lateral_stress_love_weber_MPa",
+                                            "cracks_tension",
                                             "cracks_shear"};
         if (biaxial)
           columns.push_back("lateral_strain_walls");
@@ -499,15 +538,20 @@ namespace cairn
             const double F = 0.5 * (walls[0].normal_force() + walls[1].normal_force());
             const double sigma =
               type_ == "brazilian" ? 2 * F / (M_PI * state.D) : F / W0; // Pa, unit thickness
-            const Vec2 e = affine_strain(ctx, sim, state, mlo, mhi);
+            const Vec2            e      = affine_strain(ctx, sim, state, mlo, mhi);
             const Eigen::Matrix2d lw     = sim.average_stress(mlo, mhi);
             const auto           &d      = sim.diagnostics();
             const double          eps_pl = (H0 - H) / H0;
-            std::vector<double>   row    = {double(d.step),           d.time,
-                                            eps_pl,                   -e[1],
-                                            -e[0],                    sigma / 1e6,
-                                            -lw(1, 1) / 1e6,          -lw(0, 0) / 1e6,
-                                            double(d.cracks_tension), double(d.cracks_shear)};
+            std::vector<double>   row    = {double(d.step),
+                                            d.time,
+                                            eps_pl,
+                                            -e[1],
+                                            -e[0],
+                                            sigma / 1e6,
+                                            -lw(1, 1) / 1e6,
+                                            -lw(0, 0) / 1e6,
+                                            double(d.cracks_tension),
+                                            double(d.cracks_shear)};
             if (biaxial)
               {
                 // PFC's wall-based lateral strain (compression positive: expansion < 0).
@@ -527,8 +571,9 @@ namespace cairn
                 state.peak_force = F;
                 state.peak_index = state.s_ax.size() - 1;
               }
-            progress.update(sim, type_ == "creep" ? std::min(1.0, sigma / creep_stress_) :
-                                                    std::min(1.0, eps_pl / max_strain_));
+            progress.update(sim,
+                            type_ == "creep" ? std::min(1.0, sigma / creep_stress_) :
+                                               std::min(1.0, eps_pl / max_strain_));
             if (type_ == "creep" && sigma >= creep_stress_)
               break;
             // Past the peak: the stress has fallen below the set fraction of it after cracking
@@ -542,9 +587,8 @@ namespace cairn
                 eps_pl > max_strain_)
               break;
             if (ctx.checkpoint)
-              ctx.checkpoint->safe_point(sim, [&](dem::ByteWriter &w) {
-                state.write(w, history, vtk);
-              });
+              ctx.checkpoint->safe_point(sim,
+                                         [&](dem::ByteWriter &w) { state.write(w, history, vtk); });
           }
         vtk.write(sim);
         bond_vtk.write(sim);
@@ -553,10 +597,14 @@ namespace cairn
       /// The axial (y) and lateral (x) strains of the measurement region [mlo, mhi] (extension
       /// positive), from the least-squares affine fit of the ball displacements since the
       /// bonds were installed (gathered on rank 0, broadcast).
-      static Vec2 affine_strain(const RunContext &ctx, const dem::Simulation &sim,
-                                const LabState &state, const Vec2 &mlo, const Vec2 &mhi)
+      static Vec2
+      affine_strain(const RunContext      &ctx,
+                    const dem::Simulation &sim,
+                    const LabState        &state,
+                    const Vec2            &mlo,
+                    const Vec2            &mhi)
       {
-        const auto all = sim.gather_balls();
+        const auto all  = sim.gather_balls();
         double     e[2] = {0, 0};
         if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
           {
@@ -583,8 +631,8 @@ namespace cairn
       /// for Creep/duration or until the platens pass Test/maximum strain (creep rupture).
       /// A row of creep.csv after each creep step; strain and cracks against log time in
       /// creep.svg; the hold's figures in the summary.
-      void hold(const RunContext &ctx, dem::Simulation &sim, LabState &state,
-                Summary &summary) const
+      void
+      hold(const RunContext &ctx, dem::Simulation &sim, LabState &state, Summary &summary) const
       {
         const bool   root = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
         const double W0 = state.W0, H0 = state.H0;
@@ -600,24 +648,40 @@ namespace cairn
         dem::CreepStepper stepper(creep_.stepper);
         bool              converged = true;
         stepper.equilibrate(sim, converged);
-        const double t0 = sim.time();
-        CsvWriter    csv(ctx.output_dir / "creep.csv",
-                      {"time_s", "creep_step_s", "axial_strain_platens", "axial_strain",
-                       "lateral_strain", "volumetric_strain", "axial_stress_MPa",
-                       "cracks_tension", "cracks_shear", "explicit_steps", "unbalanced_ratio"},
+        const double        t0 = sim.time();
+        CsvWriter           csv(ctx.output_dir / "creep.csv",
+                      {"time_s",
+                                 "creep_step_s",
+                                 "axial_strain_platens",
+                                 "axial_strain",
+                                 "lateral_strain",
+                                 "volumetric_strain",
+                                 "axial_stress_MPa",
+                                 "cracks_tension",
+                                 "cracks_shear",
+                                 "explicit_steps",
+                                 "unbalanced_ratio"},
                       ctx.comm);
         std::vector<double> t_log, e_ax, e_vol, cracks;
         double              e_ax0 = 0, rupture = -1, deviation = 0;
-        auto record = [&](double t, double dt, double ratio) {
+        auto                record = [&](double t, double dt, double ratio) {
           const double H      = walls[1].p0.y() - walls[0].p0.y();
           const double eps_pl = (H0 - H) / H0;
-          const double F      = 0.5 * (walls[0].normal_force() + walls[1].normal_force());
-          const Vec2   e      = affine_strain(ctx, sim, state, mlo, mhi);
-          const auto  &d      = sim.diagnostics();
-          deviation = std::max(deviation, std::abs(F / W0 / creep_stress_ - 1));
-          csv.row({t, dt, eps_pl, -e.y(), -e.x(), -e.x() - e.y(), F / W0 / 1e6,
-                   double(d.cracks_tension), double(d.cracks_shear),
-                   double(stepper.state().explicit_steps), ratio});
+          const double F = 0.5 * (walls[0].normal_force() + walls[1].normal_force());
+          const Vec2   e = affine_strain(ctx, sim, state, mlo, mhi);
+          const auto  &d = sim.diagnostics();
+          deviation      = std::max(deviation, std::abs(F / W0 / creep_stress_ - 1));
+          csv.row({t,
+                   dt,
+                   eps_pl,
+                   -e.y(),
+                   -e.x(),
+                   -e.x() - e.y(),
+                   F / W0 / 1e6,
+                   double(d.cracks_tension),
+                   double(d.cracks_shear),
+                   double(stepper.state().explicit_steps),
+                   ratio});
           if (t > 0)
             {
               t_log.push_back(t);
@@ -638,19 +702,18 @@ namespace cairn
         while (sim.time() - t0 < creep_.duration)
           {
             const dem::CreepStepReport r = stepper.step(sim, creep_.duration - (sim.time() - t0));
-            converged = converged && r.converged;
-            const double eps_pl = record(sim.time() - t0, r.step, r.ratio);
-            const auto   now    = std::chrono::steady_clock::now();
-            const bool   done   = !(sim.time() - t0 < creep_.duration);
+            converged                    = converged && r.converged;
+            const double eps_pl          = record(sim.time() - t0, r.step, r.ratio);
+            const auto   now             = std::chrono::steady_clock::now();
+            const bool   done            = !(sim.time() - t0 < creep_.duration);
             if (eps_pl > max_strain_)
               rupture = sim.time() - t0;
             if (std::chrono::duration<double>(now - last).count() >= dem_.progress_interval_s ||
                 done || rupture >= 0)
               {
                 const double frac = std::log1p(sim.time() - t0) / std::log1p(creep_.duration);
-                ctx.pcout << "  " << dem::progress_line(r) << ", axial strain "
-                          << e_ax.back() << ", " << std::lround(100 * frac) << " % of log time"
-                          << std::endl;
+                ctx.pcout << "  " << dem::progress_line(r) << ", axial strain " << e_ax.back()
+                          << ", " << std::lround(100 * frac) << " % of log time" << std::endl;
                 last = now;
               }
             if (rupture >= 0)
@@ -679,9 +742,9 @@ namespace cairn
         summary.set("creep_explicit_steps", static_cast<long>(stepper.state().explicit_steps));
         summary.set("creep_equilibria_converged", converged ? 1L : 0L);
         summary.set("creep_rupture_time_s", rupture);
-        summary.set("creep_wall_s",
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                      .count());
+        summary.set(
+          "creep_wall_s",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         if (rupture >= 0)
           ctx.pcout << "lab: creep rupture after " << rupture << " s (platen strain above "
                     << max_strain_ << ")" << std::endl;
@@ -690,10 +753,10 @@ namespace cairn
             std::ostringstream title;
             title.precision(3);
             title << "creep at " << creep_stress_ / 1e6 << " MPa: strain against time";
-            PlotAxes axes{title.str(),
-                          "time (s)", "strain (-)"};
+            PlotAxes axes{title.str(), "time (s)", "strain (-)"};
             axes.log_x = true;
-            write_svg_plot(ctx.output_dir / "creep.svg", axes,
+            write_svg_plot(ctx.output_dir / "creep.svg",
+                           axes,
                            {{"axial", t_log, e_ax}, {"volumetric", t_log, e_vol, false, true}});
             write_svg_plot(ctx.output_dir / "creep_cracks.svg",
                            {"creep: cracks against time", "time (s)", "cracks", true, false},
@@ -703,13 +766,16 @@ namespace cairn
 
       /// Phase 5: the moduli, strengths and cracks in the summary; cracks.csv, balls.csv and
       /// the stress-strain and crack-map plots.
-      void report(const RunContext &ctx, dem::Simulation &sim, const LabState &state,
-                  Summary &summary) const
+      void
+      report(const RunContext &ctx,
+             dem::Simulation  &sim,
+             const LabState   &state,
+             Summary          &summary) const
       {
-        const bool root    = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
-        const bool biaxial = type_ == "biaxial";
-        const auto &s_ax = state.s_ax, &e_ax = state.e_ax, &e_lat = state.e_lat,
-                   &e_pl = state.e_pl, &cracks_n = state.cracks_n;
+        const bool  root    = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
+        const bool  biaxial = type_ == "biaxial";
+        const auto &s_ax = state.s_ax, &e_ax = state.e_ax, &e_lat = state.e_lat, &e_pl = state.e_pl,
+                   &cracks_n         = state.cracks_n;
         const double      peak       = state.peak;
         const std::size_t peak_index = state.peak_index;
         // Moduli from the pre-peak stretch between 10 % and 50 % of the peak: from the balls'
@@ -773,8 +839,8 @@ namespace cairn
         summary.set("cracks_at_peak", cracks_n[peak_index]);
         summary.set("steps", static_cast<long>(sim.step()));
         ctx.pcout << "lab: peak " << peak / 1e6 << " MPa, E " << E / 1e9 << " GPa, nu " << nu
-                  << ", cracks " << d.cracks_tension << " tension + " << d.cracks_shear
-                  << " shear" << std::endl;
+                  << ", cracks " << d.cracks_tension << " tension + " << d.cracks_shear << " shear"
+                  << std::endl;
         if (root)
           {
             write_cracks_csv(ctx.output_dir / "cracks.csv", cracks);
@@ -790,7 +856,10 @@ namespace cairn
             write_crack_map(ctx.output_dir / "crack_map.svg",
                             type_ + " test: cracks at the end (" + std::to_string(cracks.size()) +
                               ")",
-                            sim.gather_balls(), cracks, state.lo, state.hi);
+                            sim.gather_balls(),
+                            cracks,
+                            state.lo,
+                            state.hi);
           }
         else
           {
@@ -801,10 +870,10 @@ namespace cairn
 
       /// A periodic cell, tiled over the specimen rectangle [0, W] x [0, H]; the balls wholly
       /// inside are kept (ids renumbered 0..n-1 in tiling order) and the box is the rectangle.
-      dem::Specimen periodic_specimen(
-        const RunContext &ctx,
-        const std::function<void(const dem::Simulation &, const char *)> &report,
-        const dem::GenesisCheckpoints *hooks) const
+      dem::Specimen
+      periodic_specimen(const RunContext                                                 &ctx,
+                        const std::function<void(const dem::Simulation &, const char *)> &report,
+                        const dem::GenesisCheckpoints *hooks) const
       {
         const double            cell_size = specimen_.cell_size;
         dem::SpecimenParameters cp        = specimen_.genesis;
@@ -847,8 +916,9 @@ namespace cairn
 
   namespace
   {
-    const SceneRegistration registration(
-      "lab", "bonded specimen: genesis and uniaxial, biaxial or Brazilian test",
-      make_scene<LabScene>);
+    const SceneRegistration
+      registration("lab",
+                   "bonded specimen: genesis and uniaxial, biaxial or Brazilian test",
+                   make_scene<LabScene>);
   } // namespace
 } // namespace cairn

@@ -8,9 +8,9 @@
 
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
+#include "cases/driver/scene.h"
 #include "common.h"
 #include "dem/error.h"
-#include "cases/driver/scene.h"
 
 namespace cairn
 {
@@ -19,7 +19,8 @@ namespace cairn
     class LatticeScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
       {
         DemDefaults d;
         d.normal_stiffness = 4e10;
@@ -29,39 +30,55 @@ namespace cairn
         d.time_step        = 2e-6;
         declare_dem_parameters(prm, d);
         prm.enter_subsection("Lattice");
-        prm.declare_entry("balls", "10000", dealii::Patterns::Integer(1),
+        prm.declare_entry("balls",
+                          "10000",
+                          dealii::Patterns::Integer(1),
                           "Target number of balls; the lattice is the nearest nx x ny "
                           "(ny even, box about square).");
         prm.declare_entry("steps", "1000", dealii::Patterns::Integer(0), "Steps to run.");
         prm.declare_entry("radius", "0.2", dealii::Patterns::Double(), "Ball radius (m).");
-        prm.declare_entry("spacing", "0.399", dealii::Patterns::Double(),
+        prm.declare_entry("spacing",
+                          "0.399",
+                          dealii::Patterns::Double(),
                           "Distance between lattice neighbours (m).");
-        prm.declare_entry("perturbation", "0.0003", dealii::Patterns::Double(),
+        prm.declare_entry("perturbation",
+                          "0.0003",
+                          dealii::Patterns::Double(),
                           "Uniform random perturbation of x and y, +- this (m).");
-        prm.declare_entry("initial speed", "0", dealii::Patterns::Double(),
+        prm.declare_entry("initial speed",
+                          "0",
+                          dealii::Patterns::Double(),
                           "Uniform random initial velocity components, +- this (m/s).");
         prm.declare_entry("density", "2700", dealii::Patterns::Double(), "kg/m^3");
         prm.declare_entry("seed", "1", dealii::Patterns::Integer(0), "Random seed.");
-        prm.declare_entry("bonded", "false", dealii::Patterns::Bool(),
+        prm.declare_entry("bonded",
+                          "false",
+                          dealii::Patterns::Bool(),
                           "Every initially touching pair (the 3 neighbour pairs per disc) gets "
                           "an unbreakable parallel bond (lambda = 1) whose normal and shear "
                           "stiffness equal the contact's: Ebar_c = k_n (kbar_n A = Ebar_c / 2R "
                           "x 2R), kbar_n/kbar_s = k_n/k_s.");
-        prm.declare_entry("bond model", "parallel",
+        prm.declare_entry("bond model",
+                          "parallel",
                           dealii::Patterns::Selection("parallel|flat joint"),
                           "The bonds of Lattice/bonded: parallel bonds beside the contacts, or "
                           "flat joints (REFERENCE.md 7.2) of the same pair stiffness (E* = k_n, "
                           "k* = k_n/k_s, lambda = 1, unbreakable elements), which replace the "
                           "contacts of their pairs.");
-        prm.declare_entry("flat joint elements", "2", dealii::Patterns::Integer(),
+        prm.declare_entry("flat joint elements",
+                          "2",
+                          dealii::Patterns::Integer(),
                           "Elements of a flat joint (Lattice/bond model = flat joint).");
-        prm.declare_entry("track energy", "false", dealii::Patterns::Bool(),
+        prm.declare_entry("track energy",
+                          "false",
+                          dealii::Patterns::Bool(),
                           "Record kinetic and strain energy every history interval and "
                           "report the drift.");
         prm.leave_subsection();
       }
 
-      void parse_parameters(dealii::ParameterHandler &prm) override
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
       {
         dem_ = parse_dem_parameters(prm);
         prm.enter_subsection("Lattice");
@@ -90,12 +107,13 @@ namespace cairn
         dem_.sim.track_energy = energy_;
       }
 
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
         const double baseline = current_memory_bytes(ctx.comm);
-        const double h  = spacing_ * std::sqrt(3.0) / 2;
-        long         nx = std::max(3L, std::lround(std::sqrt(balls_ * std::sqrt(3.0) / 2)));
-        long         ny = std::max(4L, 2 * std::lround(0.5 * balls_ / nx));
+        const double h        = spacing_ * std::sqrt(3.0) / 2;
+        long         nx       = std::max(3L, std::lround(std::sqrt(balls_ * std::sqrt(3.0) / 2)));
+        long         ny       = std::max(4L, 2 * std::lround(0.5 * balls_ / nx));
         dem::Domain  domain;
         domain.lo       = dem::Vec2::Zero();
         domain.hi       = dem::Vec2(nx * spacing_, ny * h);
@@ -108,9 +126,9 @@ namespace cairn
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
         const long n       = sim.total_balls();
         const long n_bonds = bonded_ ? install_bonds(sim) : 0;
-        ctx.pcout << "lattice: " << n << " balls (" << nx << " x " << ny << "), dt = "
-                  << sim.time_step() << " s (critical " << sim.critical_time_step() << " s), "
-                  << steps_ << " steps" << std::endl;
+        ctx.pcout << "lattice: " << n << " balls (" << nx << " x " << ny
+                  << "), dt = " << sim.time_step() << " s (critical " << sim.critical_time_step()
+                  << " s), " << steps_ << " steps" << std::endl;
 
         Energy       energy;
         const double loop_s = cycle(ctx, sim, energy);
@@ -135,7 +153,8 @@ namespace cairn
       };
 
       /// Phase 1: the hexagonal lattice of nx x ny balls, perturbed, with random velocities.
-      void add_balls(dem::Simulation &sim, long nx, long ny) const
+      void
+      add_balls(dem::Simulation &sim, long nx, long ny) const
       {
         const double h = spacing_ * std::sqrt(3.0) / 2;
         Random       rng(seed_);
@@ -145,15 +164,16 @@ namespace cairn
               const dem::Vec2 p((c + 0.25 + 0.5 * (r % 2)) * spacing_, (r + 0.5) * h);
               const dem::Vec2 dp(rng.uniform(-perturbation_, perturbation_),
                                  rng.uniform(-perturbation_, perturbation_));
-              auto b = dem::Simulation::make_ball(r * nx + c, p + dp, radius_, density_);
-              b.v    = dem::Vec2(rng.uniform(-speed_, speed_), rng.uniform(-speed_, speed_));
+              auto            b = dem::Simulation::make_ball(r * nx + c, p + dp, radius_, density_);
+              b.v = dem::Vec2(rng.uniform(-speed_, speed_), rng.uniform(-speed_, speed_));
               sim.add_ball(b);
             }
       }
 
       /// Phase 2 (Lattice/bonded): unbreakable bonds of the contacts' stiffness between the
       /// touching balls; returns their number.
-      long install_bonds(dem::Simulation &sim) const
+      long
+      install_bonds(dem::Simulation &sim) const
       {
         dem::ParallelBondLaw law;
         std::visit(
@@ -180,24 +200,30 @@ namespace cairn
 
       /// Phase 3: Lattice/steps steps, a row of history.csv every `Output/history interval`;
       /// returns the wall seconds of the loop.
-      double cycle(const RunContext &ctx, dem::Simulation &sim, Energy &energy) const
+      double
+      cycle(const RunContext &ctx, dem::Simulation &sim, Energy &energy) const
       {
-        auto &steps = energy.steps, &total = energy.total;
-        CsvWriter history(ctx.output_dir / "history.csv",
-                          {"step", "t", "kinetic_J", "strain_J", "total_J", "contacts",
-                           "unbalanced_ratio"},
-                          ctx.comm);
-        Progress  progress(ctx.comm, dem_.progress_interval_s);
-        auto record = [&] {
-          const auto &d = sim.diagnostics();
+        auto     &steps = energy.steps, &total = energy.total;
+        CsvWriter history(
+          ctx.output_dir / "history.csv",
+          {"step", "t", "kinetic_J", "strain_J", "total_J", "contacts", "unbalanced_ratio"},
+          ctx.comm);
+        Progress progress(ctx.comm, dem_.progress_interval_s);
+        auto     record = [&] {
+          const auto  &d = sim.diagnostics();
           const double E = d.kinetic_energy + d.strain_energy;
-          history.row({double(d.step), d.time, d.kinetic_energy, d.strain_energy, E,
-                       double(d.contacts), d.unbalanced_ratio});
+          history.row({double(d.step),
+                       d.time,
+                       d.kinetic_energy,
+                       d.strain_energy,
+                       E,
+                       double(d.contacts),
+                       d.unbalanced_ratio});
           steps.push_back(d.step);
           total.push_back(E);
         };
-        const auto t0 = std::chrono::steady_clock::now();
-        std::uint64_t done = 0;
+        const auto          t0    = std::chrono::steady_clock::now();
+        std::uint64_t       done  = 0;
         const std::uint64_t chunk = dem_.history_interval;
         while (done < steps_)
           {
@@ -213,22 +239,27 @@ namespace cairn
       }
 
       /// Phase 4: the throughput, memory and energy drift in the summary; the energy plot.
-      void report(const RunContext &ctx, const dem::Simulation &sim, const Energy &energy,
-                  const Counts &counts, Summary &summary) const
+      void
+      report(const RunContext      &ctx,
+             const dem::Simulation &sim,
+             const Energy          &energy,
+             const Counts          &counts,
+             Summary               &summary) const
       {
         const auto  &steps = energy.steps, &total = energy.total;
         const long   n = counts.n, n_bonds = counts.n_bonds;
         const double loop_s = counts.loop_s, setup_s = counts.setup_s, baseline = counts.baseline;
-        const double rate = loop_s > 0 ? double(n) * steps_ / loop_s : 0;
+        const double rate      = loop_s > 0 ? double(n) * steps_ / loop_s : 0;
         const double bond_rate = loop_s > 0 ? double(n_bonds) * steps_ / loop_s : 0;
-        const double mem  = peak_memory_bytes(ctx.comm) - baseline;
-        const int    ranks = sim.decomposition().n_ranks();
-        ctx.pcout << "lattice: " << rate << " ball-steps/s (" << rate / ranks
-                  << " per rank), " << sim.diagnostics().contacts << " contacts, "
-                  << sim.rebuilds() << " list builds, " << n_bonds << " bonds ("
-                  << bond_rate << " bond updates/s), peak memory " << mem / n * ranks
+        const double mem       = peak_memory_bytes(ctx.comm) - baseline;
+        const int    ranks     = sim.decomposition().n_ranks();
+        ctx.pcout << "lattice: " << rate << " ball-steps/s (" << rate / ranks << " per rank), "
+                  << sim.diagnostics().contacts << " contacts, " << sim.rebuilds()
+                  << " list builds, " << n_bonds << " bonds (" << bond_rate
+                  << " bond updates/s), peak memory " << mem / n * ranks
                   << " B/ball (summed over ranks, above the "
-                     "memory before the scene was built)" << std::endl;
+                     "memory before the scene was built)"
+                  << std::endl;
 
         summary.set("balls", n);
         summary.set("steps", steps_);
@@ -253,8 +284,8 @@ namespace cairn
           {
             // Drift: mean energy over the last tenth of the records against the first tenth;
             // the leapfrog energy oscillates by O((omega dt)^2) around a constant (no drift).
-            const std::size_t m = std::max<std::size_t>(1, total.size() / 10);
-            double first = 0, last = 0, emax = total[0], emin = total[0];
+            const std::size_t m     = std::max<std::size_t>(1, total.size() / 10);
+            double            first = 0, last = 0, emax = total[0], emin = total[0];
             for (std::size_t i = 0; i < m; ++i)
               {
                 first += total[i] / m;
@@ -268,15 +299,14 @@ namespace cairn
             summary.set("energy_fluctuation_relative", (emax - emin) / std::abs(first));
             if (energy_)
               write_svg_plot(ctx.output_dir / "energy.svg",
-                             {"Lattice: kinetic + strain energy (undamped)", "step",
-                              "energy (J)"},
+                             {"Lattice: kinetic + strain energy (undamped)", "step", "energy (J)"},
                              {{"total energy", steps, total}});
           }
       }
 
       DemConfig     dem_;
-      long          balls_ = 0;
-      std::uint64_t steps_ = 0;
+      long          balls_  = 0;
+      std::uint64_t steps_  = 0;
       double        radius_ = 0, spacing_ = 0, perturbation_ = 0, speed_ = 0, density_ = 0;
       std::uint64_t seed_   = 1;
       bool          energy_ = false, bonded_ = false, flat_joint_ = false;
@@ -286,8 +316,9 @@ namespace cairn
 
   namespace
   {
-    const SceneRegistration registration(
-      "lattice", "periodic hexagonal lattice: throughput benchmark and energy conservation",
-      make_scene<LatticeScene>);
+    const SceneRegistration
+      registration("lattice",
+                   "periodic hexagonal lattice: throughput benchmark and energy conservation",
+                   make_scene<LatticeScene>);
   } // namespace
 } // namespace cairn

@@ -9,6 +9,8 @@
 // tunnel_report.cc).
 //
 // Sign conventions of the outputs: compression positive, u_r positive outward.
+#include "cases/scenes/tunnel.h"
+
 #include <deal.II/base/mpi.h>
 
 #include <cmath>
@@ -18,7 +20,6 @@
 
 #include "cases/driver/checkpoint.h"
 #include "cases/driver/output.h"
-#include "cases/scenes/tunnel.h"
 #include "dem/error.h"
 
 namespace cairn::tunnel
@@ -32,15 +33,21 @@ namespace cairn::tunnel
     {
     public:
       Procedure(const RunContext &ctx, const Parameters &prm)
-        : ctx_(ctx), prm_(prm), checkpoint_(ctx.checkpoint),
-          resuming_(checkpoint_ && checkpoint_->resuming_main()), // not a genesis checkpoint
-          root_(dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0),
-          progress_(ctx.comm, prm.dem.progress_interval_s), g_(make_geometry(prm, ctx.pcout)),
-          sim_(ctx.comm, zone_domain(prm, g_), prm.dem.sim, prm.dem.ball_law, prm.dem.wall_law),
-          vtk_(ctx.output_dir, ctx.comm), bond_vtk_(ctx.output_dir, ctx.comm)
+        : ctx_(ctx)
+        , prm_(prm)
+        , checkpoint_(ctx.checkpoint)
+        , resuming_(checkpoint_ && checkpoint_->resuming_main())
+        , // not a genesis checkpoint
+        root_(dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
+        , progress_(ctx.comm, prm.dem.progress_interval_s)
+        , g_(make_geometry(prm, ctx.pcout))
+        , sim_(ctx.comm, zone_domain(prm, g_), prm.dem.sim, prm.dem.ball_law, prm.dem.wall_law)
+        , vtk_(ctx.output_dir, ctx.comm)
+        , bond_vtk_(ctx.output_dir, ctx.comm)
       {}
 
-      void run(Summary &summary)
+      void
+      run(Summary &summary)
       {
         make_zone();
         install_in_situ();
@@ -59,41 +66,55 @@ namespace cairn::tunnel
       }
 
     private:
-      void        make_zone();
-      void        install_in_situ();
-      void        install_bonds_in_situ();
-      void        tie_far_fields();
-      void        relax_in_situ();
-      void        in_situ_snapshots();
-      void        excavate();
-      void        run_stages();
+      void
+      make_zone();
+      void
+      install_in_situ();
+      void
+      install_bonds_in_situ();
+      void
+      tie_far_fields();
+      void
+      relax_in_situ();
+      void
+      in_situ_snapshots();
+      void
+      excavate();
+      void
+      run_stages();
       /// The analyses of the final state and the report of the results.
-      void analyse(Summary &summary)
+      void
+      analyse(Summary &summary)
       {
         const Report r = report();
         r.results(r.analyse(), summary);
       }
-      Report      report() { return {ctx_, prm_, g_, state_, sim_, *cpl_, *far_, resuming_}; }
+      Report
+      report()
+      {
+        return {ctx_, prm_, g_, state_, sim_, *cpl_, *far_, resuming_};
+      }
 
-      const RunContext       &ctx_;
-      const Parameters       &prm_;
-      Checkpointer *const     checkpoint_; ///< null: no checkpoints
-      const bool              resuming_, root_;
-      Progress                progress_;
-      const Geometry          g_;
-      State                   state_;
-      dem::Simulation         sim_;
+      const RunContext                        &ctx_;
+      const Parameters                        &prm_;
+      Checkpointer *const                      checkpoint_; ///< null: no checkpoints
+      const bool                               resuming_, root_;
+      Progress                                 progress_;
+      const Geometry                           g_;
+      State                                    state_;
+      dem::Simulation                          sim_;
       std::optional<coupling::OverlapCoupling> cpl_;
       std::optional<coupling::CoupledZone>     zone_;
       std::optional<coupling::FarFields>       far_;
-      BallVtkSeries           vtk_;
-      BondVtkSeries           bond_vtk_;
-      Mat2                    sigma_genesis_;
+      BallVtkSeries                            vtk_;
+      BondVtkSeries                            bond_vtk_;
+      Mat2                                     sigma_genesis_;
     };
 
     /// The particle zone (fresh, with its bonds unless they come at the in-situ stress, or
     /// the checkpoint's), its overlap coupling and its relaxation.
-    void Procedure::make_zone()
+    void
+    Procedure::make_zone()
     {
       const Parameters &p = prm_;
       if (resuming_)
@@ -103,7 +124,7 @@ namespace cairn::tunnel
           const Packing packing = make_packing(ctx_, p, g_, progress_);
           if (checkpoint_)
             checkpoint_->begin_phase(""); // the zone's simulation from here
-          state_.porosity       = packing.porosity;
+          state_.porosity = packing.porosity;
           for (const auto &b : packing.balls)
             sim_.add_ball(b);
           sim_.setup();
@@ -112,23 +133,24 @@ namespace cairn::tunnel
         }
       const auto [kn, ks] = pair_stiffness(p, g_.rmean);
       cpl_.emplace(sim_, overlap_parameters(p, g_, kn, resuming_));
-      zone_.emplace(coupling::CoupledZone{sim_, *cpl_, relax_control(p, g_),
-                                          [this](const coupling::RelaxResult &) {
-                                            progress_.update(sim_, -1);
-                                          }});
+      zone_.emplace(coupling::CoupledZone{
+        sim_, *cpl_, relax_control(p, g_), [this](const coupling::RelaxResult &) {
+          progress_.update(sim_, -1);
+        }});
       ctx_.pcout << "tunnel: " << sim_.total_balls() << " balls (" << cpl_->band_balls()
                  << " in the band), "
                  << (p.bonds_in_situ ? "bonds at the in-situ stress" :
                                        std::to_string(state_.n_bonds) + " bonds")
                  << ", porosity " << state_.porosity << ", dt = " << sim_.time_step() << " s"
                  << std::endl;
-      sigma_genesis_         = coupling::ring_stress(sim_, g_.r_meas);
-      state_.in_situ.lame    = coupling::Lame::hexagonal_lattice(kn, ks); // the first guess
-      state_.in_situ.sigma   = sigma_genesis_;
+      sigma_genesis_       = coupling::ring_stress(sim_, g_.r_meas);
+      state_.in_situ.lame  = coupling::Lame::hexagonal_lattice(kn, ks); // the first guess
+      state_.in_situ.sigma = sigma_genesis_;
     }
 
     /// The in-situ state through the band (no far field yet), or the checkpoint's state.
-    void Procedure::install_in_situ()
+    void
+    Procedure::install_in_situ()
     {
       if (resuming_)
         {
@@ -145,20 +167,24 @@ namespace cairn::tunnel
           return;
         }
       InstallationLog log(ctx_);
-      coupling::install_in_situ(*zone_, {g_.sigma0, g_.r_meas, prm_.installation_tolerance},
-                                sigma_genesis_, state_.in_situ, std::ref(log));
+      coupling::install_in_situ(*zone_,
+                                {g_.sigma0, g_.r_meas, prm_.installation_tolerance},
+                                sigma_genesis_,
+                                state_.in_situ,
+                                std::ref(log));
       if (prm_.bonds_in_situ)
         install_bonds_in_situ();
       state_.total_steps += state_.in_situ.steps;
     }
 
-    void Procedure::install_bonds_in_situ()
+    void
+    Procedure::install_bonds_in_situ()
     {
       // Bonds at the in-situ state (zero force), then the bonded zone's constants from a probe.
-      const BondSettings &bonds = prm_.bonds;
-      state_.n_bonds = sim_.install_bonds(bonds.law, bonds.strengths, bonds.gap);
+      const BondSettings &bonds     = prm_.bonds;
+      state_.n_bonds                = sim_.install_bonds(bonds.law, bonds.strengths, bonds.gap);
       const coupling::Lame unbonded = state_.in_situ.lame;
-      const auto probe = coupling::probe_constants(*zone_, g_.r_meas, state_.in_situ);
+      const auto           probe    = coupling::probe_constants(*zone_, g_.r_meas, state_.in_situ);
       ctx_.pcout << "tunnel: " << state_.n_bonds << " bonds installed at the in-situ stress; "
                  << "bonded zone: lambda " << probe.lame.lambda / 1e9 << " GPa, mu "
                  << probe.lame.mu / 1e9 << " GPa (unbonded " << unbonded.lambda / 1e9 << ", "
@@ -167,12 +193,14 @@ namespace cairn::tunnel
 
     /// The far fields with the measured constants, the tied one connected to the band; the
     /// first exchange of a fresh run.
-    void Procedure::tie_far_fields()
+    void
+    Procedure::tie_far_fields()
     {
       const Parameters &p = prm_;
-      far_.emplace(ctx_.comm, p.far_field,
-                   coupling::FarFieldSetting{p.radius, g_.r_in, g_.r_out, p.band_width, p.sigma1,
-                                             p.sigma3, p.sigma1_angle},
+      far_.emplace(ctx_.comm,
+                   p.far_field,
+                   coupling::FarFieldSetting{
+                     p.radius, g_.r_in, g_.r_out, p.band_width, p.sigma1, p.sigma3, p.sigma1_angle},
                    state_.in_situ.lame);
       far_->tie(*cpl_);
       if (!resuming_)
@@ -186,33 +214,37 @@ namespace cairn::tunnel
     }
 
     /// The coupled in-situ equilibrium and its measures (a resumed run has them).
-    void Procedure::relax_in_situ()
+    void
+    Procedure::relax_in_situ()
     {
       if (resuming_)
         return;
-      const auto r = cpl_->relax(zone_->control, zone_->progress,
+      const auto r = cpl_->relax(zone_->control,
+                                 zone_->progress,
                                  prm_.coarse_every > 0 ? &far_->coarse() : nullptr);
       state_.total_steps += r.steps;
       ctx_.pcout << "tunnel: coupled in-situ equilibrium after " << r.steps << " steps ("
                  << r.exchanges << " exchanges), ratio " << r.ratio << ", anchor change "
                  << r.anchor_change << " m" << std::endl;
-      InSituMeasures &m = state_.measures;
+      InSituMeasures &m    = state_.measures;
       state_.in_situ.sigma = coupling::ring_stress(sim_, g_.r_meas);
       m.band               = far_->band_stress(g_.sigma0);
-      m.ring_error = coupling::worst_ring_error(sim_, g_.sigma0, g_.r_meas, 3);
-      const auto ties = cpl_->tie_forces();
-      m.tie_sum       = ties.sum;
-      m.tie_magnitude = ties.magnitude;
-      m.tie_balls     = ties.balls;
-      m.zone_error    = coupling::relative_error(state_.in_situ.sigma, g_.sigma0);
-      m.cracks        = sim_.diagnostics().cracks_tension + sim_.diagnostics().cracks_shear;
+      m.ring_error         = coupling::worst_ring_error(sim_, g_.sigma0, g_.r_meas, 3);
+      const auto ties      = cpl_->tie_forces();
+      m.tie_sum            = ties.sum;
+      m.tie_magnitude      = ties.magnitude;
+      m.tie_balls          = ties.balls;
+      m.zone_error         = coupling::relative_error(state_.in_situ.sigma, g_.sigma0);
+      m.cracks             = sim_.diagnostics().cracks_tension + sim_.diagnostics().cracks_shear;
     }
 
     /// The balls, bonds and far field at the in-situ state (a resumed run: the snapshots so far).
-    void Procedure::in_situ_snapshots()
+    void
+    Procedure::in_situ_snapshots()
     {
       if (resuming_)
-        return vtk_.restore_entries(state_.vtk_entries); // bonds.pvd, far_field.pvd: the resumed part
+        return vtk_.restore_entries(
+          state_.vtk_entries); // bonds.pvd, far_field.pvd: the resumed part
       vtk_.write(sim_);
       bond_vtk_.write(sim_);
       if (far_->tied())
@@ -221,7 +253,8 @@ namespace cairn::tunnel
 
     /// The balls inside r = a go; their forces on the rest become the supports (a resumed run
     /// has them and rebuilds the wall balls' positions); the predictor of the stages.
-    void Procedure::excavate()
+    void
+    Procedure::excavate()
     {
       const double a = prm_.radius, rmax = prm_.specimen.genesis.rmax;
       if (!resuming_)
@@ -236,16 +269,18 @@ namespace cairn::tunnel
       else if (root_)
         for (std::size_t k = 0; k < state_.wall_ids.size(); ++k)
           state_.opening.wall[state_.wall_ids[k]] = state_.wall_x[k];
-      ctx_.pcout << "tunnel: excavation: " << state_.opening.removed << " balls removed, supports on "
-                 << state_.opening.supports.ids.size() << " balls" << std::endl;
+      ctx_.pcout << "tunnel: excavation: " << state_.opening.removed
+                 << " balls removed, supports on " << state_.opening.supports.ids.size() << " balls"
+                 << std::endl;
       far_->build_predictor();
     }
 
     /// The excavation's stages after the set-up (or after the checkpoint a resumed run starts
     /// from), with their checkpoints and outputs.
-    void Procedure::run_stages()
+    void
+    Procedure::run_stages()
     {
-      CsvWriter history = report().stage_history();
+      CsvWriter  history     = report().stage_history();
       const auto scene_bytes = [&](dem::ByteWriter &w) {
         state_.write(w, history.bytes(), vtk_.entries());
       };
@@ -281,24 +316,41 @@ namespace cairn::tunnel
         report().stage(history, k, lambda, r, vtk_, bond_vtk_);
         stage_checkpoint(k);
       };
-      coupling::run_stages(*zone_, state_.opening.supports, far_->predictor(),
-                           {prm_.stages, prm_.min_stage_steps, prm_.quiet_steps,
-                            prm_.coarse_every > 0},
-                           {state_.stage0, state_.stage_running, state_.relax_state}, hooks);
+      coupling::run_stages(
+        *zone_,
+        state_.opening.supports,
+        far_->predictor(),
+        {prm_.stages, prm_.min_stage_steps, prm_.quiet_steps, prm_.coarse_every > 0},
+        {state_.stage0, state_.stage_running, state_.relax_state},
+        hooks);
     }
 
     class TunnelScene : public Scene
     {
     public:
-      void declare_parameters(dealii::ParameterHandler &prm) override { Parameters::declare(prm); }
-      void parse_parameters(dealii::ParameterHandler &prm) override { prm_.parse(prm); }
-      bool resumable() const override { return true; }
+      void
+      declare_parameters(dealii::ParameterHandler &prm) override
+      {
+        Parameters::declare(prm);
+      }
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override
+      {
+        prm_.parse(prm);
+      }
+      bool
+      resumable() const override
+      {
+        return true;
+      }
       /// The depth of failure's threshold is applied to the crack records at the end only.
-      std::vector<std::string> reading_parameters() const override
+      std::vector<std::string>
+      reading_parameters() const override
       {
         return {"Tunnel/failure density"};
       }
-      void run(const RunContext &ctx, Summary &summary) override
+      void
+      run(const RunContext &ctx, Summary &summary) override
       {
         Procedure(ctx, prm_).run(summary);
       }
@@ -313,8 +365,8 @@ namespace cairn
 {
   namespace
   {
-    const SceneRegistration registration(
-      "tunnel", "coupled tunnel excavation: particle zone + far field",
-      make_scene<tunnel::TunnelScene>);
+    const SceneRegistration registration("tunnel",
+                                         "coupled tunnel excavation: particle zone + far field",
+                                         make_scene<tunnel::TunnelScene>);
   } // namespace
 } // namespace cairn

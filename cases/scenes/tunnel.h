@@ -30,22 +30,22 @@ namespace cairn::tunnel
   struct Parameters
   {
     DemConfig        dem;
-    std::string      packing; ///< random | lattice
-    SpecimenSettings specimen; ///< a periodic cell tiled over the zone
-    BondSettings     bonds;    ///< parallel bonds
+    std::string      packing;               ///< random | lattice
+    SpecimenSettings specimen;              ///< a periodic cell tiled over the zone
+    BondSettings     bonds;                 ///< parallel bonds
     bool             bonds_in_situ = false; ///< Bonds/install at = in-situ
 
     double radius = 0, sigma_c = 0, sigma_max_over_sigma_c = 0, stress_ratio = 0,
-           sigma1_angle = 0; ///< a (m), UCS (Pa), sigma1/sigma3, degrees
-    double sigma1 = 0, sigma3 = 0; ///< the in-situ stress, compression positive (Pa)
-    bool         excavate = true;
-    unsigned int stages   = 5;
+           sigma1_angle = 0;             ///< a (m), UCS (Pa), sigma1/sigma3, degrees
+    double       sigma1 = 0, sigma3 = 0; ///< the in-situ stress, compression positive (Pa)
+    bool         excavate    = true;
+    unsigned int stages      = 5;
     double       zone_radius = 0, initiation_fraction = 0, margin = 0, band_width = 0;
     coupling::FarFieldOptions far_field;
-    unsigned int  exchange_interval = 100, coarse_every = 0;
-    double        ratio_tolerance = 0, anchor_tolerance = 0;
-    std::uint64_t max_stage_steps = 60000, min_stage_steps = 2000, quiet_steps = 1000;
-    double        installation_tolerance = 0, failure_density = 0;
+    unsigned int              exchange_interval = 100, coarse_every = 0;
+    double                    ratio_tolerance = 0, anchor_tolerance = 0;
+    std::uint64_t             max_stage_steps = 60000, min_stage_steps = 2000, quiet_steps = 1000;
+    double                    installation_tolerance = 0, failure_density = 0;
 
     /// Measured UCS of the seed material: cases/lab/seed_uniaxial.prm (16 x 32 m, walled
     /// genesis with the floaters kept, platens at 0.025 m/s) over 5 seeds, 40.8 +- 1.4 MPa
@@ -54,18 +54,29 @@ namespace cairn::tunnel
     static constexpr double default_sigma_c       = 40.8e6;
     static constexpr double default_sigma_c_holes = 33.1e6;
 
-    bool full_particle_model() const { return !far_field.coupled; }
+    bool
+    full_particle_model() const
+    {
+      return !far_field.coupled;
+    }
     /// The sigma_max axis (rad): perpendicular to sigma1.
-    double theta_max() const { return (sigma1_angle + 90) * M_PI / 180; }
+    double
+    theta_max() const
+    {
+      return (sigma1_angle + 90) * M_PI / 180;
+    }
 
-    static void declare(dealii::ParameterHandler &prm);
-    void        parse(dealii::ParameterHandler &prm);
+    static void
+    declare(dealii::ParameterHandler &prm);
+    void
+    parse(dealii::ParameterHandler &prm);
 
   private:
     /// The Specimen and Bonds entries (the shared blocks and the tunnel's own), read into
     /// these members.
-    std::vector<ParameterBlock> dem_blocks();
-    bool                        unbreakable_ = false; ///< Bonds/unbreakable
+    std::vector<ParameterBlock>
+         dem_blocks();
+    bool unbreakable_ = false; ///< Bonds/unbreakable
   };
 
   /// The radii of a run and its in-situ stress (tension positive).
@@ -81,9 +92,11 @@ namespace cairn::tunnel
 
   /// The radii of a run (the zone from the elastic pre-analysis unless given) and its report
   /// line; throws InputError if the far field does not hold the zone.
-  Geometry make_geometry(const Parameters &p, dealii::ConditionalOStream &pcout);
+  Geometry
+  make_geometry(const Parameters &p, dealii::ConditionalOStream &pcout);
   /// The particle zone's domain: the packing's disc (or box) and a margin.
-  dem::Domain zone_domain(const Parameters &p, const Geometry &g);
+  dem::Domain
+  zone_domain(const Parameters &p, const Geometry &g);
 
   /// The balls of a fresh run before they go into the simulation.
   struct Packing
@@ -92,41 +105,43 @@ namespace cairn::tunnel
     double                          porosity = 0;
   };
   /// A hexagonal lattice or a tiled periodic cell over the zone (Specimen/packing).
-  Packing make_packing(const RunContext &ctx, const Parameters &p, const Geometry &g,
-                       Progress &progress);
+  Packing
+  make_packing(const RunContext &ctx, const Parameters &p, const Geometry &g, Progress &progress);
 
   /// Normal and shear stiffness of a contact and a bond between two balls of radius r (N/m).
-  std::pair<double, double> pair_stiffness(const Parameters &p, double r);
+  std::pair<double, double>
+  pair_stiffness(const Parameters &p, double r);
   /// The band (or the full model's boundary balls) and the ties' stiffness k_p.
-  coupling::OverlapParameters overlap_parameters(const Parameters &p, const Geometry &g,
-                                                 double k_pair, bool restored);
+  coupling::OverlapParameters
+  overlap_parameters(const Parameters &p, const Geometry &g, double k_pair, bool restored);
   /// The quasi-static relaxation's control (the stages add their minimum and quiet steps).
-  coupling::RelaxControl relax_control(const Parameters &p, const Geometry &g);
+  coupling::RelaxControl
+  relax_control(const Parameters &p, const Geometry &g);
 
   /// The in-situ state's measures (Report::in_situ).
   struct InSituMeasures
   {
-    double                 zone_error = 0, ring_error = 0;
-    coupling::BandStress   band;
-    long                   cracks = 0, tie_balls = 0;
-    dem::Vec2              tie_sum       = dem::Vec2::Zero();
-    double                 tie_magnitude = 0;
+    double               zone_error = 0, ring_error = 0;
+    coupling::BandStress band;
+    long                 cracks = 0, tie_balls = 0;
+    dem::Vec2            tie_sum       = dem::Vec2::Zero();
+    double               tie_magnitude = 0;
   };
 
   /// The state a run carries from phase to phase; fields() is what the checkpoints save.
   struct State
   {
-    unsigned int            stage0      = 0; ///< stages done when the run started
-    unsigned int            stages_done = 0; ///< written with each checkpoint
-    std::uint64_t           total_steps = 0;
-    coupling::InSituState   in_situ;
-    long                    n_bonds  = 0;
-    double                  porosity = 0;
-    InSituMeasures          measures;
-    coupling::Opening       opening;
-    std::vector<dem::BallId> wall_ids; ///< opening.wall as lists (rank 0)
-    std::vector<dem::Vec2>   wall_x;
-    std::uint64_t           stages_bytes = 0;
+    unsigned int                                stage0 = 0; ///< stages done when the run started
+    unsigned int                                stages_done = 0; ///< written with each checkpoint
+    std::uint64_t                               total_steps = 0;
+    coupling::InSituState                       in_situ;
+    long                                        n_bonds  = 0;
+    double                                      porosity = 0;
+    InSituMeasures                              measures;
+    coupling::Opening                           opening;
+    std::vector<dem::BallId>                    wall_ids; ///< opening.wall as lists (rank 0)
+    std::vector<dem::Vec2>                      wall_x;
+    std::uint64_t                               stages_bytes = 0;
     std::vector<std::pair<double, std::string>> vtk_entries;
     // A checkpoint inside a stage (at an exchange): the stage whose relaxation it interrupted
     // (0: none) and the relaxation's state, from which the resumed run continues that stage.
@@ -138,8 +153,10 @@ namespace cairn::tunnel
     long last_stage_converged = 1;
 
     /// The checkpoint's scene bytes: fields(), the stage history's bytes, the snapshots.
-    void write(dem::ByteWriter &w, std::uint64_t history_bytes,
-               const std::vector<std::pair<double, std::string>> &vtk)
+    void
+    write(dem::ByteWriter                                   &w,
+          std::uint64_t                                      history_bytes,
+          const std::vector<std::pair<double, std::string>> &vtk)
     {
       fields([&](const auto &v) { w.put(v); });
       w.put(history_bytes);
@@ -151,7 +168,8 @@ namespace cairn::tunnel
         }
     }
     /// What write() wrote.
-    void read(dem::ByteReader &r)
+    void
+    read(dem::ByteReader &r)
     {
       fields([&](auto &v) { r.get(v); });
       stage0 = stages_done;
@@ -166,7 +184,8 @@ namespace cairn::tunnel
 
     /// The checkpointed figures and lists, in one order for writing and for reading.
     template <typename IO>
-    void fields(IO &&io)
+    void
+    fields(IO &&io)
     {
       io(stages_done);
       io(total_steps);
@@ -204,10 +223,10 @@ namespace cairn::tunnel
   /// The figures of the results, from the measurements to the summary and the report.
   struct Results
   {
-    std::vector<dem::Crack>         cracks;    ///< gathered on rank 0
-    std::vector<dem::Balls::Record> all;       ///< gathered on rank 0
+    std::vector<dem::Crack>         cracks;        ///< gathered on rank 0
+    std::vector<dem::Balls::Record> all;           ///< gathered on rank 0
     double                          theta_max = 0; ///< the sigma_max axis
-    std::array<double, 2>           rf_side{}; ///< depth of failure: crown and invert (m)
+    std::array<double, 2>           rf_side{};     ///< depth of failure: crown and invert (m)
     double                          rf = 0, martin = 0;
     double                          rf_rings = 0; ///< the same on the fixed ring grid (m)
     double uc = 0, us = 0, uc_k = 0, us_k = 0, uc_e = 0, us_e = 0; ///< u_r: crown, side wall
@@ -222,7 +241,8 @@ namespace cairn::tunnel
   {
   public:
     explicit InstallationLog(const RunContext &ctx);
-    void operator()(const coupling::InSituIteration &i);
+    void
+    operator()(const coupling::InSituIteration &i);
 
   private:
     CsvWriter                   csv_;
@@ -242,24 +262,35 @@ namespace cairn::tunnel
     bool                             resuming;
 
     /// stages.csv: a new one, or the checkpoint's continued.
-    CsvWriter stage_history() const;
+    CsvWriter
+    stage_history() const;
     /// One stage: the wall's convergence, its row of stages.csv, its report line, the
     /// snapshots and its crack map.
-    void stage(CsvWriter &history, unsigned int k, double lambda, const coupling::RelaxResult &r,
-               BallVtkSeries &vtk, BondVtkSeries &bond_vtk) const;
+    void
+    stage(CsvWriter                   &history,
+          unsigned int                 k,
+          double                       lambda,
+          const coupling::RelaxResult &r,
+          BallVtkSeries               &vtk,
+          BondVtkSeries               &bond_vtk) const;
     /// The analyses of the final state: depth of failure, wall convergence against Kirsch and
     /// against the elastic solution of the same box, sigma_theta beside the wall (and its
     /// profile). Collective.
-    Results analyse() const;
+    Results
+    analyse() const;
     /// The in-situ state: the report line and its summary keys.
-    void in_situ(Summary &summary) const;
+    void
+    in_situ(Summary &summary) const;
     /// sigma_theta in sector rings of 4 R_mean from the wall to the band, crown and side wall,
     /// both measures against their references (sigma_theta_profile.csv and .svg).
-    void sigma_theta_profile(const coupling::WallStress &ws, double theta_max) const;
+    void
+    sigma_theta_profile(const coupling::WallStress &ws, double theta_max) const;
     /// The results: summary keys, cracks.csv, the crack maps, the report line and warnings.
-    void results(const Results &z, Summary &summary) const;
+    void
+    results(const Results &z, Summary &summary) const;
 
   private:
-    void wall_crack_map(const Results &z) const;
+    void
+    wall_crack_map(const Results &z) const;
   };
 } // namespace cairn::tunnel

@@ -15,24 +15,44 @@ namespace cairn::tunnel
 
   InstallationLog::InstallationLog(const RunContext &ctx)
     : csv_(ctx.output_dir / "installation.csv",
-           {"iteration", "steps", "eps_xx", "eps_yy", "eps_xy", "sigma_xx_MPa", "sigma_yy_MPa",
-            "sigma_xy_MPa", "relative_error", "lambda_GPa", "mu_GPa"},
-           ctx.comm),
-      pcout_(ctx.pcout)
+           {"iteration",
+            "steps",
+            "eps_xx",
+            "eps_yy",
+            "eps_xy",
+            "sigma_xx_MPa",
+            "sigma_yy_MPa",
+            "sigma_xy_MPa",
+            "relative_error",
+            "lambda_GPa",
+            "mu_GPa"},
+           ctx.comm)
+    , pcout_(ctx.pcout)
   {}
 
-  void InstallationLog::operator()(const coupling::InSituIteration &i)
+  void
+  InstallationLog::operator()(const coupling::InSituIteration &i)
   {
     const Mat2 &e = i.eps, &s = i.sigma;
-    csv_.row({double(i.iteration), double(i.steps), e(0, 0), e(1, 1), e(0, 1), -s(0, 0) / 1e6,
-              -s(1, 1) / 1e6, -s(0, 1) / 1e6, i.error, i.lame.lambda / 1e9, i.lame.mu / 1e9});
+    csv_.row({double(i.iteration),
+              double(i.steps),
+              e(0, 0),
+              e(1, 1),
+              e(0, 1),
+              -s(0, 0) / 1e6,
+              -s(1, 1) / 1e6,
+              -s(0, 1) / 1e6,
+              i.error,
+              i.lame.lambda / 1e9,
+              i.lame.mu / 1e9});
     pcout_ << "tunnel: installation " << i.iteration << ": " << i.steps << " steps, mean stress "
-           << -s(0, 0) / 1e6 << ", " << -s(1, 1) / 1e6 << ", " << -s(0, 1) / 1e6
-           << " MPa, error " << i.error << "; lambda " << i.lame.lambda / 1e9 << " GPa, mu "
-           << i.lame.mu / 1e9 << " GPa" << std::endl;
+           << -s(0, 0) / 1e6 << ", " << -s(1, 1) / 1e6 << ", " << -s(0, 1) / 1e6 << " MPa, error "
+           << i.error << "; lambda " << i.lame.lambda / 1e9 << " GPa, mu " << i.lame.mu / 1e9
+           << " GPa" << std::endl;
   }
 
-  void Report::in_situ(Summary &summary) const
+  void
+  Report::in_situ(Summary &summary) const
   {
     const Mat2                           &sigma_zone = state.in_situ.sigma;
     const InSituMeasures                 &m          = state.measures;
@@ -73,19 +93,31 @@ namespace cairn::tunnel
     summary.set("time_step_s", sim.time_step());
   }
 
-  CsvWriter Report::stage_history() const
+  CsvWriter
+  Report::stage_history() const
   {
     return resuming ? CsvWriter(ctx.output_dir / "stages.csv", ctx.comm, state.stages_bytes) :
                       CsvWriter(ctx.output_dir / "stages.csv",
-                                {"stage", "relaxation", "steps", "exchanges", "ratio",
-                                 "cracks_tension", "cracks_shear", "u_r_crown_mm",
-                                 "u_r_sidewall_mm", "converged"},
+                                {"stage",
+                                 "relaxation",
+                                 "steps",
+                                 "exchanges",
+                                 "ratio",
+                                 "cracks_tension",
+                                 "cracks_shear",
+                                 "u_r_crown_mm",
+                                 "u_r_sidewall_mm",
+                                 "converged"},
                                 ctx.comm);
   }
 
-  void Report::stage(CsvWriter &history, const unsigned int k, const double lambda,
-                     const coupling::RelaxResult &r, BallVtkSeries &vtk,
-                     BondVtkSeries &bond_vtk) const
+  void
+  Report::stage(CsvWriter                   &history,
+                const unsigned int           k,
+                const double                 lambda,
+                const coupling::RelaxResult &r,
+                BallVtkSeries               &vtk,
+                BondVtkSeries               &bond_vtk) const
   {
     const auto  &d         = sim.diagnostics();
     const double theta_max = prm.theta_max();
@@ -93,8 +125,15 @@ namespace cairn::tunnel
     const double uc = coupling::wall_convergence(all, state.opening.wall, theta_max, ctx.comm);
     const double us =
       coupling::wall_convergence(all, state.opening.wall, theta_max - M_PI / 2, ctx.comm);
-    history.row({double(k), lambda, double(r.steps), double(r.exchanges), r.ratio,
-                 double(d.cracks_tension), double(d.cracks_shear), uc * 1e3, us * 1e3,
+    history.row({double(k),
+                 lambda,
+                 double(r.steps),
+                 double(r.exchanges),
+                 r.ratio,
+                 double(d.cracks_tension),
+                 double(d.cracks_shear),
+                 uc * 1e3,
+                 us * 1e3,
                  double(r.converged)});
     ctx.pcout << "tunnel: stage " << k << "/" << prm.stages << " (relaxation " << lambda
               << "): " << r.steps << " steps, ratio " << r.ratio
@@ -110,10 +149,14 @@ namespace cairn::tunnel
       write_crack_map(ctx.output_dir / ("crack_map_stage_" + std::to_string(k) + ".svg"),
                       std::string("cracks after stage ") + std::to_string(k) + " (" +
                         std::to_string(cracks.size()) + ")",
-                      all, cracks, Vec2(-g.r_in, -g.r_in), Vec2(g.r_in, g.r_in));
+                      all,
+                      cracks,
+                      Vec2(-g.r_in, -g.r_in),
+                      Vec2(g.r_in, g.r_in));
   }
 
-  void Report::sigma_theta_profile(const coupling::WallStress &ws, const double theta_max) const
+  void
+  Report::sigma_theta_profile(const coupling::WallStress &ws, const double theta_max) const
   {
     // The first ring (r < a + 0.8 m) holds the wall's rough layer of balls.
     const double        a = prm.radius, rmean = g.rmean, r_in = g.r_in;
@@ -136,16 +179,22 @@ namespace cairn::tunnel
         lks.push_back(lw_s.second / 1e6);
       }
     CsvWriter prof(ctx.output_dir / "sigma_theta_profile.csv",
-                   {"r_over_a", "sigma_theta_crown_MPa", "kirsch_crown_MPa",
-                    "sigma_theta_sidewall_MPa", "kirsch_sidewall_MPa", "contact_point_crown_MPa",
-                    "kirsch_ring_crown_MPa", "contact_point_sidewall_MPa",
+                   {"r_over_a",
+                    "sigma_theta_crown_MPa",
+                    "kirsch_crown_MPa",
+                    "sigma_theta_sidewall_MPa",
+                    "kirsch_sidewall_MPa",
+                    "contact_point_crown_MPa",
+                    "kirsch_ring_crown_MPa",
+                    "contact_point_sidewall_MPa",
                     "kirsch_ring_sidewall_MPa"},
                    ctx.comm);
     for (std::size_t k = 0; k < rm.size(); ++k)
       prof.row({rm[k], sc[k], kc[k], ss[k], kss[k], lc[k], lkc[k], ls[k], lks[k]});
     if (dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
       write_svg_plot(ctx.output_dir / "sigma_theta_profile.svg",
-                     {"sigma_theta beside the tunnel (sector rings of 4 R_mean, +-10 deg)", "r / a",
+                     {"sigma_theta beside the tunnel (sector rings of 4 R_mean, +-10 deg)",
+                      "r / a",
                       "sigma_theta (MPa)"},
                      {{"balls of the ring, crown", rm, sc, true, false},
                       {"contact points of the ring, crown", rm, lc, true, false},
@@ -160,7 +209,8 @@ namespace cairn::tunnel
   /// their initial bonds reaches `failure density`; a notch's depth is the outer edge of its
   /// failed windows contiguous with the wall; r_f the deeper notch), the wall's convergence
   /// against Kirsch and against the elastic solution of the same box, sigma_theta beside it.
-  Results Report::analyse() const
+  Results
+  Report::analyse() const
   {
     const Parameters &p = prm;
     const double      a = p.radius;
@@ -169,14 +219,15 @@ namespace cairn::tunnel
     z.cracks    = sim.gather_cracks();
     z.all       = sim.gather_balls();
     const double bonds_per_area =
-      state.n_bonds /
-      (p.full_particle_model() ? p.far_field.width * p.far_field.width : M_PI * g.r_pack * g.r_pack);
-    const double w  = 2 * g.rmean;
-    const int    nb = static_cast<int>((g.r_in - a) / w);
-    const auto depths = [&](double step) {
-      return coupling::failure_depths(z.cracks, {a, a + nb * w, z.theta_max, notch_half_angle,
-                                                 w, step, p.failure_density * bonds_per_area},
-                                      ctx.comm);
+      state.n_bonds / (p.full_particle_model() ? p.far_field.width * p.far_field.width :
+                                                 M_PI * g.r_pack * g.r_pack);
+    const double w      = 2 * g.rmean;
+    const int    nb     = static_cast<int>((g.r_in - a) / w);
+    const auto   depths = [&](double step) {
+      return coupling::failure_depths(
+        z.cracks,
+        {a, a + nb * w, z.theta_max, notch_half_angle, w, step, p.failure_density * bonds_per_area},
+        ctx.comm);
     };
     // Windows slid in steps of R_mean / 4 (an eighth of their width); the fixed grid of
     // rings anchored at the wall (step = width) beside it.
@@ -185,20 +236,20 @@ namespace cairn::tunnel
     const auto rings = depths(2 * g.rmean);
     z.rf_rings       = std::max(rings[0], rings[1]);
     z.martin         = 0.49 + 1.25 * p.sigma_max_over_sigma_c;
-    z.uc = coupling::wall_convergence(z.all, state.opening.wall, z.theta_max, ctx.comm);
+    z.uc             = coupling::wall_convergence(z.all, state.opening.wall, z.theta_max, ctx.comm);
     z.us = coupling::wall_convergence(z.all, state.opening.wall, z.theta_max - M_PI / 2, ctx.comm);
     // Kirsch (plane strain, the far field's G and nu): u_r at the wall.
     const auto               &fp = far.parameters();
     const double              G  = fp.youngs_modulus / (2 * (1 + fp.poisson_ratio));
-    const fem::KirschSolution ks{a, p.sigma1, p.sigma3, p.sigma1_angle * M_PI / 180, G,
-                                 fp.poisson_ratio};
+    const fem::KirschSolution ks{
+      a, p.sigma1, p.sigma3, p.sigma1_angle * M_PI / 180, G, fp.poisson_ratio};
     z.uc_k = ks.polar_displacement(a, z.theta_max).u_r;
     z.us_k = ks.polar_displacement(a, z.theta_max - M_PI / 2).u_r;
     // The elastic reference of the same box and boundary (the 70 m box is not Kirsch's
     // infinite plate, REFERENCE.md 4.3): the released supports, -f_support at the wall
     // balls, on the predictor alone; its u_r averaged like the balls' (wall balls, +-10 deg).
     const auto wall = coupling::elastic_wall_displacement(far, state.opening);
-    z.uc_e = coupling::mean_radial_displacement(wall.X, wall.u, z.theta_max, ctx.comm);
+    z.uc_e          = coupling::mean_radial_displacement(wall.X, wall.u, z.theta_max, ctx.comm);
     z.us_e = coupling::mean_radial_displacement(wall.X, wall.u, z.theta_max - M_PI / 2, ctx.comm);
     // sigma_theta beside the wall within 10 degrees of the axes, PFC's measurement region of
     // whole balls (WallStress::balls, against Kirsch at their centres) in the ring
@@ -209,17 +260,22 @@ namespace cairn::tunnel
     // two rows or three against the same area, and their average (WallStress::contact_points,
     // in the profile) swings by +-10 % from ring to ring; the balls' measure has the rows'
     // balls in numerator and denominator and does not.
-    const coupling::WallStress ws{
-      sim, [&ks](double r, double th) { return ks.polar_stress(r, th).sigma_theta; }, z.all,
-      state.porosity, ctx.comm};
-    const double r0 = a + 2 * p.specimen.genesis.rmax, r1 = r0 + 4 * g.rmean;
+    const coupling::WallStress ws{sim,
+                                  [&ks](double r, double th) {
+                                    return ks.polar_stress(r, th).sigma_theta;
+                                  },
+                                  z.all,
+                                  state.porosity,
+                                  ctx.comm};
+    const double               r0 = a + 2 * p.specimen.genesis.rmax, r1 = r0 + 4 * g.rmean;
     std::tie(z.st_crown, z.st_crown_k) = ws.balls(z.theta_max, r0, r1);
     std::tie(z.st_side, z.st_side_k)   = ws.balls(z.theta_max - M_PI / 2, r0, r1);
     sigma_theta_profile(ws, z.theta_max);
     return z;
   }
 
-  void Report::results(const Results &z, Summary &summary) const
+  void
+  Report::results(const Results &z, Summary &summary) const
   {
     const double a    = prm.radius;
     const bool   root = dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0;
@@ -263,20 +319,23 @@ namespace cairn::tunnel
         write_cracks_csv(ctx.output_dir / "cracks.csv", z.cracks);
         write_crack_map(ctx.output_dir / "crack_map.svg",
                         "cracks at the end: " + std::to_string(d.cracks_tension) + " tension, " +
-                          std::to_string(d.cracks_shear) + " shear; r_f/a = " +
-                          std::to_string(z.rf / a).substr(0, 4),
-                        z.all, z.cracks, Vec2(-g.r_in, -g.r_in), Vec2(g.r_in, g.r_in));
+                          std::to_string(d.cracks_shear) +
+                          " shear; r_f/a = " + std::to_string(z.rf / a).substr(0, 4),
+                        z.all,
+                        z.cracks,
+                        Vec2(-g.r_in, -g.r_in),
+                        Vec2(g.r_in, g.r_in));
         wall_crack_map(z);
       }
-    ctx.pcout << "tunnel: depth of failure r_f/a = " << z.rf / a << " (Martin et al. 1999: "
-              << z.martin << " +- 0.1), cracks " << d.cracks_tension << " tension + "
-              << d.cracks_shear << " shear; convergence crown " << -z.uc * 1e3 << " mm (Kirsch "
-              << -z.uc_k * 1e3 << "), side wall " << -z.us * 1e3 << " mm (Kirsch " << -z.us_k * 1e3
-              << "; elastic solution of the same box: crown " << -z.uc_e * 1e3 << ", side wall "
-              << -z.us_e * 1e3 << " mm"
-              << "); sigma_theta crown " << z.st_crown / 1e6 << " MPa (Kirsch " << z.st_crown_k / 1e6
-              << "), side wall " << z.st_side / 1e6 << " (Kirsch " << z.st_side_k / 1e6 << ")"
-              << std::endl;
+    ctx.pcout << "tunnel: depth of failure r_f/a = " << z.rf / a
+              << " (Martin et al. 1999: " << z.martin << " +- 0.1), cracks " << d.cracks_tension
+              << " tension + " << d.cracks_shear << " shear; convergence crown " << -z.uc * 1e3
+              << " mm (Kirsch " << -z.uc_k * 1e3 << "), side wall " << -z.us * 1e3 << " mm (Kirsch "
+              << -z.us_k * 1e3 << "; elastic solution of the same box: crown " << -z.uc_e * 1e3
+              << ", side wall " << -z.us_e * 1e3 << " mm"
+              << "); sigma_theta crown " << z.st_crown / 1e6 << " MPa (Kirsch "
+              << z.st_crown_k / 1e6 << "), side wall " << z.st_side / 1e6 << " (Kirsch "
+              << z.st_side_k / 1e6 << ")" << std::endl;
     // Cracks that reach the particle zone's last metres: the failure runs into the coupling
     // band, where the far field's elastic response takes over; the zone was too small.
     long near_edge = 0;
@@ -286,8 +345,9 @@ namespace cairn::tunnel
     MPI_Bcast(&near_edge, 1, MPI_LONG, 0, ctx.comm);
     summary.set("cracks_near_zone_edge", near_edge);
     if (near_edge > 0)
-      ctx.pcout << "tunnel: warning: " << near_edge << " cracks within Tunnel/margin = "
-                << prm.margin << " m of the particle zone's edge (r = " << g.r_in
+      ctx.pcout << "tunnel: warning: " << near_edge
+                << " cracks within Tunnel/margin = " << prm.margin
+                << " m of the particle zone's edge (r = " << g.r_in
                 << " m): the failure reaches the coupling band; a larger Tunnel/zone radius "
                    "would model it"
                 << std::endl;
@@ -298,23 +358,24 @@ namespace cairn::tunnel
                 << std::endl;
   }
 
-  void Report::wall_crack_map(const Results &z) const
+  void
+  Report::wall_crack_map(const Results &z) const
   {
     const double a = prm.radius, theta_max = z.theta_max;
     // crack_map_wall.svg: the final cracks within 2 a of the axis (or the zone), with what
     // the depth of failure measured drawn over them: the tunnel wall, the two +-15 degree
     // sectors, each notch's depth r_f (solid) and Martin's depth (dashed, where in view).
-    const double        L = std::min(g.r_in, 2 * a), half = notch_half_angle;
-    std::ostringstream  o;
-    const double        px = 2 * L / 700; // one pixel (m)
-    const auto          at = [](double r, double t) { return Vec2(r * std::cos(t), r * std::sin(t)); };
-    const auto          arc = [&](double r, double t0, double t1, const std::string &style) {
+    const double       L = std::min(g.r_in, 2 * a), half = notch_half_angle;
+    std::ostringstream o;
+    const double       px = 2 * L / 700; // one pixel (m)
+    const auto at  = [](double r, double t) { return Vec2(r * std::cos(t), r * std::sin(t)); };
+    const auto arc = [&](double r, double t0, double t1, const std::string &style) {
       const Vec2 p0 = at(r, t0), p1 = at(r, t1);
-      o << "<path d='M " << p0.x() << " " << p0.y() << " A " << r << " " << r << " 0 0 1 "
-        << p1.x() << " " << p1.y() << "' fill='none' " << style << "/>\n";
+      o << "<path d='M " << p0.x() << " " << p0.y() << " A " << r << " " << r << " 0 0 1 " << p1.x()
+        << " " << p1.y() << "' fill='none' " << style << "/>\n";
     };
-    o << "<circle cx='0' cy='0' r='" << a << "' fill='none' stroke='black' stroke-width='"
-      << px << "'/>\n";
+    o << "<circle cx='0' cy='0' r='" << a << "' fill='none' stroke='black' stroke-width='" << px
+      << "'/>\n";
     const double martin = z.martin * a;
     for (int side = 0; side < 2; ++side)
       {
@@ -326,19 +387,28 @@ namespace cairn::tunnel
               << p1.y() << "' stroke='#555' stroke-width='" << px << "' stroke-dasharray='"
               << 4 * px << "," << 4 * px << "'/>\n";
           }
-        arc(z.rf_side[side], t - half, t + half,
+        arc(z.rf_side[side],
+            t - half,
+            t + half,
             "stroke='black' stroke-width='" + std::to_string(3 * px) + "'");
         if (martin < L)
-          arc(martin, t - half, t + half,
-              "stroke='#2ca02c' stroke-width='" + std::to_string(2 * px) +
-                "' stroke-dasharray='" + std::to_string(8 * px) + "," + std::to_string(5 * px) + "'");
+          arc(martin,
+              t - half,
+              t + half,
+              "stroke='#2ca02c' stroke-width='" + std::to_string(2 * px) + "' stroke-dasharray='" +
+                std::to_string(8 * px) + "," + std::to_string(5 * px) + "'");
       }
     std::ostringstream title;
     title.precision(3);
     title << "r_f/a: crown " << z.rf_side[0] / a << ", invert " << z.rf_side[1] / a
           << " (black; sectors +-15 deg); Martin " << z.martin
           << (martin < L ? " (green)" : " (out of view)");
-    write_crack_map(ctx.output_dir / "crack_map_wall.svg", title.str(), z.all, z.cracks,
-                    Vec2(-L, -L), Vec2(L, L), o.str());
+    write_crack_map(ctx.output_dir / "crack_map_wall.svg",
+                    title.str(),
+                    z.all,
+                    z.cracks,
+                    Vec2(-L, -L),
+                    Vec2(L, L),
+                    o.str());
   }
 } // namespace cairn::tunnel

@@ -19,7 +19,8 @@ namespace cairn::tunnel
   {
     /// The seed's material (Wang et al. 2009): radii in [0.16, 0.24] m, a periodic cell of
     /// 8 m tiled over the zone, the floaters kept.
-    SpecimenDefaults specimen_defaults()
+    SpecimenDefaults
+    specimen_defaults()
     {
       SpecimenDefaults d;
       d.entries        = SpecimenDefaults::Entries::tiled_cell;
@@ -36,7 +37,8 @@ namespace cairn::tunnel
 
     /// Seed Table 2's parallel bonds: Ebar_c = E_c = 20 GPa, kbar_n/kbar_s = 1; strengths of
     /// 30 MPa with a narrow spread.
-    BondDefaults bond_defaults()
+    BondDefaults
+    bond_defaults()
     {
       BondDefaults d;
       d.modulus               = "20e9";
@@ -50,25 +52,39 @@ namespace cairn::tunnel
     }
   } // namespace
 
-  std::vector<ParameterBlock> Parameters::dem_blocks()
+  std::vector<ParameterBlock>
+  Parameters::dem_blocks()
   {
     std::vector<ParameterBlock> blocks;
     blocks.push_back(specimen_block(specimen, specimen_defaults()));
     ParameterBlock own_specimen("Specimen");
-    own_specimen.add("packing", packing, "random", dealii::Patterns::Selection("random|lattice"),
+    own_specimen.add("packing",
+                     packing,
+                     "random",
+                     dealii::Patterns::Selection("random|lattice"),
                      "random: periodic-cell genesis tiled over the zone; lattice: "
                      "hexagonal lattice of equal touching discs (coupling tests).");
     blocks.push_back(own_specimen);
     // Parallel bonds only: the tunnel has no Bonds/type and none of the flat joint's entries.
     ParameterBlock parallel = bond_block(bonds, bond_defaults());
-    for (const char *name : {"type", "elements", "cohesion mean", "cohesion std", "friction angle",
-                             "residual friction", "slit fraction"})
+    for (const char *name : {"type",
+                             "elements",
+                             "cohesion mean",
+                             "cohesion std",
+                             "friction angle",
+                             "residual friction",
+                             "slit fraction"})
       parallel.without(name);
     blocks.push_back(parallel);
     ParameterBlock own_bonds("Bonds");
-    own_bonds.add("unbreakable", unbreakable_, "false", dealii::Patterns::Bool(),
+    own_bonds.add("unbreakable",
+                  unbreakable_,
+                  "false",
+                  dealii::Patterns::Bool(),
                   "Elastic tests: bonds never break.");
-    own_bonds.add_flag("install at", bonds_in_situ, "genesis",
+    own_bonds.add_flag("install at",
+                       bonds_in_situ,
+                       "genesis",
                        dealii::Patterns::Selection("genesis|in-situ"),
                        "genesis: at the packing's small isotropic stress, before the "
                        "in-situ stress is applied (PFC's order; the bonds then carry their "
@@ -85,7 +101,8 @@ namespace cairn::tunnel
     return blocks;
   }
 
-  void Parameters::declare(dealii::ParameterHandler &prm)
+  void
+  Parameters::declare(dealii::ParameterHandler &prm)
   {
     // Seed Table 2: E_c = 20 GPa (k_n = t E_c), k_n/k_s = 1, friction 0.5; Kelvin springs
     // K_m = K_k = 1e8 N/m (normal and shear).
@@ -97,45 +114,70 @@ namespace cairn::tunnel
       b.declare(prm);
     prm.enter_subsection("Tunnel");
     prm.declare_entry("radius", "13", dealii::Patterns::Double(), "a (m)");
-    prm.declare_entry("sigma_c", "0", dealii::Patterns::Double(),
+    prm.declare_entry("sigma_c",
+                      "0",
+                      dealii::Patterns::Double(),
                       "UCS of the particle material (Pa) for Martin's depth of failure "
                       "and the zone size; 0 = the value measured by cases/lab/"
                       "seed_uniaxial.prm for the Table 2 material (docs/tunnel.md): 40.8 MPa, "
                       "33.1 MPa with Specimen/floaters = remove.");
-    prm.declare_entry("sigma_max over sigma_c", "1.0", dealii::Patterns::Double(),
+    prm.declare_entry("sigma_max over sigma_c",
+                      "1.0",
+                      dealii::Patterns::Double(),
                       "Sets the in-situ stress: sigma_max = 3 sigma1 - sigma3 (wall).");
     prm.declare_entry("stress ratio", "2", dealii::Patterns::Double(), "sigma1/sigma3");
-    prm.declare_entry("sigma1 angle", "0", dealii::Patterns::Double(),
-                      "degrees from horizontal");
-    prm.declare_entry("excavate", "true", dealii::Patterns::Bool(),
+    prm.declare_entry("sigma1 angle", "0", dealii::Patterns::Double(), "degrees from horizontal");
+    prm.declare_entry("excavate",
+                      "true",
+                      dealii::Patterns::Bool(),
                       "false: stop after the in-situ state (the patch test).");
-    prm.declare_entry("stages", "5", dealii::Patterns::Integer(1),
+    prm.declare_entry("stages",
+                      "5",
+                      dealii::Patterns::Integer(1),
                       "support released in equal steps");
-    prm.declare_entry("zone radius", "0", dealii::Patterns::Double(),
+    prm.declare_entry("zone radius",
+                      "0",
+                      dealii::Patterns::Double(),
                       "Inner radius of the band (m); 0 = from the elastic pre-analysis.");
-    prm.declare_entry("initiation fraction", "0.333", dealii::Patterns::Double(),
+    prm.declare_entry("initiation fraction",
+                      "0.333",
+                      dealii::Patterns::Double(),
                       "Pre-analysis: the zone covers sigma1 - sigma3 > this x sigma_c.");
     prm.declare_entry("margin", "2", dealii::Patterns::Double(), "m beyond the pre-analysis");
     prm.declare_entry("band width", "3", dealii::Patterns::Double(), "m");
     coupling::FarFieldOptions::declare(prm);
     prm.declare_entry("exchange interval", "100", dealii::Patterns::Integer(1), "steps");
-    prm.declare_entry("coarse correction interval", "0", dealii::Patterns::Integer(0),
+    prm.declare_entry("coarse correction interval",
+                      "0",
+                      dealii::Patterns::Integer(0),
                       "Exchanges between coarse corrections (coupling/README.md); 0 = none.");
-    prm.declare_entry("ratio tolerance", "1e-3", dealii::Patterns::Double(),
+    prm.declare_entry("ratio tolerance",
+                      "1e-3",
+                      dealii::Patterns::Double(),
                       "Equilibrium: unbalanced-force ratio below this ...");
-    prm.declare_entry("anchor tolerance", "1e-5", dealii::Patterns::Double(),
+    prm.declare_entry("anchor tolerance",
+                      "1e-5",
+                      dealii::Patterns::Double(),
                       "... and anchors moving less than this x the mean radius.");
     prm.declare_entry("maximum stage steps", "60000", dealii::Patterns::Integer(1), "");
-    prm.declare_entry("minimum stage steps", "2000", dealii::Patterns::Integer(0),
+    prm.declare_entry("minimum stage steps",
+                      "2000",
+                      dealii::Patterns::Integer(0),
                       "An excavation stage runs at least this long (several wave transits "
                       "of the zone: the elastic predictor leaves the wall close to "
                       "equilibrium, cracking takes longer to show).");
-    prm.declare_entry("quiet steps", "1000", dealii::Patterns::Integer(0),
+    prm.declare_entry("quiet steps",
+                      "1000",
+                      dealii::Patterns::Integer(0),
                       "A stage is in equilibrium only when no bond broke in its last this "
                       "many steps (progressive failure).");
-    prm.declare_entry("installation tolerance", "0.005", dealii::Patterns::Double(),
+    prm.declare_entry("installation tolerance",
+                      "0.005",
+                      dealii::Patterns::Double(),
                       "Relative error of the zone's mean stress at the in-situ state.");
-    prm.declare_entry("failure density", "0.1", dealii::Patterns::Double(),
+    prm.declare_entry("failure density",
+                      "0.1",
+                      dealii::Patterns::Double(),
                       "Depth of failure: a window (2 R_mean wide, +-15 degrees) is failed "
                       "when this fraction of its bonds broke (docs/tunnel.md). May differ on "
                       "--resume: a finished run resumed from its last checkpoint re-reads "
@@ -143,7 +185,8 @@ namespace cairn::tunnel
     prm.leave_subsection();
   }
 
-  void Parameters::parse(dealii::ParameterHandler &prm)
+  void
+  Parameters::parse(dealii::ParameterHandler &prm)
   {
     dem = parse_dem_parameters(prm);
     for (const auto &b : dem_blocks())
@@ -206,24 +249,31 @@ namespace cairn::tunnel
   }
 
   /// The radii of the run: the zone from the pre-analysis unless given, its band, the packing.
-  Geometry make_geometry(const Parameters &p, dealii::ConditionalOStream &pcout)
+  Geometry
+  make_geometry(const Parameters &p, dealii::ConditionalOStream &pcout)
   {
-    const bool        full = p.full_particle_model();
-    Geometry          g;
+    const bool full = p.full_particle_model();
+    Geometry   g;
     g.sigma0   = coupling::in_situ_stress(p.sigma1, p.sigma3, p.sigma1_angle);
     g.rmean    = 0.5 * (p.specimen.genesis.rmin + p.specimen.genesis.rmax);
-    g.box_half = 0.5 * p.far_field.width; // full particle model: boundary balls in the
-    g.t_bound  = 4 * p.specimen.genesis.rmax;     // box's outer 2 x 2 R_max
-    const coupling::PreAnalysis pre =
-      full || p.zone_radius > 0 ?
-        coupling::PreAnalysis{p.zone_radius, false} :
-        coupling::pre_analysis({p.radius, p.sigma1, p.sigma3, p.sigma1_angle, 0.25,
-                                p.initiation_fraction * p.sigma_c, p.margin, 6});
-    g.r_in  = full ? g.box_half - g.t_bound : pre.r_in;
-    g.r_out = full ? g.box_half : g.r_in + p.band_width;
+    g.box_half = 0.5 * p.far_field.width;     // full particle model: boundary balls in the
+    g.t_bound  = 4 * p.specimen.genesis.rmax; // box's outer 2 x 2 R_max
+    const coupling::PreAnalysis pre = full || p.zone_radius > 0 ?
+                                        coupling::PreAnalysis{p.zone_radius, false} :
+                                        coupling::pre_analysis({p.radius,
+                                                                p.sigma1,
+                                                                p.sigma3,
+                                                                p.sigma1_angle,
+                                                                0.25,
+                                                                p.initiation_fraction * p.sigma_c,
+                                                                p.margin,
+                                                                6});
+    g.r_in                          = full ? g.box_half - g.t_bound : pre.r_in;
+    g.r_out                         = full ? g.box_half : g.r_in + p.band_width;
     pcout << "tunnel: a = " << p.radius << " m, sigma1 = " << p.sigma1 / 1e6
-          << " MPa, sigma3 = " << p.sigma3 / 1e6 << " MPa (sigma_max/sigma_c = "
-          << p.sigma_max_over_sigma_c << ", sigma_c = " << p.sigma_c / 1e6 << " MPa); "
+          << " MPa, sigma3 = " << p.sigma3 / 1e6
+          << " MPa (sigma_max/sigma_c = " << p.sigma_max_over_sigma_c
+          << ", sigma_c = " << p.sigma_c / 1e6 << " MPa); "
           << (full ? "full particle model of the " : "particle zone r < ")
           << (full ? p.far_field.width : g.r_in)
           << (full ? " m box, boundary balls in its outer " : " m, band to ")
@@ -253,7 +303,8 @@ namespace cairn::tunnel
   }
 
   /// The particle zone's domain: the packing's disc (or box) and a margin.
-  dem::Domain zone_domain(const Parameters &p, const Geometry &g)
+  dem::Domain
+  zone_domain(const Parameters &p, const Geometry &g)
   {
     const double ext = g.r_pack + 4 * p.specimen.genesis.rmax;
     dem::Domain  domain;
@@ -264,15 +315,15 @@ namespace cairn::tunnel
 
   /// The balls of a fresh run (a hexagonal lattice or a tiled periodic cell) and its
   /// porosity.
-  Packing make_packing(const RunContext &ctx, const Parameters &p, const Geometry &g,
-                       Progress &progress)
+  Packing
+  make_packing(const RunContext &ctx, const Parameters &p, const Geometry &g, Progress &progress)
   {
     const dem::SpecimenParameters &sp   = p.specimen.genesis;
     const double                   half = g.box_half, r_pack = g.r_pack;
-    const bool                     full = p.full_particle_model();
-    auto in_pack = [&](const Vec2 &x) {
+    const bool                     full    = p.full_particle_model();
+    auto                           in_pack = [&](const Vec2 &x) {
       return full ? std::max(std::abs(x.x()), std::abs(x.y())) <= half - sp.rmax :
-                    x.norm() <= r_pack;
+                                              x.norm() <= r_pack;
     };
     Packing packing;
     auto   &balls = packing.balls;
@@ -296,27 +347,35 @@ namespace cairn::tunnel
     // Kelvin runs start from the same packing.
     // Checkpoints at the genesis' safe points; a genesis checkpoint resumes here.
     const dem::GenesisCheckpoints genesis = genesis_checkpoints(ctx.checkpoint);
-    const dem::Specimen cell = dem::make_periodic_specimen(
-      ctx.comm, sp, p.dem.sim, p.dem.genesis_law,
+    const dem::Specimen           cell    = dem::make_periodic_specimen(
+      ctx.comm,
+      sp,
+      p.dem.sim,
+      p.dem.genesis_law,
       [&](const dem::Simulation &s, const char *phase) { progress.update(s, -1, phase); },
       ctx.checkpoint ? &genesis : nullptr);
     balls = dem::tile_specimen(cell, Vec2(-r_pack, -r_pack), Vec2(r_pack, r_pack), in_pack);
     packing.porosity = cell.porosity;
-    ctx.pcout << "tunnel: cell of " << cell.balls.size() << " balls, porosity "
-              << cell.porosity << "; tiled: " << balls.size() << " balls" << std::endl;
+    ctx.pcout << "tunnel: cell of " << cell.balls.size() << " balls, porosity " << cell.porosity
+              << "; tiled: " << balls.size() << " balls" << std::endl;
     return packing;
   }
 
-  std::pair<double, double> pair_stiffness(const Parameters &p, const double r)
+  std::pair<double, double>
+  pair_stiffness(const Parameters &p, const double r)
   {
     const auto   sec = p.bonds.law.section(r, r);
-    const double kn  = std::visit([](const auto &l) { return l.normal_stiffness(); }, p.dem.ball_law);
-    const double ks  = std::visit([](const auto &l) { return l.shear_stiffness(); }, p.dem.ball_law);
+    const double kn =
+      std::visit([](const auto &l) { return l.normal_stiffness(); }, p.dem.ball_law);
+    const double ks = std::visit([](const auto &l) { return l.shear_stiffness(); }, p.dem.ball_law);
     return {kn + sec.kn * sec.area, ks + sec.ks * sec.area};
   }
 
-  coupling::OverlapParameters overlap_parameters(const Parameters &p, const Geometry &g,
-                                                 const double k_pair, const bool restored)
+  coupling::OverlapParameters
+  overlap_parameters(const Parameters &p,
+                     const Geometry   &g,
+                     const double      k_pair,
+                     const bool        restored)
   {
     coupling::OverlapParameters op;
     op.r_inner = g.r_in;
@@ -330,7 +389,8 @@ namespace cairn::tunnel
     return op;
   }
 
-  coupling::RelaxControl relax_control(const Parameters &p, const Geometry &g)
+  coupling::RelaxControl
+  relax_control(const Parameters &p, const Geometry &g)
   {
     coupling::RelaxControl rc;
     rc.interval         = p.exchange_interval;

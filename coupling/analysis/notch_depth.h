@@ -34,15 +34,16 @@ namespace cairn::coupling
    * the wall, whose depth moves in jumps of w; with s < w the depth moves with the cracks in
    * steps of s (a notch edge moved by delta moves the depth by delta, to within s).
    */
-  inline std::array<double, 2> notch_depths(const std::vector<dem::Crack> &cracks,
-                                            const NotchDepthParameters &p)
+  inline std::array<double, 2>
+  notch_depths(const std::vector<dem::Crack> &cracks, const NotchDepthParameters &p)
   {
-    const double a = p.radius, w = p.window, s = p.step;
+    const double                       a = p.radius, w = p.window, s = p.step;
     std::array<std::vector<double>, 2> r_side; // crack radii in each notch's sector
     for (const auto &c : cracks)
       {
         const double d = std::remainder(std::atan2(c.y, c.x) - p.axis, 2 * M_PI);
-        const int    side = std::abs(d) <= p.half_angle ? 0 : (M_PI - std::abs(d) <= p.half_angle ? 1 : -1);
+        const int    side =
+          std::abs(d) <= p.half_angle ? 0 : (M_PI - std::abs(d) <= p.half_angle ? 1 : -1);
         if (side >= 0)
           r_side[side].push_back(std::max(a, std::hypot(c.x, c.y))); // the wall's rough edge: at a
       }
@@ -59,7 +60,8 @@ namespace cairn::coupling
             int n = 0;
             for (const double r : r_side[side])
               n += (r >= r0 && r < r1);
-            const double area = p.half_angle * (r1 * r1 - r0 * r0); // 2 half_angle x (r1^2 - r0^2) / 2
+            const double area =
+              p.half_angle * (r1 * r1 - r0 * r0); // 2 half_angle x (r1^2 - r0^2) / 2
             if (n >= p.failed_per_area * area)
               {
                 last        = r0;

@@ -6,8 +6,12 @@ namespace cairn::coupling
 {
   using dem::Vec2;
 
-  double mean_radial_displacement(const std::vector<Vec2> &X, const std::vector<Vec2> &u,
-                                  const double theta, MPI_Comm comm, const double half_angle)
+  double
+  mean_radial_displacement(const std::vector<Vec2> &X,
+                           const std::vector<Vec2> &u,
+                           const double             theta,
+                           MPI_Comm                 comm,
+                           const double             half_angle)
   {
     double s = 0;
     long   n = 0;
@@ -24,9 +28,11 @@ namespace cairn::coupling
     return v[1] > 0 ? v[0] / v[1] : 0.0;
   }
 
-  double wall_convergence(const std::vector<dem::Balls::Record> &all,
-                          const std::map<dem::BallId, Vec2> &wall, const double theta,
-                          MPI_Comm comm)
+  double
+  wall_convergence(const std::vector<dem::Balls::Record> &all,
+                   const std::map<dem::BallId, Vec2>     &wall,
+                   const double                           theta,
+                   MPI_Comm                               comm)
   {
     std::vector<Vec2> X, u;
     for (const auto &b : all)
@@ -40,8 +46,10 @@ namespace cairn::coupling
     return mean_radial_displacement(X, u, theta, comm);
   }
 
-  std::array<double, 2> failure_depths(const std::vector<dem::Crack> &cracks,
-                                       const NotchDepthParameters &p, MPI_Comm comm)
+  std::array<double, 2>
+  failure_depths(const std::vector<dem::Crack> &cracks,
+                 const NotchDepthParameters    &p,
+                 MPI_Comm                       comm)
   {
     int rank = 0;
     MPI_Comm_rank(comm, &rank);
@@ -52,8 +60,8 @@ namespace cairn::coupling
     return depth;
   }
 
-  std::pair<double, double> WallStress::contact_points(const double theta, const double r0,
-                                                       const double r1) const
+  std::pair<double, double>
+  WallStress::contact_points(const double theta, const double r0, const double r1) const
   {
     const double half = half_angle;
     const double area = 2 * half * 0.5 * (r1 * r1 - r0 * r0);
@@ -82,8 +90,8 @@ namespace cairn::coupling
     return {st, st_ref / wsum};
   }
 
-  std::pair<double, double> WallStress::balls(const double theta, const double r0,
-                                              const double r1) const
+  std::pair<double, double>
+  WallStress::balls(const double theta, const double r0, const double r1) const
   {
     const double half     = half_angle;
     auto         in_wedge = [&](const Vec2 &x, double th) {

@@ -22,23 +22,30 @@ namespace cairn::coupling
    * `half_angle` of theta or of theta + pi (outward positive). X and u on rank 0 (other ranks
    * pass empty lists); the result on every rank, 0 if no point is in the sectors. Collective.
    */
-  double mean_radial_displacement(const std::vector<dem::Vec2> &X, const std::vector<dem::Vec2> &u,
-                                  double theta, MPI_Comm comm,
-                                  double half_angle = wall_sector_half_angle);
+  double
+  mean_radial_displacement(const std::vector<dem::Vec2> &X,
+                           const std::vector<dem::Vec2> &u,
+                           double                        theta,
+                           MPI_Comm                      comm,
+                           double                        half_angle = wall_sector_half_angle);
 
   /**
    * @brief The wall's convergence along theta: the mean u_r of the wall balls (their positions
    * `wall` at the excavation) within 10 degrees of theta and theta + pi, outward positive;
    * `all` gathered on rank 0 (Simulation::gather_balls), the result on every rank. Collective.
    */
-  double wall_convergence(const std::vector<dem::Balls::Record> &all,
-                          const std::map<dem::BallId, dem::Vec2> &wall, double theta,
-                          MPI_Comm comm);
+  double
+  wall_convergence(const std::vector<dem::Balls::Record>  &all,
+                   const std::map<dem::BallId, dem::Vec2> &wall,
+                   double                                  theta,
+                   MPI_Comm                                comm);
 
   /// The depths of the two notches (notch_depths) read on rank 0 from `cracks` (gathered
   /// there), on every rank. Collective.
-  std::array<double, 2> failure_depths(const std::vector<dem::Crack> &cracks,
-                                       const NotchDepthParameters &p, MPI_Comm comm);
+  std::array<double, 2>
+  failure_depths(const std::vector<dem::Crack> &cracks,
+                 const NotchDepthParameters    &p,
+                 MPI_Comm                       comm);
 
   /**
    * @brief sigma_theta (compression positive) in a sector ring beside the wall, the mean of the
@@ -48,20 +55,22 @@ namespace cairn::coupling
    */
   struct WallStress
   {
-    const dem::Simulation                       &sim;
+    const dem::Simulation                        &sim;
     std::function<double(double r, double theta)> reference; ///< sigma_theta, compression +
-    const std::vector<dem::Balls::Record>       &all;      ///< gathered on rank 0
-    double                                       porosity; ///< of the packing (ball measure)
-    MPI_Comm                                     comm;
-    double                                       half_angle = wall_sector_half_angle;
+    const std::vector<dem::Balls::Record>        &all;       ///< gathered on rank 0
+    double                                        porosity;  ///< of the packing (ball measure)
+    MPI_Comm                                      comm;
+    double                                        half_angle = wall_sector_half_angle;
 
     /// The Love-Weber average over the contact points of the ring, against the reference
     /// averaged over the ring's area (midpoint rule, 20 x 11 points of one sector).
-    std::pair<double, double> contact_points(double theta, double r0, double r1) const;
+    std::pair<double, double>
+    contact_points(double theta, double r0, double r1) const;
 
     /// The same sector ring measured PFC's way (a measurement region of whole balls): (1 - n)
     /// times the balls' mean stress, against the reference at those balls' centres,
     /// volume-weighted (Simulation::ball_stress). Collective.
-    std::pair<double, double> balls(double theta, double r0, double r1) const;
+    std::pair<double, double>
+    balls(double theta, double r0, double r1) const;
   };
 } // namespace cairn::coupling

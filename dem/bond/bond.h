@@ -28,12 +28,12 @@ namespace cairn::dem
   {
     std::uint64_t step;
     double        time;
-    double        x, y;        ///< the crack's centre (m)
-    double        angle;       ///< orientation of the crack segment: perpendicular to the
-                               ///< line of centres (rad, from the x axis)
-    double        length;      ///< the length of the broken section (m)
-    BondFailure   mode;
-    std::int64_t  ball_a, ball_b;
+    double        x, y;  ///< the crack's centre (m)
+    double        angle; ///< orientation of the crack segment: perpendicular to the
+                         ///< line of centres (rad, from the x axis)
+    double       length; ///< the length of the broken section (m)
+    BondFailure  mode;
+    std::int64_t ball_a, ball_b;
   };
 
   /// Strengths of the bonds: normal distributions truncated at zero, drawn per bond from a
@@ -50,19 +50,19 @@ namespace cairn::dem
   struct BondedPair
   {
     double overlap = 0; ///< R_a + R_b - |x_b - x_a| (m)
-    double fn = 0;      ///< the contact's normal force (N), compression positive
-    double fs = 0;      ///< the contact's shear force on b along t (N)
+    double fn      = 0; ///< the contact's normal force (N), compression positive
+    double fs      = 0; ///< the contact's shear force on b along t (N)
   };
 
   /// The relative motion of a bonded pair over one step (the bond loop's kinematics, on the
   /// mid-step frame as for the contacts, dem/forces.h).
   struct BondMotion
   {
-    double ra, rb;   ///< radii (m)
-    double overlap;  ///< R_a + R_b - |x_b - x_a| at the end of the step (m)
-    double du_n;     ///< normal displacement increment (m), closing positive
-    double du_s;     ///< shear displacement increment of b relative to a along t (m)
-    double dtheta;   ///< (omega_b - omega_a) dt (rad)
+    double ra, rb;  ///< radii (m)
+    double overlap; ///< R_a + R_b - |x_b - x_a| at the end of the step (m)
+    double du_n;    ///< normal displacement increment (m), closing positive
+    double du_s;    ///< shear displacement increment of b relative to a along t (m)
+    double dtheta;  ///< (omega_b - omega_a) dt (rad)
   };
 
   /// A crack as a model reports it: its mode, its centre's offset along t from the contact

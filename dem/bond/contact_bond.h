@@ -54,7 +54,8 @@ namespace cairn::dem
       double inv_area;
     };
 
-    Section section(double ra, double rb) const
+    Section
+    section(double ra, double rb) const
     {
       const double rbar     = radius_multiplier * std::min(ra, rb);
       const double inv_rbar = 1 / rbar;
@@ -63,12 +64,21 @@ namespace cairn::dem
 
     /// For the critical time step: the contact springs it holds (its pair is in no contact
     /// list), k_n + k_s (translation) and k_s r^2 (rotation).
-    double translational_stiffness(const Section &) const { return kn + ks; }
-    double rotational_stiffness(const Section &, double r) const { return ks * r * r; }
+    double
+    translational_stiffness(const Section &) const
+    {
+      return kn + ks;
+    }
+    double
+    rotational_stiffness(const Section &, double r) const
+    {
+      return ks * r * r;
+    }
 
     /// A new bond takes over the contact's forces (none across a gap); strengths drawn
     /// tensile first, then shear.
-    State install(Random &rng, const BondStrengths &strengths, const BondedPair &pair) const
+    State
+    install(Random &rng, const BondStrengths &strengths, const BondedPair &pair) const
     {
       State st;
       st.sigma_c = rng.normal_non_negative(strengths.tensile_mean, strengths.tensile_std);
@@ -82,7 +92,8 @@ namespace cairn::dem
     }
 
     /// Advances the bond by one step; returns how it failed.
-    BondFailure update(const Section &s, double du_n, double du_s, State &st) const
+    BondFailure
+    update(const Section &s, double du_n, double du_s, State &st) const
     {
       st.fn += kn * du_n;
       st.fs -= ks * du_s;
@@ -100,25 +111,36 @@ namespace cairn::dem
      * returns true: the bond is gone.
      */
     template <typename Report>
-    bool step(const Section &s, const BondMotion &m, State &st, Report &&report) const
+    bool
+    step(const Section &s, const BondMotion &m, State &st, Report &&report) const
     {
       const BondFailure f = update(s, m.du_n, m.du_s, st);
       if (f == BondFailure::none)
         return false;
-      report(BondBreak{f, 0.0, 0.5 * (m.ra + m.rb),
-                       stored_energy(st) -
-                         (m.overlap > 0 ? 0.5 * kn * m.overlap * m.overlap : 0)});
+      report(BondBreak{f,
+                       0.0,
+                       0.5 * (m.ra + m.rb),
+                       stored_energy(st) - (m.overlap > 0 ? 0.5 * kn * m.overlap * m.overlap : 0)});
       return true;
     }
 
     /// Normal stiffness of the contact a broken bond's pair is again (N/m).
-    double released_normal_stiffness() const { return kn; }
+    double
+    released_normal_stiffness() const
+    {
+      return kn;
+    }
 
     /// Elastic energy of the bonded contact's springs (J).
-    double stored_energy(const State &st) const
+    double
+    stored_energy(const State &st) const
     {
       return (kn > 0 ? 0.5 * st.fn * st.fn / kn : 0.0) + (ks > 0 ? 0.5 * st.fs * st.fs / ks : 0.0);
     }
-    double stored_energy(double, double, const State &st) const { return stored_energy(st); }
+    double
+    stored_energy(double, double, const State &st) const
+    {
+      return stored_energy(st);
+    }
   };
 } // namespace cairn::dem

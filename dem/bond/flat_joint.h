@@ -76,7 +76,8 @@ namespace cairn::dem
       double theta     = 0.0;             ///< relative rotation since installation (rad)
       std::array<Element, max_elements> element{};
 
-      int bonded_elements(int n) const
+      int
+      bonded_elements(int n) const
       {
         int k = 0;
         for (int e = 0; e < n; ++e)
@@ -87,34 +88,41 @@ namespace cairn::dem
 
     struct Section
     {
-      double rbar;   ///< half length of the interface (m)
-      double length; ///< of an element (m)
-      double kn, ks; ///< per unit area (Pa/m)
+      double rbar;    ///< half length of the interface (m)
+      double length;  ///< of an element (m)
+      double kn, ks;  ///< per unit area (Pa/m)
       double tan_phi; ///< tan(phi_b)
     };
 
-    Section section(double ra, double rb) const
+    Section
+    section(double ra, double rb) const
     {
       Section s;
-      s.rbar   = radius_multiplier * std::min(ra, rb);
-      s.length = 2 * s.rbar / elements;
-      s.kn     = modulus / (ra + rb);
-      s.ks     = s.kn / stiffness_ratio;
+      s.rbar    = radius_multiplier * std::min(ra, rb);
+      s.length  = 2 * s.rbar / elements;
+      s.kn      = modulus / (ra + rb);
+      s.ks      = s.kn / stiffness_ratio;
       s.tan_phi = std::tan(friction_angle);
       return s;
     }
 
     /// For the critical time step, as a parallel bond of the interface's size: k_n A + k_s A
     /// and k_n I + k_s A r^2, A = 2 Rbar, I = (2/3) Rbar^3.
-    double translational_stiffness(const Section &s) const { return (s.kn + s.ks) * 2 * s.rbar; }
-    double rotational_stiffness(const Section &s, double r) const
+    double
+    translational_stiffness(const Section &s) const
+    {
+      return (s.kn + s.ks) * 2 * s.rbar;
+    }
+    double
+    rotational_stiffness(const Section &s, double r) const
     {
       return s.kn * 2.0 / 3.0 * s.rbar * s.rbar * s.rbar + s.ks * 2 * s.rbar * r * r;
     }
 
     /// A new interface: each element's tensile strength and cohesion drawn in turn, then
     /// whether it is slit; stress-free at a gap, compressed by an overlap.
-    State install(Random &rng, const BondStrengths &strengths, const BondedPair &pair) const
+    State
+    install(Random &rng, const BondStrengths &strengths, const BondedPair &pair) const
     {
       State st;
       st.overlap_0 = std::min(pair.overlap, 0.0);
@@ -135,8 +143,8 @@ namespace cairn::dem
     {
       double fn, m;
     };
-    static ElementLoad element_load(const Section &s, double x0, double delta, double theta,
-                                    bool bonded)
+    static ElementLoad
+    element_load(const Section &s, double x0, double delta, double theta, bool bonded)
     {
       const double l = s.length, x1 = x0 + l;
       const double g0 = delta + theta * x0, g1 = delta + theta * x1;
@@ -166,8 +174,8 @@ namespace cairn::dem
     }
 
     /// Elastic energy of element [x0, x0 + l] with shear force fs (J).
-    static double element_energy(const Section &s, double x0, double delta, double theta,
-                                 bool bonded, double fs)
+    static double
+    element_energy(const Section &s, double x0, double delta, double theta, bool bonded, double fs)
     {
       const double l = s.length, x1 = x0 + l;
       double       g0 = delta + theta * x0, g1 = delta + theta * x1;
@@ -199,16 +207,17 @@ namespace cairn::dem
      * both ends open).
      */
     template <typename Report>
-    bool step(const Section &s, const BondMotion &mo, State &st, Report &&report) const
+    bool
+    step(const Section &s, const BondMotion &mo, State &st, Report &&report) const
     {
       st.theta += mo.dtheta;
-      st.delta               = mo.overlap - st.overlap_0;
-      double       fn = 0, fs = 0, m = 0;
-      bool         any_bonded = false;
+      st.delta  = mo.overlap - st.overlap_0;
+      double fn = 0, fs = 0, m = 0;
+      bool   any_bonded = false;
       for (int e = 0; e < elements; ++e)
         {
-          Element     &el = st.element[e];
-          const double x0 = -s.rbar + e * s.length;
+          Element     &el    = st.element[e];
+          const double x0    = -s.rbar + e * s.length;
           const double trial = el.fs - s.ks * s.length * mo.du_s;
           if (el.bonded)
             {
@@ -218,8 +227,7 @@ namespace cairn::dem
               BondFailure f = BondFailure::none;
               if (-s.kn * g_min >= el.sigma_b)
                 f = BondFailure::tension;
-              else if (std::abs(trial) / s.length >=
-                       el.c_b + load.fn / s.length * s.tan_phi)
+              else if (std::abs(trial) / s.length >= el.c_b + load.fn / s.length * s.tan_phi)
                 f = BondFailure::shear;
               if (f == BondFailure::none)
                 {
@@ -238,33 +246,49 @@ namespace cairn::dem
             }
           unbonded(s, x0, st, el, trial, fn, fs, m);
         }
-      st.fn = fn;
-      st.fs = fs;
-      st.m  = m;
+      st.fn           = fn;
+      st.fs           = fs;
+      st.m            = m;
       const bool open = st.delta - st.theta * s.rbar <= 0 && st.delta + st.theta * s.rbar <= 0;
       return !any_bonded && open;
     }
 
     /// Normal stiffness of the contact the pair is again in the step the interface is gone:
     /// none (it goes only when open, the balls apart).
-    double released_normal_stiffness() const { return 0.0; }
+    double
+    released_normal_stiffness() const
+    {
+      return 0.0;
+    }
 
     /// Elastic energy stored in the interface (J).
-    double stored_energy(double ra, double rb, const State &st) const
+    double
+    stored_energy(double ra, double rb, const State &st) const
     {
-      const Section s = section(ra, rb);
+      const Section s      = section(ra, rb);
       double        energy = 0;
       for (int e = 0; e < elements; ++e)
-        energy += element_energy(s, -s.rbar + e * s.length, st.delta, st.theta,
-                                 st.element[e].bonded != 0, st.element[e].fs);
+        energy += element_energy(s,
+                                 -s.rbar + e * s.length,
+                                 st.delta,
+                                 st.theta,
+                                 st.element[e].bonded != 0,
+                                 st.element[e].fs);
       return energy;
     }
 
   private:
     /// An unbonded element: compression only, Coulomb friction; adds its load to the sums
     /// and returns its energy.
-    double unbonded(const Section &s, double x0, const State &st, Element &el, double trial,
-                    double &fn, double &fs, double &m) const
+    double
+    unbonded(const Section &s,
+             double         x0,
+             const State   &st,
+             Element       &el,
+             double         trial,
+             double        &fn,
+             double        &fs,
+             double        &m) const
     {
       const ElementLoad load = element_load(s, x0, st.delta, st.theta, false);
       const double      cap  = friction * load.fn;

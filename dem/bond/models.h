@@ -64,13 +64,17 @@ namespace cairn::dem
     };
     using Keyed = std::pair<PairKey, State>;
 
-    Model                 law;
-    std::vector<Bond>     bonds;
-    std::vector<PairKey>  keys; ///< keys[k] names bonds[k]
+    Model                law;
+    std::vector<Bond>    bonds;
+    std::vector<PairKey> keys; ///< keys[k] names bonds[k]
     /// Bonds to link at the next rebuild (new ones, or kept across a removal of balls).
-    std::vector<Keyed>    pending;
+    std::vector<Keyed> pending;
 
-    bool empty() const { return bonds.empty() && pending.empty(); }
+    bool
+    empty() const
+    {
+      return bonds.empty() && pending.empty();
+    }
   };
 
   /// One BondStore per alternative of BondModel.
@@ -83,7 +87,8 @@ namespace cairn::dem
   };
   using BondStores = typename BondStoresOf<BondModel>::type;
 
-  inline std::string bond_model_name(const BondModel &m)
+  inline std::string
+  bond_model_name(const BondModel &m)
   {
     return std::visit([](const auto &law) { return std::string(law.name); }, m);
   }
@@ -91,7 +96,8 @@ namespace cairn::dem
   namespace detail
   {
     template <typename Variant, std::size_t... I>
-    bool emplace_alternative(Variant &v, std::size_t index, std::index_sequence<I...>)
+    bool
+    emplace_alternative(Variant &v, std::size_t index, std::index_sequence<I...>)
     {
       return ((index == I ? (v.template emplace<I>(), true) : false) || ...);
     }
@@ -99,7 +105,8 @@ namespace cairn::dem
 
   /// Makes alternative `index` of v (default-constructed) current; false if there is none.
   template <typename... T>
-  bool emplace_alternative(std::variant<T...> &v, std::size_t index)
+  bool
+  emplace_alternative(std::variant<T...> &v, std::size_t index)
   {
     return detail::emplace_alternative(v, index, std::index_sequence_for<T...>{});
   }

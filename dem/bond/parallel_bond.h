@@ -51,7 +51,8 @@ namespace cairn::dem
       double rbar_over_inertia;           ///< Rbar / I = 3 / (2 Rbar^2)
     };
 
-    Section section(double ra, double rb) const
+    Section
+    section(double ra, double rb) const
     {
       Section s;
       s.rbar    = radius_multiplier * std::min(ra, rb);
@@ -67,7 +68,8 @@ namespace cairn::dem
     }
 
     /// Normal and shear stiffness of the bond (N/m), for the critical time step.
-    double normal_stiffness(double ra, double rb) const
+    double
+    normal_stiffness(double ra, double rb) const
     {
       const Section s = section(ra, rb);
       return s.kn * s.area;
@@ -75,14 +77,20 @@ namespace cairn::dem
 
     /// For the critical time step: k_n A + k_s A (translation) and k_n I + k_s A r^2
     /// (rotation of the ball of radius r).
-    double translational_stiffness(const Section &s) const { return (s.kn + s.ks) * s.area; }
-    double rotational_stiffness(const Section &s, double r) const
+    double
+    translational_stiffness(const Section &s) const
+    {
+      return (s.kn + s.ks) * s.area;
+    }
+    double
+    rotational_stiffness(const Section &s, double r) const
     {
       return s.kn * s.inertia + s.ks * s.area * r * r;
     }
 
     /// A new bond: zero force, strengths drawn tensile first, then shear.
-    State install(Random &rng, const BondStrengths &strengths, const BondedPair &) const
+    State
+    install(Random &rng, const BondStrengths &strengths, const BondedPair &) const
     {
       State st;
       st.sigma_c = rng.normal_non_negative(strengths.tensile_mean, strengths.tensile_std);
@@ -96,7 +104,8 @@ namespace cairn::dem
      * returns true: the bond is gone.
      */
     template <typename Report>
-    bool step(const Section &s, const BondMotion &m, State &st, Report &&report) const
+    bool
+    step(const Section &s, const BondMotion &m, State &st, Report &&report) const
     {
       const BondFailure f = update(s, m.du_n, m.du_s, m.dtheta, st);
       if (f == BondFailure::none)
@@ -106,15 +115,15 @@ namespace cairn::dem
     }
 
     /// Advances the bond by one step; returns how it failed (its forces are then meaningless).
-    BondFailure update(double ra, double rb, double du_n, double du_s, double dtheta,
-                       State &st) const
+    BondFailure
+    update(double ra, double rb, double du_n, double du_s, double dtheta, State &st) const
     {
       return update(section(ra, rb), du_n, du_s, dtheta, st);
     }
 
     /// The same with the section of the pair already computed.
-    BondFailure update(const Section &s, double du_n, double du_s, double dtheta,
-                       State &st) const
+    BondFailure
+    update(const Section &s, double du_n, double du_s, double dtheta, State &st) const
     {
       st.fn += s.kn * s.area * du_n;
       st.fs -= s.ks * s.area * du_s;
@@ -126,13 +135,15 @@ namespace cairn::dem
       return BondFailure::none;
     }
 
-    static double tensile_stress(const Section &s, const State &st)
+    static double
+    tensile_stress(const Section &s, const State &st)
     {
       return -st.fn * s.inv_area + std::abs(st.m) * s.rbar_over_inertia;
     }
 
     /// Elastic energy stored in the bond (J).
-    double stored_energy(double ra, double rb, const State &st) const
+    double
+    stored_energy(double ra, double rb, const State &st) const
     {
       const Section s = section(ra, rb);
       return 0.5 * st.fn * st.fn / (s.kn * s.area) + 0.5 * st.fs * st.fs / (s.ks * s.area) +

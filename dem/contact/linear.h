@@ -29,10 +29,19 @@ namespace cairn::dem
     double mu = 0.0; ///< friction coefficient (-)
 
     /// Stiffness bound for the critical time step (instantaneous stiffness).
-    double normal_stiffness() const { return kn; }
-    double shear_stiffness() const { return ks; }
+    double
+    normal_stiffness() const
+    {
+      return kn;
+    }
+    double
+    shear_stiffness() const
+    {
+      return ks;
+    }
 
-    ContactForce compute(const ContactKinematics &k, State &s) const
+    ContactForce
+    compute(const ContactKinematics &k, State &s) const
     {
       const double fn  = kn * k.overlap;
       double       fs  = s.fs - ks * k.shear_increment;
@@ -45,7 +54,8 @@ namespace cairn::dem
 
     /// Energy dissipated by Coulomb slip in the step that took `before` to `after` (J, energy
     /// tracking only): |F_s| times the slip increment (|F_s trial| - mu F_n)/k_s when capped.
-    double slip_work(const ContactKinematics &k, const State &before, const State &after) const
+    double
+    slip_work(const ContactKinematics &k, const State &before, const State &after) const
     {
       if (!(ks > 0))
         return 0.0;
@@ -55,7 +65,8 @@ namespace cairn::dem
     }
 
     /// Elastic energy stored in the contact (J), for energy balances.
-    double stored_energy(const ContactKinematics &k, const State &s) const
+    double
+    stored_energy(const ContactKinematics &k, const State &s) const
     {
       return 0.5 * kn * k.overlap * k.overlap + (ks > 0 ? 0.5 * s.fs * s.fs / ks : 0.0);
     }

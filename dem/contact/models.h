@@ -29,23 +29,31 @@ namespace cairn::dem
   {};
 
   /// The normal and shear force a contact carries, rebuilt from its state (for averages).
-  inline double contact_normal_force(const LinearLaw &law, const LinearLaw::State &, double u)
+  inline double
+  contact_normal_force(const LinearLaw &law, const LinearLaw::State &, double u)
   {
     return law.kn * u;
   }
-  inline double contact_shear_force(const LinearLaw &, const LinearLaw::State &s) { return s.fs; }
+  inline double
+  contact_shear_force(const LinearLaw &, const LinearLaw::State &s)
+  {
+    return s.fs;
+  }
   template <typename Law>
-  double contact_normal_force(const Law &, const typename Law::State &s, double)
+  double
+  contact_normal_force(const Law &, const typename Law::State &s, double)
   {
     return s.normal.f > 0 ? s.normal.f : 0.0; // a fresh Kelvin state is marked by f < 0
   }
   template <typename Law>
-  double contact_shear_force(const Law &, const typename Law::State &s)
+  double
+  contact_shear_force(const Law &, const typename Law::State &s)
   {
     return -s.shear.f;
   }
 
-  inline std::string model_name(const ContactModel &m)
+  inline std::string
+  model_name(const ContactModel &m)
   {
     return std::visit([](const auto &law) { return std::string(law.name); }, m);
   }

@@ -28,17 +28,23 @@ namespace cairn::dem
   namespace viscoelastic_detail
   {
     /// phi1(z) = (e^z - 1)/z, phi1(0) = 1 (z <= 0 here). expm1 keeps it accurate near 0.
-    inline double phi1(double z) { return z == 0.0 ? 1.0 : std::expm1(z) / z; }
+    inline double
+    phi1(double z)
+    {
+      return z == 0.0 ? 1.0 : std::expm1(z) / z;
+    }
 
     /// phi2(z) = (e^z - 1 - z)/z^2, phi2(0) = 1/2; Taylor series near 0 (truncation < 1e-14).
-    inline double phi2(double z)
+    inline double
+    phi2(double z)
     {
       if (std::abs(z) < 1e-2)
         return 0.5 + z * (1.0 / 6 + z * (1.0 / 24 + z * (1.0 / 120 + z / 720)));
       return (std::expm1(z) - z) / (z * z);
     }
 
-    inline void require(bool ok, const std::string &name, double value, const char *what)
+    inline void
+    require(bool ok, const std::string &name, double value, const char *what)
     {
       if (!ok)
         throw InputError(name + ": must be " + what + ", got " + std::to_string(value));
@@ -121,24 +127,41 @@ namespace cairn::dem
       return u;
     }
 
-    bool is_kelvin() const { return inv_cm == 0.0; }
+    bool
+    is_kelvin() const
+    {
+      return inv_cm == 0.0;
+    }
 
     /// Relaxation time of the Kelvin mode, tau = C_k/(K_m+K_k) (REFERENCE.md 2.2).
-    double tau() const { return ck / (km + kk); }
+    double
+    tau() const
+    {
+      return ck / (km + kk);
+    }
 
     /// Long-time stiffness of the generalized Kelvin chain, K_m K_k/(K_m+K_k) (0 for Burgers).
-    double relaxed_stiffness() const { return is_kelvin() ? km * kk / (km + kk) : 0.0; }
+    double
+    relaxed_stiffness() const
+    {
+      return is_kelvin() ? km * kk / (km + kk) : 0.0;
+    }
 
     /// State of a chain loaded instantaneously to force f: only the series spring is strained.
-    static State instantaneous(double f) { return {f, 0.0, 0.0}; }
+    static State
+    instantaneous(double f)
+    {
+      return {f, 0.0, 0.0};
+    }
 
     /// Coefficients for step dt (>= 0).
-    Step step(double dt, ViscoelasticIntegrator integrator) const
+    Step
+    step(double dt, ViscoelasticIntegrator integrator) const
     {
       using namespace viscoelastic_detail;
       Step s;
-      s.dt         = dt;
-      s.integrator = integrator;
+      s.dt           = dt;
+      s.integrator   = integrator;
       const double h = dt;
       s.hm           = 0.5 * h * inv_cm;
       if (integrator == ViscoelasticIntegrator::trapezoidal)
@@ -185,20 +208,21 @@ namespace cairn::dem
       const double l1  = 0.5 * (tr + gap);
       const double l2  = det / l1; // no cancellation for the small root
       const double e1 = std::exp(-l1 * h), e2 = std::exp(-l2 * h);
-      s.p11 = (e1 * (m11 - l2) - e2 * (m11 - l1)) / gap;
-      s.p12 = (e1 - e2) * m12 / gap;
-      s.p21 = (e1 - e2) * m21 / gap;
-      s.p22 = (e1 * (m22 - l2) - e2 * (m22 - l1)) / gap;
+      s.p11           = (e1 * (m11 - l2) - e2 * (m11 - l1)) / gap;
+      s.p12           = (e1 - e2) * m12 / gap;
+      s.p21           = (e1 - e2) * m21 / gap;
+      s.p22           = (e1 * (m22 - l2) - e2 * (m22 - l1)) / gap;
       const double q1 = phi1(-l1 * h), q2 = phi1(-l2 * h);
-      s.w1            = (q1 - q2) * m12 / gap;                       // [phi1(-M dt) e2]_1
-      s.w2            = (q1 * (m22 - l2) - q2 * (m22 - l1)) / gap; // [phi1(-M dt) e2]_2
+      s.w1 = (q1 - q2) * m12 / gap;                     // [phi1(-M dt) e2]_1
+      s.w2 = (q1 * (m22 - l2) - q2 * (m22 - l1)) / gap; // [phi1(-M dt) e2]_2
       return s;
     }
 
     /**
      * Chain end displaced by du over the step (linearly in time), chain attached.
      */
-    void advance_displacement(double du, const Step &c, State &s) const
+    void
+    advance_displacement(double du, const Step &c, State &s) const
     {
       const double f0 = s.f;
       if (c.integrator == ViscoelasticIntegrator::trapezoidal)
@@ -240,7 +264,8 @@ namespace cairn::dem
      * The chain carries a prescribed force, linear in time from s.f to f1 over the step: the
      * Kelvin unit and the Burgers dashpot evolve under it, the series spring takes f1/K_m.
      */
-    void advance_force(double f1, const Step &c, State &s) const
+    void
+    advance_force(double f1, const Step &c, State &s) const
     {
       const double f0 = s.f;
       if (c.integrator == ViscoelasticIntegrator::trapezoidal)
@@ -255,7 +280,8 @@ namespace cairn::dem
     }
 
     /// Elastic energy in the two springs, f^2/(2 K_m) + K_k u_k^2/2 (J).
-    double stored_energy(const State &s) const
+    double
+    stored_energy(const State &s) const
     {
       return 0.5 * s.f * s.f / km + 0.5 * kk * s.uk * s.uk;
     }
@@ -271,13 +297,13 @@ namespace cairn::dem
    *   u_k^{t+1} = 2 C_k/(2 C_k + K_k dt)
    *               [(2 C_k - K_k dt)/(2 C_k) u_k^t + dt/(2 C_k)(f^{t+1} + f^t)]        (13)
    */
-  inline void paper_eq21_step(const ViscoelasticUnit &u, double du, double dt,
-                              ViscoelasticUnit::State &s)
+  inline void
+  paper_eq21_step(const ViscoelasticUnit &u, double du, double dt, ViscoelasticUnit::State &s)
   {
     const double km = u.km, kk = u.kk, ck = u.ck;
-    const double f1 = (2 * ck * km + km * km * dt) / (2 * ck + 2 * km * dt) *
-                      (du + 2 * kk * dt / (2 * ck + kk * dt) * s.uk +
-                       2 * ck / (2 * ck * km + km * km * dt) * s.f);
+    const double f1 =
+      (2 * ck * km + km * km * dt) / (2 * ck + 2 * km * dt) *
+      (du + 2 * kk * dt / (2 * ck + kk * dt) * s.uk + 2 * ck / (2 * ck * km + km * km * dt) * s.f);
     s.uk = 2 * ck / (2 * ck + kk * dt) *
            ((2 * ck - kk * dt) / (2 * ck) * s.uk + dt / (2 * ck) * (f1 + s.f));
     s.f = f1;
@@ -286,8 +312,8 @@ namespace cairn::dem
   /// History of a Burgers contact. Default-constructed = a fresh contact.
   struct ViscoelasticContactState
   {
-    ViscoelasticUnit::State normal; ///< chain on the overlap
-    ViscoelasticUnit::State shear;  ///< chain on the accumulated shear displacement
+    ViscoelasticUnit::State normal;         ///< chain on the overlap
+    ViscoelasticUnit::State shear;          ///< chain on the accumulated shear displacement
     bool                    loaded = false; ///< false until the first compute()
   };
 
@@ -313,7 +339,11 @@ namespace cairn::dem
     Chain normal{-1.0, 0.0}; ///< chain on the overlap; f < 0 = fresh contact
     Chain shear;             ///< chain on the accumulated shear displacement
 
-    bool loaded() const { return !(normal.f < 0.0); }
+    bool
+    loaded() const
+    {
+      return !(normal.f < 0.0);
+    }
   };
 
   static_assert(std::is_trivially_copyable_v<KelvinContactState>,
@@ -345,12 +375,13 @@ namespace cairn::dem
      */
     struct KelvinStep
     {
-      double inv_km = 0.0;                                    ///< 1/K_m (the chain end)
-      double ff = 0.0, fu = 0.0, fd = 0.0;                    ///< attached, force line
-      double uf = 0.0, uu = 0.0, ud = 0.0;                    ///< attached, u_k line
-      double pu = 0.0, p0 = 0.0, p1 = 0.0;                    ///< prescribed force
+      double inv_km = 0.0;                 ///< 1/K_m (the chain end)
+      double ff = 0.0, fu = 0.0, fd = 0.0; ///< attached, force line
+      double uf = 0.0, uu = 0.0, ud = 0.0; ///< attached, u_k line
+      double pu = 0.0, p0 = 0.0, p1 = 0.0; ///< prescribed force
 
-      static KelvinStep of(const ViscoelasticUnit &u, double dt, ViscoelasticIntegrator integ)
+      static KelvinStep
+      of(const ViscoelasticUnit &u, double dt, ViscoelasticIntegrator integ)
       {
         KelvinStep k;
         k.inv_km = 1.0 / u.km;
@@ -391,10 +422,14 @@ namespace cairn::dem
      * @brief The generalized Kelvin contact kernel (the hot path of KelvinLaw): the rules of
      * viscoelastic_force below for C_m = infinity, with the steps as KelvinStep maps.
      */
-    inline ContactForce kelvin_force(const ViscoelasticUnit &normal, const KelvinStep &cn,
-                                     const ViscoelasticUnit &shear, const KelvinStep &cs,
-                                     double mu, const ContactKinematics &k,
-                                     KelvinContactState &st)
+    inline ContactForce
+    kelvin_force(const ViscoelasticUnit  &normal,
+                 const KelvinStep        &cn,
+                 const ViscoelasticUnit  &shear,
+                 const KelvinStep        &cs,
+                 double                   mu,
+                 const ContactKinematics &k,
+                 KelvinContactState      &st)
     {
       if (!st.loaded())
         {
@@ -458,15 +493,19 @@ namespace cairn::dem
      * branch.
      */
     inline ContactForce
-    viscoelastic_force(const ViscoelasticUnit &normal, const ViscoelasticUnit::Step &cn,
-                       const ViscoelasticUnit &shear, const ViscoelasticUnit::Step &cs,
-                       double mu, const ContactKinematics &k, ViscoelasticContactState &st)
+    viscoelastic_force(const ViscoelasticUnit       &normal,
+                       const ViscoelasticUnit::Step &cn,
+                       const ViscoelasticUnit       &shear,
+                       const ViscoelasticUnit::Step &cs,
+                       double                        mu,
+                       const ContactKinematics      &k,
+                       ViscoelasticContactState     &st)
     {
       if (!st.loaded)
         {
-          st.loaded       = true;
-          st.normal       = ViscoelasticUnit::instantaneous(normal.km * k.overlap);
-          const double fs = shear.km * k.shear_increment;
+          st.loaded        = true;
+          st.normal        = ViscoelasticUnit::instantaneous(normal.km * k.overlap);
+          const double fs  = shear.km * k.shear_increment;
           const double cap = mu * st.normal.f;
           st.shear =
             ViscoelasticUnit::instantaneous(std::abs(fs) > cap ? std::copysign(cap, fs) : fs);
@@ -505,11 +544,20 @@ namespace cairn::dem
 
       /// Stiffness bound for the critical time step: the instantaneous stiffness K_m
       /// (REFERENCE.md 2.4).
-      double normal_stiffness() const { return normal.km; }
-      double shear_stiffness() const { return shear.km; }
+      double
+      normal_stiffness() const
+      {
+        return normal.km;
+      }
+      double
+      shear_stiffness() const
+      {
+        return shear.km;
+      }
 
     protected:
-      void check_mu(const std::string &name) const
+      void
+      check_mu(const std::string &name) const
       {
         require(mu >= 0, name + "/friction", mu, "non-negative");
       }
@@ -544,8 +592,11 @@ namespace cairn::dem
 
     KelvinLaw() = default;
     /// dt > 0 precomputes the step coefficients for that step (see set_time_step).
-    KelvinLaw(const KelvinParameters &n, const KelvinParameters &s, double friction,
-              ViscoelasticIntegrator integ, double dt = -1.0)
+    KelvinLaw(const KelvinParameters &n,
+              const KelvinParameters &s,
+              double                  friction,
+              ViscoelasticIntegrator  integ,
+              double                  dt = -1.0)
     {
       normal     = ViscoelasticUnit::kelvin(n.km, n.kk, n.ck, "Kelvin normal");
       shear      = ViscoelasticUnit::kelvin(s.km, s.kk, s.ck, "Kelvin shear");
@@ -560,7 +611,8 @@ namespace cairn::dem
 
     /// Precomputes the step maps for dt (the loop's step, set once per list build); other dt
     /// are computed on the fly in compute() (a few exp per call).
-    void set_time_step(double dt)
+    void
+    set_time_step(double dt)
     {
       step_dt_     = dt;
       step_integ_  = integrator;
@@ -570,11 +622,12 @@ namespace cairn::dem
 
     /// The hot path is small enough to be inlined into the force loop; a step other than the
     /// precomputed one goes through an out-of-line call (it needs a few exp).
-    ContactForce compute(const ContactKinematics &k, State &s) const
+    ContactForce
+    compute(const ContactKinematics &k, State &s) const
     {
       if (k.dt == step_dt_ && step_integ_ == integrator)
-        return viscoelastic_detail::kelvin_force(normal, normal_step_, shear, shear_step_, mu,
-                                                 k, s);
+        return viscoelastic_detail::kelvin_force(
+          normal, normal_step_, shear, shear_step_, mu, k, s);
       return compute_other_step(k, s);
     }
 
@@ -582,7 +635,8 @@ namespace cairn::dem
     /// the part of the shear increment the chain did not take, du_s - (change of its end
     /// u_k + f/K_m), when the cap was hit (a fresh chain starts at 0). The dashpots' own
     /// dissipation is not counted here.
-    double slip_work(const ContactKinematics &k, const State &before, const State &after) const
+    double
+    slip_work(const ContactKinematics &k, const State &before, const State &after) const
     {
       const double fs = std::abs(after.shear.f);
       if (!(fs >= mu * after.normal.f) || fs == 0.0)
@@ -593,7 +647,8 @@ namespace cairn::dem
     }
 
     /// Elastic energy in the springs of both chains (J); dashpots store none.
-    double stored_energy(const ContactKinematics &, const State &s) const
+    double
+    stored_energy(const ContactKinematics &, const State &s) const
     {
       if (!s.loaded())
         return 0.0;
@@ -602,15 +657,20 @@ namespace cairn::dem
     }
 
   private:
-    [[gnu::noinline]] ContactForce compute_other_step(const ContactKinematics &k, State &s) const
+    [[gnu::noinline]] ContactForce
+    compute_other_step(const ContactKinematics &k, State &s) const
     {
       using viscoelastic_detail::KelvinStep;
-      return viscoelastic_detail::kelvin_force(normal, KelvinStep::of(normal, k.dt, integrator),
-                                               shear, KelvinStep::of(shear, k.dt, integrator),
-                                               mu, k, s);
+      return viscoelastic_detail::kelvin_force(normal,
+                                               KelvinStep::of(normal, k.dt, integrator),
+                                               shear,
+                                               KelvinStep::of(shear, k.dt, integrator),
+                                               mu,
+                                               k,
+                                               s);
     }
 
-    double                          step_dt_ = -1.0; ///< dt of the precomputed maps
+    double                          step_dt_    = -1.0; ///< dt of the precomputed maps
     ViscoelasticIntegrator          step_integ_ = ViscoelasticIntegrator::exponential;
     viscoelastic_detail::KelvinStep normal_step_, shear_step_;
   };
@@ -624,8 +684,11 @@ namespace cairn::dem
     static constexpr const char *name = "burgers";
 
     BurgersLaw() = default;
-    BurgersLaw(const BurgersParameters &n, const BurgersParameters &s, double friction,
-               ViscoelasticIntegrator integ, double dt = -1.0)
+    BurgersLaw(const BurgersParameters &n,
+               const BurgersParameters &s,
+               double                   friction,
+               ViscoelasticIntegrator   integ,
+               double                   dt = -1.0)
     {
       normal     = ViscoelasticUnit::burgers(n.km, n.kk, n.ck, n.cm, "Burgers normal");
       shear      = ViscoelasticUnit::burgers(s.km, s.kk, s.ck, s.cm, "Burgers shear");
@@ -640,23 +703,26 @@ namespace cairn::dem
 
     /// Precomputes the step coefficients for dt (the loop's step); other dt are computed
     /// on the fly in compute() (a few exp per call).
-    void set_time_step(double dt)
+    void
+    set_time_step(double dt)
     {
       normal_step_ = normal.step(dt, integrator);
       shear_step_  = shear.step(dt, integrator);
     }
 
-    ContactForce compute(const ContactKinematics &k, State &s) const
+    ContactForce
+    compute(const ContactKinematics &k, State &s) const
     {
       using viscoelastic_detail::viscoelastic_force;
       if (k.dt == normal_step_.dt && normal_step_.integrator == integrator)
         return viscoelastic_force(normal, normal_step_, shear, shear_step_, mu, k, s);
-      return viscoelastic_force(normal, normal.step(k.dt, integrator), shear,
-                                shear.step(k.dt, integrator), mu, k, s);
+      return viscoelastic_force(
+        normal, normal.step(k.dt, integrator), shear, shear.step(k.dt, integrator), mu, k, s);
     }
 
     /// Slip dissipation as KelvinLaw::slip_work, the chain end u_k + u_c + f/K_m.
-    double slip_work(const ContactKinematics &k, const State &before, const State &after) const
+    double
+    slip_work(const ContactKinematics &k, const State &before, const State &after) const
     {
       const double fs = std::abs(after.shear.f);
       if (!(fs >= mu * after.normal.f) || fs == 0.0)
@@ -667,7 +733,8 @@ namespace cairn::dem
     }
 
     /// Elastic energy in the springs of both chains (J); dashpots store none.
-    double stored_energy(const ContactKinematics &, const State &s) const
+    double
+    stored_energy(const ContactKinematics &, const State &s) const
     {
       return normal.stored_energy(s.normal) + shear.stored_energy(s.shear);
     }

@@ -19,7 +19,8 @@ namespace cairn::dem
   {
     /// Four servo walls around [lo, hi], each longer than its side so the corners stay closed
     /// while they move; drawn so that their inward normals point into the box (walls.h).
-    std::vector<Wall> container(const Vec2 &lo, const Vec2 &hi)
+    std::vector<Wall>
+    container(const Vec2 &lo, const Vec2 &hi)
     {
       const double m = 0.2 * std::max(hi.x() - lo.x(), hi.y() - lo.y());
       Wall         left, bottom, right, top;
@@ -34,13 +35,15 @@ namespace cairn::dem
       return {left, bottom, right, top};
     }
 
-    void set_friction(ContactModel &m, double mu)
+    void
+    set_friction(ContactModel &m, double mu)
     {
       std::visit([mu](auto &law) { law.mu = mu; }, m);
     }
   } // namespace
 
-  double porosity(const std::vector<Balls::Record> &balls, const Vec2 &lo, const Vec2 &hi)
+  double
+  porosity(const std::vector<Balls::Record> &balls, const Vec2 &lo, const Vec2 &hi)
   {
     double solid = 0;
     for (const auto &b : balls)
@@ -48,7 +51,8 @@ namespace cairn::dem
     return 1 - solid / ((hi.x() - lo.x()) * (hi.y() - lo.y()));
   }
 
-  double porosity_in(const std::vector<Balls::Record> &balls, const Vec2 &lo, const Vec2 &hi)
+  double
+  porosity_in(const std::vector<Balls::Record> &balls, const Vec2 &lo, const Vec2 &hi)
   {
     // Void fraction of the points of a 400 x 400 grid of cell centres in [lo, hi], with the
     // balls binned on a grid of 2 R_max cells.
@@ -58,9 +62,9 @@ namespace cairn::dem
     const Vec2 L = hi - lo;
     if (!(L.x() > 0 && L.y() > 0) || rmax == 0)
       return 1.0;
-    const Vec2 glo = lo - Vec2(rmax, rmax);
-    const long nx = std::max(1L, long((L.x() + 2 * rmax) / (2 * rmax)));
-    const long ny = std::max(1L, long((L.y() + 2 * rmax) / (2 * rmax)));
+    const Vec2   glo = lo - Vec2(rmax, rmax);
+    const long   nx  = std::max(1L, long((L.x() + 2 * rmax) / (2 * rmax)));
+    const long   ny  = std::max(1L, long((L.y() + 2 * rmax) / (2 * rmax)));
     const double cx = (L.x() + 2 * rmax) / nx, cy = (L.y() + 2 * rmax) / ny;
     std::vector<std::vector<std::size_t>> grid(nx * ny);
     for (std::size_t k = 0; k < balls.size(); ++k)
@@ -70,14 +74,14 @@ namespace cairn::dem
         if (gx >= 0 && gy >= 0 && gx < nx && gy < ny)
           grid[gy * nx + gx].push_back(k);
       }
-    const int m = 400;
+    const int m     = 400;
     long      voids = 0;
     for (int iy = 0; iy < m; ++iy)
       for (int ix = 0; ix < m; ++ix)
         {
-          const Vec2 p = lo + Vec2((ix + 0.5) * L.x() / m, (iy + 0.5) * L.y() / m);
-          const long gx = long(std::floor((p.x() - glo.x()) / cx));
-          const long gy = long(std::floor((p.y() - glo.y()) / cy));
+          const Vec2 p     = lo + Vec2((ix + 0.5) * L.x() / m, (iy + 0.5) * L.y() / m);
+          const long gx    = long(std::floor((p.x() - glo.x()) / cx));
+          const long gy    = long(std::floor((p.y() - glo.y()) / cy));
           bool       solid = false;
           for (long y = std::max(0L, gy - 1); y <= std::min(ny - 1, gy + 1) && !solid; ++y)
             for (long x = std::max(0L, gx - 1); x <= std::min(nx - 1, gx + 1) && !solid; ++x)
@@ -95,7 +99,8 @@ namespace cairn::dem
   namespace
   {
     /// One-line errors for settings no genesis can work with.
-    void check_parameters(const SpecimenParameters &prm)
+    void
+    check_parameters(const SpecimenParameters &prm)
     {
       require_positive(prm.width_parameter, prm.width);
       require_positive(prm.height_parameter, prm.height);
@@ -118,13 +123,13 @@ namespace cairn::dem
 
     /// Number of balls that fill the box at the target porosity: E[R^2] of the uniform radius
     /// distribution in [rmin, rmax] is (rmax^3 - rmin^3) / (3 (rmax - rmin)).
-    long ball_count(const SpecimenParameters &prm)
+    long
+    ball_count(const SpecimenParameters &prm)
     {
-      const double r2 =
-        prm.rmax > prm.rmin ?
-          (std::pow(prm.rmax, 3) - std::pow(prm.rmin, 3)) / (3 * (prm.rmax - prm.rmin)) :
-          prm.rmin * prm.rmin;
-      const long n = std::lround((1 - prm.porosity) * prm.width * prm.height / (M_PI * r2));
+      const double r2 = prm.rmax > prm.rmin ? (std::pow(prm.rmax, 3) - std::pow(prm.rmin, 3)) /
+                                                (3 * (prm.rmax - prm.rmin)) :
+                                              prm.rmin * prm.rmin;
+      const long   n  = std::lround((1 - prm.porosity) * prm.width * prm.height / (M_PI * r2));
       if (n < 4)
         throw InputError(prm.width_parameter + ": the container holds fewer than 4 balls");
       return n;
@@ -136,8 +141,13 @@ namespace cairn::dem
      * (minimum image). Rejection on a grid of cells of the largest diameter, so that each try
      * looks at 9 cells (all cells if the periodic grid is narrower than 3).
      */
-    void place_balls(Simulation &sim, const SpecimenParameters &prm, long n, double initial,
-                     bool periodic, Random &rng)
+    void
+    place_balls(Simulation               &sim,
+                const SpecimenParameters &prm,
+                long                      n,
+                double                    initial,
+                bool                      periodic,
+                Random                   &rng)
     {
       const double W = prm.width, H = prm.height;
       // Radii drawn uniformly in [rmin, rmax], then all scaled by one factor so that they
@@ -150,14 +160,14 @@ namespace cairn::dem
           R = prm.rmin + (prm.rmax - prm.rmin) * rng.uniform();
           solid += M_PI * R * R;
         }
-      const double fit = std::sqrt((1 - prm.porosity) * W * H / solid);
+      const double fit  = std::sqrt((1 - prm.porosity) * W * H / solid);
       const double cell = 2 * initial * fit * prm.rmax;
       const long   nx = std::max(1L, long(W / cell)), ny = std::max(1L, long(H / cell));
       const double cx_len = W / nx, cy_len = H / ny; // cells tile the box exactly
       std::vector<std::vector<std::size_t>> grid(nx * ny);
-      std::vector<Vec2>   xs;
-      std::vector<double> rs;
-      auto image = [&](Vec2 d) {
+      std::vector<Vec2>                     xs;
+      std::vector<double>                   rs;
+      auto                                  image = [&](Vec2 d) {
         if (periodic)
           {
             d.x() -= W * std::round(d.x() / W);
@@ -167,15 +177,15 @@ namespace cairn::dem
       };
       for (long k = 0; k < n; ++k)
         {
-          const double R = initial * fit * radii[k];
+          const double R      = initial * fit * radii[k];
           bool         placed = false;
           for (int attempt = 0; attempt < 10000 && !placed; ++attempt)
             {
-              const Vec2 x = periodic ? Vec2(rng.uniform(0, W), rng.uniform(0, H)) :
-                                        Vec2(rng.uniform(R, W - R), rng.uniform(R, H - R));
-              const long cx = std::min(nx - 1, long(x.x() / cx_len));
-              const long cy = std::min(ny - 1, long(x.y() / cy_len));
-              bool       free = true;
+              const Vec2 x     = periodic ? Vec2(rng.uniform(0, W), rng.uniform(0, H)) :
+                                            Vec2(rng.uniform(R, W - R), rng.uniform(R, H - R));
+              const long cx    = std::min(nx - 1, long(x.x() / cx_len));
+              const long cy    = std::min(ny - 1, long(x.y() / cy_len));
+              bool       free  = true;
               auto       check = [&](long gx, long gy) {
                 for (const std::size_t j : grid[gy * nx + gx])
                   if (image(xs[j] - x).squaredNorm() < (rs[j] + R) * (rs[j] + R))
@@ -239,18 +249,19 @@ namespace cairn::dem
       std::int64_t              loop = 0, round = 0; ///< the loop's iteration; floater round
       std::uint64_t             random = 0;          ///< Random::state() after the placement
       // RadiusServo
-      double                    gain = 0.25;
-      std::int32_t              last_sign = 0;
-      std::vector<double>       history; ///< p after each chunk of install() and relax()
+      double              gain      = 0.25;
+      std::int32_t        last_sign = 0;
+      std::vector<double> history; ///< p after each chunk of install() and relax()
       // eliminate_floaters
-      std::vector<BallId>       r0_ids;
-      std::vector<double>       r0_radii;
-      std::int64_t              floaters_removed = 0;
+      std::vector<BallId> r0_ids;
+      std::vector<double> r0_radii;
+      std::int64_t        floaters_removed = 0;
       // RadiusServo::finish and settle
-      std::uint64_t             finish_start = 0, finish_max = 0;
-      double                    up = 0, scale = 1, scale_jammed = 0;
+      std::uint64_t finish_start = 0, finish_max = 0;
+      double        up = 0, scale = 1, scale_jammed = 0;
 
-      explicit Cursor(const GenesisCheckpoints *h) : hooks(h)
+      explicit Cursor(const GenesisCheckpoints *h)
+        : hooks(h)
       {
         if (!h || h->saved.empty())
           return;
@@ -273,7 +284,8 @@ namespace cairn::dem
         resuming = true;
       }
 
-      void write(ByteWriter &w) const
+      void
+      write(ByteWriter &w) const
       {
         w.put(static_cast<std::uint32_t>(phase));
         w.put(loop);
@@ -293,7 +305,8 @@ namespace cairn::dem
       }
 
       /// A safe point at iteration `i` of phase `p`'s loop (collective).
-      void safe_point(const Simulation &sim, Phase p, std::int64_t i)
+      void
+      safe_point(const Simulation &sim, Phase p, std::int64_t i)
       {
         phase = p;
         loop  = i;
@@ -302,10 +315,15 @@ namespace cairn::dem
       }
 
       /// Resuming and saved after phase p: p is skipped.
-      bool past(Phase p) const { return resuming && phase > p; }
+      bool
+      past(Phase p) const
+      {
+        return resuming && phase > p;
+      }
       /// Resuming and saved in phase p: the caller continues after iteration `loop` of its
       /// loop, and the run is no longer before its safe point.
-      bool resume_in(Phase p)
+      bool
+      resume_in(Phase p)
       {
         if (!(resuming && phase == p))
           return false;
@@ -319,8 +337,14 @@ namespace cairn::dem
      * seeded by Specimen/seed), the walls added (`add_walls`) and setup(); resuming, the walls
      * added and the simulation and the random stream restored from the checkpoint instead.
      */
-    void start(Simulation &sim, const SpecimenParameters &prm, long n, double initial,
-               bool periodic, Cursor &cursor, const std::function<void()> &add_walls)
+    void
+    start(Simulation                  &sim,
+          const SpecimenParameters    &prm,
+          long                         n,
+          double                       initial,
+          bool                         periodic,
+          Cursor                      &cursor,
+          const std::function<void()> &add_walls)
     {
       Random rng(cursor.resuming ? cursor.random : prm.seed);
       if (!cursor.resuming)
@@ -335,9 +359,11 @@ namespace cairn::dem
 
     /// Radius expansion by 1/initial in 20 stages, each relaxed for 400 steps, then the kinetic
     /// energy is let out (the box fixed).
-    void expand(Simulation &sim, double initial,
-                const std::function<void(const Simulation &, const char *)> &progress,
-                Cursor &cursor)
+    void
+    expand(Simulation                                                  &sim,
+           double                                                       initial,
+           const std::function<void(const Simulation &, const char *)> &progress,
+           Cursor                                                      &cursor)
     {
       const int stages = 20;
       if (cursor.past(Phase::dissipation))
@@ -362,9 +388,10 @@ namespace cairn::dem
         }
     }
 
-    long count_floaters(const Simulation &sim, int min_contacts)
+    long
+    count_floaters(const Simulation &sim, int min_contacts)
     {
-      const auto counts = sim.contact_counts();
+      const auto counts   = sim.contact_counts();
       long       floaters = 0, total = 0;
       for (const int c : counts)
         floaters += c < min_contacts;
@@ -399,16 +426,21 @@ namespace cairn::dem
      */
     constexpr double overlap_factor = 2.0;
 
-    std::vector<Growth> fill_cages(std::vector<Balls::Record> balls, const Container &c,
-                                   int min_contacts, const std::map<BallId, double> &r0,
-                                   double growth_cap, double r_limit,
-                                   double overlaps = overlap_factor, double precision = 1e-6)
+    std::vector<Growth>
+    fill_cages(std::vector<Balls::Record>      balls,
+               const Container                &c,
+               int                             min_contacts,
+               const std::map<BallId, double> &r0,
+               double                          growth_cap,
+               double                          r_limit,
+               double                          overlaps  = overlap_factor,
+               double                          precision = 1e-6)
     {
       double rmax = 0;
       for (const auto &b : balls)
         rmax = std::max(rmax, b.radius);
-      const Vec2 L = c.hi - c.lo;
-      auto image = [&](Vec2 d) {
+      const Vec2 L     = c.hi - c.lo;
+      auto       image = [&](Vec2 d) {
         if (c.periodic)
           {
             d.x() -= L.x() * std::round(d.x() / L.x());
@@ -420,7 +452,7 @@ namespace cairn::dem
       // growth_cap R_max, centre moved at most R_max) lies within 3.25 R_max of its centre.
       const double cell = 4 * growth_cap * rmax;
       const long   nx = std::max(1L, long(L.x() / cell)), ny = std::max(1L, long(L.y() / cell));
-      auto cell_of = [&](const Vec2 &x, long &cx, long &cy) {
+      auto         cell_of = [&](const Vec2 &x, long &cx, long &cy) {
         cx = std::clamp(long(std::floor((x.x() - c.lo.x()) / L.x() * nx)), 0L, nx - 1);
         cy = std::clamp(long(std::floor((x.y() - c.lo.y()) / L.y() * ny)), 0L, ny - 1);
       };
@@ -433,7 +465,7 @@ namespace cairn::dem
         }
       auto neighbours = [&](std::size_t i) {
         std::vector<std::size_t> out;
-        long cx, cy;
+        long                     cx, cy;
         cell_of(balls[i].x, cx, cy);
         std::set<long> cells;
         for (long oy = -1; oy <= 1; ++oy)
@@ -460,12 +492,12 @@ namespace cairn::dem
         for (const std::size_t k : neighbours(i))
           if (k > i)
             {
-              const double gap = image(balls[k].x - balls[i].x).norm() - balls[i].radius -
-                                 balls[k].radius;
+              const double gap =
+                image(balls[k].x - balls[i].x).norm() - balls[i].radius - balls[k].radius;
               if (gap < 0)
                 overlap_sum -= gap, ++touching;
             }
-      const double overlap = touching > 0 ? overlap_sum / touching : 0.0;
+      const double        overlap = touching > 0 ? overlap_sum / touching : 0.0;
       std::vector<Growth> out;
       for (std::size_t i = 0; i < balls.size(); ++i)
         {
@@ -476,20 +508,20 @@ namespace cairn::dem
             for (const std::size_t k : near)
               f = std::min(f, image(x - balls[k].x).norm() - balls[k].radius);
             if (!c.periodic)
-              f = std::min({f, x.x() - c.lo.x(), c.hi.x() - x.x(), x.y() - c.lo.y(),
-                            c.hi.y() - x.y()});
+              f = std::min(
+                {f, x.x() - c.lo.x(), c.hi.x() - x.x(), x.y() - c.lo.y(), c.hi.y() - x.y()});
             return f;
           };
-          Balls::Record &b = balls[i];
-          int contacts = 0;
+          Balls::Record &b        = balls[i];
+          int            contacts = 0;
           for (const std::size_t k : near)
             {
               const double r = b.radius + balls[k].radius;
               contacts += image(balls[k].x - b.x).squaredNorm() < r * r;
             }
           if (!c.periodic)
-            for (const double w : {b.x.x() - c.lo.x(), c.hi.x() - b.x.x(), b.x.y() - c.lo.y(),
-                                   c.hi.y() - b.x.y()})
+            for (const double w :
+                 {b.x.x() - c.lo.x(), c.hi.x() - b.x.x(), b.x.y() - c.lo.y(), c.hi.y() - b.x.y()})
               contacts += w < b.radius;
           if (contacts >= min_contacts)
             continue;
@@ -517,7 +549,7 @@ namespace cairn::dem
           const auto   start = r0.find(b.id);
           const double cap =
             std::min(r_limit, growth_cap * (start != r0.end() ? start->second : b.radius));
-          const double r   = std::min(f + overlaps * overlap + 1e-9 * b.radius, cap);
+          const double r = std::min(f + overlaps * overlap + 1e-9 * b.radius, cap);
           if (!(r > b.radius))
             continue; // squeezed, not caged: stays a floater
           b.x      = x;
@@ -533,11 +565,14 @@ namespace cairn::dem
      * those still floating are removed (Potyondy & Cundall 2004, section 2.2: floaters grown
      * or removed). Returns the number removed.
      */
-    long eliminate_floaters(Simulation &sim, const SpecimenParameters &prm,
-                            const std::function<Container()> &box,
-                            double growth_cap, const std::function<void()> &hold,
-                            const std::function<void(const Simulation &, const char *)> &progress,
-                            Cursor &cursor)
+    long
+    eliminate_floaters(Simulation                                                  &sim,
+                       const SpecimenParameters                                    &prm,
+                       const std::function<Container()>                            &box,
+                       double                                                       growth_cap,
+                       const std::function<void()>                                 &hold,
+                       const std::function<void(const Simulation &, const char *)> &progress,
+                       Cursor                                                      &cursor)
     {
       if (cursor.past(Phase::floaters))
         return cursor.floaters_removed;
@@ -570,7 +605,11 @@ namespace cairn::dem
                 break;
               std::vector<Growth> g;
               if (rank == 0)
-                g = fill_cages(sim.gather_balls(), box(), prm.min_contacts, r0, growth_cap,
+                g = fill_cages(sim.gather_balls(),
+                               box(),
+                               prm.min_contacts,
+                               r0,
+                               growth_cap,
                                sim.parameters().max_radius / 1.01);
               else
                 sim.gather_balls();
@@ -579,8 +618,11 @@ namespace cairn::dem
               if (n == 0)
                 break;
               g.resize(n);
-              MPI_Bcast(static_cast<void *>(g.data()), static_cast<int>(n * sizeof(Growth)),
-                        MPI_BYTE, 0, sim.comm());
+              MPI_Bcast(static_cast<void *>(g.data()),
+                        static_cast<int>(n * sizeof(Growth)),
+                        MPI_BYTE,
+                        0,
+                        sim.comm());
               std::map<BallId, const Growth *> by_id;
               for (const auto &e : g)
                 by_id[e.id] = &e;
@@ -608,10 +650,9 @@ namespace cairn::dem
             }
         }
       cursor.floaters_removed =
-        prm.keep_floaters ?
-          0 :
-          sim.remove_balls(
-            [&](const Balls::Record &, int contacts) { return contacts < prm.min_contacts; });
+        prm.keep_floaters ? 0 : sim.remove_balls([&](const Balls::Record &, int contacts) {
+          return contacts < prm.min_contacts;
+        });
       return cursor.floaters_removed;
     }
 
@@ -624,7 +665,8 @@ namespace cairn::dem
      * No other ball moves. A floater pinched between two balls that overlap it (its cage no
      * larger than itself) is left as it is. Returns the number grown.
      */
-    long touch_floaters(std::vector<Balls::Record> &balls, const Container &c, int min_contacts)
+    long
+    touch_floaters(std::vector<Balls::Record> &balls, const Container &c, int min_contacts)
     {
       const double inf = std::numeric_limits<double>::infinity();
       const auto   g   = fill_cages(balls, c, min_contacts, {}, 2.0, inf, 0.0, 1e-10);
@@ -641,14 +683,18 @@ namespace cairn::dem
     }
 
     /// Every rank gets the balls of rank 0 (gathered, sorted by id), at rest.
-    std::vector<Balls::Record> gather_at_rest(const Simulation &sim)
+    std::vector<Balls::Record>
+    gather_at_rest(const Simulation &sim)
     {
       std::vector<Balls::Record> balls = sim.gather_balls();
-      unsigned long long count = balls.size();
+      unsigned long long         count = balls.size();
       MPI_Bcast(&count, 1, MPI_UNSIGNED_LONG_LONG, 0, sim.comm());
       balls.resize(count);
-      MPI_Bcast(static_cast<void *>(balls.data()), static_cast<int>(count * sizeof(Balls::Record)),
-                MPI_BYTE, 0, sim.comm());
+      MPI_Bcast(static_cast<void *>(balls.data()),
+                static_cast<int>(count * sizeof(Balls::Record)),
+                MPI_BYTE,
+                0,
+                sim.comm());
       for (auto &b : balls)
         {
           b.v      = Vec2::Zero();
@@ -660,7 +706,8 @@ namespace cairn::dem
       return balls;
     }
 
-    double mean_radius(const Simulation &sim)
+    double
+    mean_radius(const Simulation &sim)
     {
       double loc[2] = {0, double(sim.balls().n_owned)}, glob[2];
       for (std::size_t i = 0; i < sim.balls().n_owned; ++i)
@@ -690,35 +737,45 @@ namespace cairn::dem
      */
     struct RadiusServo
     {
-      Simulation                   &sim;
-      const SpecimenParameters     &prm;
-      const ContactModel           &law;
-      std::function<double()>       pressure;
-      Cursor                       &cursor; ///< where the genesis is; the servo's state
-      double                       &gain;      ///< cursor.gain
-      std::int32_t                 &last_sign; ///< cursor.last_sign
-      std::vector<double>          &history;   ///< p after each chunk of install() and relax()
+      Simulation               &sim;
+      const SpecimenParameters &prm;
+      const ContactModel       &law;
+      std::function<double()>   pressure;
+      Cursor                   &cursor;    ///< where the genesis is; the servo's state
+      double                   &gain;      ///< cursor.gain
+      std::int32_t             &last_sign; ///< cursor.last_sign
+      std::vector<double>      &history;   ///< p after each chunk of install() and relax()
 
-      RadiusServo(Simulation &s, const SpecimenParameters &p, const ContactModel &l,
-                  std::function<double()> measure, Cursor &c)
-        : sim(s), prm(p), law(l), pressure(std::move(measure)), cursor(c), gain(c.gain),
-          last_sign(c.last_sign), history(c.history)
+      RadiusServo(Simulation               &s,
+                  const SpecimenParameters &p,
+                  const ContactModel       &l,
+                  std::function<double()>   measure,
+                  Cursor                   &c)
+        : sim(s)
+        , prm(p)
+        , law(l)
+        , pressure(std::move(measure))
+        , cursor(c)
+        , gain(c.gain)
+        , last_sign(c.last_sign)
+        , history(c.history)
       {}
 
       /// The affine dp/de of the class comment, at the current contacts (0 if none): about an
       /// upper bound of the relaxed stiffness (the balls rearrange to lower the energy of an
       /// affine change; measured 0.6 to 1 of it on the jammed packings settle() unloads).
-      double affine_stiffness() const
+      double
+      affine_stiffness() const
       {
-        const double kn =
-          std::visit([](const auto &l) { return l.normal_stiffness(); }, law);
-        const double R = mean_radius(sim);
+        const double kn = std::visit([](const auto &l) { return l.normal_stiffness(); }, law);
+        const double R  = mean_radius(sim);
         return sim.diagnostics().contacts * kn * 4 * R * R / (2 * prm.width * prm.height);
       }
 
       /// Whether every radius can grow by 1 + e within the decomposition's largest radius
       /// (SimulationParameters::max_radius; not reached for sensible targets).
-      bool room_to_grow(double e) const
+      bool
+      room_to_grow(double e) const
       {
         double rmax = 0, largest = 0;
         for (std::size_t i = 0; i < sim.balls().n_owned; ++i)
@@ -727,11 +784,12 @@ namespace cairn::dem
         return largest * (1 + e) <= sim.parameters().max_radius / 1.01;
       }
 
-      void step()
+      void
+      step()
       {
-        const double p  = pressure();
-        const double K  = affine_stiffness();
-        const int sign = p < prm.isotropic_stress ? 1 : -1;
+        const double p    = pressure();
+        const double K    = affine_stiffness();
+        const int    sign = p < prm.isotropic_stress ? 1 : -1;
         gain      = sign == last_sign ? std::min(4.0, 1.5 * gain) : std::max(0.05, 0.5 * gain);
         last_sign = sign;
         double e  = 2e-3; // nothing touches: grow
@@ -744,18 +802,20 @@ namespace cairn::dem
 
       /// Mean p over the last n chunks (the measured p of a packing near jamming fluctuates by
       /// tens of per cent from chunk to chunk, above all with one ball size).
-      double recent_pressure(std::size_t n) const
+      double
+      recent_pressure(std::size_t n) const
       {
         if (history.empty())
           return pressure();
-        const std::size_t m = std::min(n, history.size());
+        const std::size_t m   = std::min(n, history.size());
         double            sum = 0;
         for (std::size_t k = history.size() - m; k < history.size(); ++k)
           sum += history[k];
         return sum / m;
       }
 
-      bool converged() const
+      bool
+      converged() const
       {
         return std::abs(history.back() / prm.isotropic_stress - 1) < prm.stress_tolerance &&
                std::abs(recent_pressure(5) / prm.isotropic_stress - 1) < prm.stress_tolerance &&
@@ -765,9 +825,10 @@ namespace cairn::dem
       /// Servo chunks of 200 steps until converged or max_steps; `phase`: which install()
       /// of the genesis this is (its safe points). A resumed genesis saved after it skips it
       /// (false: it had not converged, finish() went on to settle()).
-      bool install(std::uint64_t max_steps,
-                   const std::function<void(const Simulation &, const char *)> &progress,
-                   Phase phase)
+      bool
+      install(std::uint64_t                                                max_steps,
+              const std::function<void(const Simulation &, const char *)> &progress,
+              Phase                                                        phase)
       {
         if (cursor.past(phase))
           return false;
@@ -794,8 +855,9 @@ namespace cairn::dem
        * below 1e-3 of the target after 5 chunks); 50 chunks; or max_steps. Returns whether
        * converged; pressure() is then the p it ended with.
        */
-      bool relax(std::uint64_t max_steps,
-                 const std::function<void(const Simulation &, const char *)> &progress)
+      bool
+      relax(std::uint64_t                                                max_steps,
+            const std::function<void(const Simulation &, const char *)> &progress)
       {
         const double t      = prm.isotropic_stress;
         int          chunks = 1;
@@ -842,8 +904,9 @@ namespace cairn::dem
        * jammed at. Returns whether converged (relax()) before max_steps; false also if the
        * radii would outgrow the decomposition (SimulationParameters::max_radius).
        */
-      bool settle(std::uint64_t max_steps,
-                  const std::function<void(const Simulation &, const char *)> &progress)
+      bool
+      settle(std::uint64_t                                                max_steps,
+             const std::function<void(const Simulation &, const char *)> &progress)
       {
         const double t   = prm.isotropic_stress;
         const double aim = t * (1 + 0.5 * prm.stress_tolerance);
@@ -898,8 +961,9 @@ namespace cairn::dem
               }
             // The quasi-static unloading (pressure() is a function of the state: its first
             // q is the p above, or the p after the chunk a resumed genesis was saved at).
-            for (double q = unloading ? pressure() : 0; unloading && q > aim && sim.step() < max_steps;
-                 q        = pressure())
+            for (double q = unloading ? pressure() : 0;
+                 unloading && q > aim && sim.step() < max_steps;
+                 q = pressure())
               {
                 const double e = -std::min(0.1 * q, q - aim) / affine_stiffness();
                 sim.scale_radii(1 + e);
@@ -919,9 +983,10 @@ namespace cairn::dem
       /// bonds lock the packing in any case; farther off, settle() gets as many steps again
       /// as install() had, and if the packing is not at rest at the target by then, an error
       /// with the p it ended with.
-      void finish(std::uint64_t extra_steps,
-                  const std::function<void(const Simulation &, const char *)> &progress,
-                  const std::string &what)
+      void
+      finish(std::uint64_t                                                extra_steps,
+             const std::function<void(const Simulation &, const char *)> &progress,
+             const std::string                                           &what)
       {
         // install() up to extra_steps more steps (its bounds kept by the checkpoints).
         if (!cursor.resuming)
@@ -944,28 +1009,32 @@ namespace cairn::dem
             if (settle(max_steps + (max_steps - start), progress))
               return;
             off = std::abs(pressure() / prm.isotropic_stress - 1);
-            throw std::runtime_error(what + ": the mean stress is still " +
-                                     std::to_string(100 * off) +
-                                     " % off the isotropic stress after " +
-                                     std::to_string(sim.step()) +
-                                     " steps (raise Specimen/maximum steps or Specimen/stress "
-                                     "tolerance)");
+            throw std::runtime_error(
+              what + ": the mean stress is still " + std::to_string(100 * off) +
+              " % off the isotropic stress after " + std::to_string(sim.step()) +
+              " steps (raise Specimen/maximum steps or Specimen/stress "
+              "tolerance)");
           }
         int rank;
         MPI_Comm_rank(sim.comm(), &rank);
         if (rank == 0)
           std::printf("%s: warning: stopped with the unbalanced-force ratio %.3g and the mean "
                       "stress within %.2g %% of the target\n",
-                      what.c_str(), sim.diagnostics().unbalanced_ratio, 100 * off);
+                      what.c_str(),
+                      sim.diagnostics().unbalanced_ratio,
+                      100 * off);
       }
     };
   } // namespace
 
-  Specimen make_specimen(MPI_Comm comm, const SpecimenParameters &prm,
-                         SimulationParameters sim_prm, ContactModel ball_law,
-                         ContactModel wall_law,
-                         const std::function<void(const Simulation &, const char *)> &progress,
-                         const GenesisCheckpoints *checkpoints)
+  Specimen
+  make_specimen(MPI_Comm                                                     comm,
+                const SpecimenParameters                                    &prm,
+                SimulationParameters                                         sim_prm,
+                ContactModel                                                 ball_law,
+                ContactModel                                                 wall_law,
+                const std::function<void(const Simulation &, const char *)> &progress,
+                const GenesisCheckpoints                                    *checkpoints)
   {
     check_parameters(prm);
     const long   n = ball_count(prm);
@@ -977,10 +1046,10 @@ namespace cairn::dem
     sim_prm.local_damping = 0.7;
     sim_prm.gravity       = Vec2::Zero();
     sim_prm.time_step     = 0;
-    Domain domain;
+    Domain       domain;
     const double margin = 0.25 * std::max(prm.width, prm.height);
-    domain.lo = lo - Vec2(margin, margin);
-    domain.hi = hi + Vec2(margin, margin);
+    domain.lo           = lo - Vec2(margin, margin);
+    domain.hi           = hi + Vec2(margin, margin);
     Simulation sim(comm, domain, sim_prm, ball_law, wall_law);
     Cursor     cursor(checkpoints);
     start(sim, prm, n, initial, false, cursor, [&] {
@@ -990,9 +1059,9 @@ namespace cairn::dem
     expand(sim, initial, progress, cursor);
     // Isotropic stress by scaling the radii with the walls fixed (Potyondy & Cundall 2004,
     // step 2), on the mean of the four wall stresses. Still frictionless: a dense packing.
-    const auto &walls = sim.walls();
+    const auto  &walls = sim.walls();
     const double W = prm.width, H = prm.height;
-    auto wall_stress = [&] {
+    auto         wall_stress = [&] {
       return 0.5 * ((walls[0].normal_force() + walls[2].normal_force()) / (2 * H) +
                     (walls[1].normal_force() + walls[3].normal_force()) / (2 * W));
     };
@@ -1001,11 +1070,18 @@ namespace cairn::dem
 
     Specimen out;
     out.floaters_removed = eliminate_floaters(
-      sim, prm, [&] { return Container{lo, hi, false}; }, floater_growth_cap,
-      [&] { servo.step(); }, progress, cursor);
+      sim,
+      prm,
+      [&] {
+        return Container{lo, hi, false};
+      },
+      floater_growth_cap,
+      [&] { servo.step(); },
+      progress,
+      cursor);
     // Removing the last floaters unloads the packing a little: the stress again.
     servo.finish(prm.max_steps / 2, progress, "specimen genesis");
-    out.balls    = gather_at_rest(sim);
+    out.balls = gather_at_rest(sim);
     if (prm.keep_floaters)
       out.floaters_grown = touch_floaters(out.balls, Container{lo, hi, false}, prm.min_contacts);
     out.lo       = lo;
@@ -1023,20 +1099,24 @@ namespace cairn::dem
     /// Mean stress -tr(sigma)/2 (compression positive) of a doubly periodic cell, Love-Weber
     /// over every contact: the box of average_stress is widened by a ball diameter so that the
     /// contact points just outside the cell (pairs across its faces) are counted, once each.
-    double cell_mean_stress(const Simulation &sim, const Vec2 &lo, const Vec2 &hi, double rmax)
+    double
+    cell_mean_stress(const Simulation &sim, const Vec2 &lo, const Vec2 &hi, double rmax)
     {
-      const Vec2 m(2 * rmax, 2 * rmax);
-      const Eigen::Matrix2d s = sim.average_stress(lo - m, hi + m);
-      const Vec2   L  = hi - lo;
-      const double wide = (L.x() + 2 * m.x()) * (L.y() + 2 * m.y());
+      const Vec2            m(2 * rmax, 2 * rmax);
+      const Eigen::Matrix2d s    = sim.average_stress(lo - m, hi + m);
+      const Vec2            L    = hi - lo;
+      const double          wide = (L.x() + 2 * m.x()) * (L.y() + 2 * m.y());
       return -0.5 * s.trace() * wide / (L.x() * L.y());
     }
   } // namespace
 
-  Specimen make_periodic_specimen(MPI_Comm comm, const SpecimenParameters &prm,
-                                  SimulationParameters sim_prm, ContactModel ball_law,
-                                  const std::function<void(const Simulation &, const char *)> &progress,
-                                  const GenesisCheckpoints *checkpoints)
+  Specimen
+  make_periodic_specimen(MPI_Comm                                                     comm,
+                         const SpecimenParameters                                    &prm,
+                         SimulationParameters                                         sim_prm,
+                         ContactModel                                                 ball_law,
+                         const std::function<void(const Simulation &, const char *)> &progress,
+                         const GenesisCheckpoints                                    *checkpoints)
   {
     check_parameters(prm);
     const long   n = ball_count(prm);
@@ -1056,16 +1136,23 @@ namespace cairn::dem
     start(sim, prm, n, initial, true, cursor, [] {});
     expand(sim, initial, progress, cursor);
 
-    auto pressure = [&] { return cell_mean_stress(sim, lo, hi, sim_prm.max_radius); };
+    auto        pressure = [&] { return cell_mean_stress(sim, lo, hi, sim_prm.max_radius); };
     RadiusServo servo(sim, prm, ball_law, pressure, cursor);
     servo.install(prm.max_steps, progress, Phase::install);
     Specimen out;
     out.floaters_removed = eliminate_floaters(
-      sim, prm, [&] { return Container{lo, hi, true}; }, floater_growth_cap,
-      [&] { servo.step(); }, progress, cursor);
+      sim,
+      prm,
+      [&] {
+        return Container{lo, hi, true};
+      },
+      floater_growth_cap,
+      [&] { servo.step(); },
+      progress,
+      cursor);
     servo.finish(prm.max_steps / 2, progress, "periodic specimen genesis");
     const double p = pressure();
-    out.balls = gather_at_rest(sim);
+    out.balls      = gather_at_rest(sim);
     if (prm.keep_floaters)
       out.floaters_grown = touch_floaters(out.balls, Container{lo, hi, true}, prm.min_contacts);
     // Positions into the cell [lo, hi) (a ball may have drifted past a face since the last
@@ -1078,17 +1165,20 @@ namespace cairn::dem
           if (b.x[d] >= hi[d])
             b.x[d] = lo[d];
         }
-    out.lo          = lo;
-    out.hi          = hi;
-    out.porosity    = porosity(out.balls, lo, hi);
+    out.lo                = lo;
+    out.hi                = hi;
+    out.porosity          = porosity(out.balls, lo, hi);
     out.interior_porosity = out.porosity; // no walls: the cell is all interior
-    out.steps       = sim.step();
-    out.mean_stress = p;
+    out.steps             = sim.step();
+    out.mean_stress       = p;
     return out;
   }
 
-  std::vector<Balls::Record> tile_specimen(const Specimen &cell, const Vec2 &lo, const Vec2 &hi,
-                                           const std::function<bool(const Vec2 &)> &keep)
+  std::vector<Balls::Record>
+  tile_specimen(const Specimen                          &cell,
+                const Vec2                              &lo,
+                const Vec2                              &hi,
+                const std::function<bool(const Vec2 &)> &keep)
   {
     const Vec2 L = cell.hi - cell.lo;
     if (!(L.x() > 0 && L.y() > 0))
@@ -1105,8 +1195,9 @@ namespace cairn::dem
     std::vector<const Balls::Record *> sorted;
     for (const auto &b : cell.balls)
       sorted.push_back(&b);
-    std::sort(sorted.begin(), sorted.end(),
-              [](const Balls::Record *a, const Balls::Record *b) { return a->id < b->id; });
+    std::sort(sorted.begin(), sorted.end(), [](const Balls::Record *a, const Balls::Record *b) {
+      return a->id < b->id;
+    });
     // Copies row by row (y, then x), inside a copy by cell id: ids 0..n-1 in that order.
     std::vector<Balls::Record> out;
     for (long iy = iy0; iy <= iy1; ++iy)
@@ -1121,35 +1212,46 @@ namespace cairn::dem
               if (keep && !keep(x))
                 continue;
               Balls::Record r = *b;
-              r.x     = x;
-              r.v     = Vec2::Zero();
-              r.omega = 0;
-              r.theta = 0;
-              r.fixity = 0;
-              r.f_ext = Vec2::Zero();
-              r.id    = static_cast<BallId>(out.size());
+              r.x             = x;
+              r.v             = Vec2::Zero();
+              r.omega         = 0;
+              r.theta         = 0;
+              r.fixity        = 0;
+              r.f_ext         = Vec2::Zero();
+              r.id            = static_cast<BallId>(out.size());
               out.push_back(r);
             }
         }
     return out;
   }
 
-  void save_specimen(const std::string &path, const Specimen &s, MPI_Comm comm)
+  void
+  save_specimen(const std::string &path, const Specimen &s, MPI_Comm comm)
   {
     int rank;
     MPI_Comm_rank(comm, &rank);
     if (rank != 0)
       return;
     const std::string tmp = path + ".tmp";
-    FILE *f = std::fopen(tmp.c_str(), "w");
+    FILE             *f   = std::fopen(tmp.c_str(), "w");
     if (!f)
       throw InputError("Specimen/save to: cannot write " + path);
-    std::fprintf(f, "# cairn specimen\n# box %.17g %.17g %.17g %.17g\n", s.lo.x(), s.lo.y(),
-                 s.hi.x(), s.hi.y());
+    std::fprintf(f,
+                 "# cairn specimen\n# box %.17g %.17g %.17g %.17g\n",
+                 s.lo.x(),
+                 s.lo.y(),
+                 s.hi.x(),
+                 s.hi.y());
     std::fprintf(f, "id,x,y,radius,mass,inertia\n");
     for (const auto &b : s.balls)
-      std::fprintf(f, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g\n", static_cast<long long>(b.id),
-                   b.x.x(), b.x.y(), b.radius, b.mass, b.inertia);
+      std::fprintf(f,
+                   "%lld,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                   static_cast<long long>(b.id),
+                   b.x.x(),
+                   b.x.y(),
+                   b.radius,
+                   b.mass,
+                   b.inertia);
     // Checked: a full disk must not leave a truncated specimen behind. Rank 0 only:
     // the driver stops the other ranks (cases/driver/driver.cc, agree_on_failure).
     const bool failed = std::fflush(f) != 0 || std::ferror(f);
@@ -1163,7 +1265,8 @@ namespace cairn::dem
       throw std::runtime_error("Specimen/save to: cannot rename " + tmp + " to " + path);
   }
 
-  Specimen load_specimen(const std::string &path)
+  Specimen
+  load_specimen(const std::string &path)
   {
     std::ifstream in(path);
     if (!in)
@@ -1184,8 +1287,14 @@ namespace cairn::dem
           continue;
         Balls::Record b;
         long long     id;
-        if (std::sscanf(line.c_str(), "%lld,%lf,%lf,%lf,%lf,%lf", &id, &b.x.x(), &b.x.y(),
-                        &b.radius, &b.mass, &b.inertia) != 6)
+        if (std::sscanf(line.c_str(),
+                        "%lld,%lf,%lf,%lf,%lf,%lf",
+                        &id,
+                        &b.x.x(),
+                        &b.x.y(),
+                        &b.radius,
+                        &b.mass,
+                        &b.inertia) != 6)
           throw InputError("Specimen/load from: " + path + ": cannot read line \"" + line + "\"");
         b.id = id;
         s.balls.push_back(b);

@@ -14,24 +14,24 @@ namespace cairn::dem
   /// The PFC specimen-genesis procedure's settings (Potyondy & Cundall 2004, section 2.2).
   struct SpecimenParameters
   {
-    double        width = 0.0317, height = 0.0634; ///< container (m)
-    double        rmin = 0.27e-3, rmax = 0.45e-3;   ///< radii uniform in [rmin, rmax] (m)
-    double        density          = 2630;          ///< kg/m^3
-    double        porosity         = 0.16;          ///< target 2D porosity of the container
-    double        isotropic_stress = 0.1e6;         ///< installed by the radius servo (Pa)
-    double        stress_tolerance = 0.05;          ///< relative, on the mean stress
-    double        ratio_tolerance  = 5e-3;          ///< unbalanced-force ratio at the end
-    int           min_contacts     = 3;             ///< balls with fewer are floaters
+    double width = 0.0317, height = 0.0634; ///< container (m)
+    double rmin = 0.27e-3, rmax = 0.45e-3;  ///< radii uniform in [rmin, rmax] (m)
+    double density          = 2630;         ///< kg/m^3
+    double porosity         = 0.16;         ///< target 2D porosity of the container
+    double isotropic_stress = 0.1e6;        ///< installed by the radius servo (Pa)
+    double stress_tolerance = 0.05;         ///< relative, on the mean stress
+    double ratio_tolerance  = 5e-3;         ///< unbalanced-force ratio at the end
+    int    min_contacts     = 3;            ///< balls with fewer are floaters
     /// Floaters still floating after the growth rounds: removed (false), or kept and, once the
     /// stress is installed, each moved to the centre of its cage and grown until it touches
     /// it (true; no holes, the porosity of the jammed packing; see make_specimen).
-    bool          keep_floaters    = false;
-    std::uint64_t seed             = 1;
-    std::uint64_t max_steps        = 400000;
+    bool          keep_floaters = false;
+    std::uint64_t seed          = 1;
+    std::uint64_t max_steps     = 400000;
     /// The parameters that set the container's width and height, as its errors name them (the
     /// tunnel's and the lab's periodic cell: both Specimen/cell size).
-    std::string   width_parameter  = "Specimen/width";
-    std::string   height_parameter = "Specimen/height";
+    std::string width_parameter  = "Specimen/width";
+    std::string height_parameter = "Specimen/height";
   };
 
   /// A packed specimen: balls at rest in the box [lo, hi] that the walls enclose.
@@ -44,11 +44,11 @@ namespace cairn::dem
     double                     porosity         = 0; ///< of the box
     /// Of the central 80 % of the box (PFC's measurement region: without the looser layer
     /// along the walls).
-    double                     interior_porosity = 0;
-    std::uint64_t              steps            = 0;
+    double        interior_porosity = 0;
+    std::uint64_t steps             = 0;
     /// Pa, at the end of the genesis: the mean wall stress (walled) or the cell's Love-Weber
     /// mean stress (periodic); 0 for a loaded specimen.
-    double                     mean_stress      = 0;
+    double mean_stress = 0;
   };
 
   /**
@@ -88,11 +88,14 @@ namespace cairn::dem
    * stress cannot be installed within the steps allowed (Specimen/maximum steps).
    * `checkpoints` (optional): its safe points and resumption (GenesisCheckpoints).
    */
-  Specimen make_specimen(MPI_Comm comm, const SpecimenParameters &prm,
-                         SimulationParameters sim_prm, ContactModel ball_law,
-                         ContactModel wall_law,
-                         const std::function<void(const Simulation &, const char *)> &progress,
-                         const GenesisCheckpoints *checkpoints = nullptr);
+  Specimen
+  make_specimen(MPI_Comm                                                     comm,
+                const SpecimenParameters                                    &prm,
+                SimulationParameters                                         sim_prm,
+                ContactModel                                                 ball_law,
+                ContactModel                                                 wall_law,
+                const std::function<void(const Simulation &, const char *)> &progress,
+                const GenesisCheckpoints                                    *checkpoints = nullptr);
 
   /**
    * @brief Makes a doubly periodic cell of prm.width x prm.height the PFC way, without walls:
@@ -103,10 +106,13 @@ namespace cairn::dem
    * cell; tile_specimen copies it into specimens of any size without seams. Every rank
    * returns the same cell. `checkpoints` as for make_specimen.
    */
-  Specimen make_periodic_specimen(MPI_Comm comm, const SpecimenParameters &prm,
-                                  SimulationParameters sim_prm, ContactModel ball_law,
-                                  const std::function<void(const Simulation &, const char *)> &progress,
-                                  const GenesisCheckpoints *checkpoints = nullptr);
+  Specimen
+  make_periodic_specimen(MPI_Comm                                                     comm,
+                         const SpecimenParameters                                    &prm,
+                         SimulationParameters                                         sim_prm,
+                         ContactModel                                                 ball_law,
+                         const std::function<void(const Simulation &, const char *)> &progress,
+                         const GenesisCheckpoints *checkpoints = nullptr);
 
   /**
    * @brief Copies of a periodic cell (make_periodic_specimen) side by side to cover [lo, hi]:
@@ -115,17 +121,24 @@ namespace cairn::dem
    * bottom to top, each left to right) and then by the id in the cell. The contacts between
    * copies are exactly the cell's periodic-image contacts, so the packing has no seams.
    */
-  std::vector<Balls::Record> tile_specimen(const Specimen &cell, const Vec2 &lo, const Vec2 &hi,
-                                           const std::function<bool(const Vec2 &)> &keep);
+  std::vector<Balls::Record>
+  tile_specimen(const Specimen                          &cell,
+                const Vec2                              &lo,
+                const Vec2                              &hi,
+                const std::function<bool(const Vec2 &)> &keep);
 
   /// Writes the specimen as CSV (rank 0): header lines with the box, then id,x,y,radius,mass.
-  void save_specimen(const std::string &path, const Specimen &s, MPI_Comm comm);
+  void
+  save_specimen(const std::string &path, const Specimen &s, MPI_Comm comm);
   /// Reads a specimen written by save_specimen (every rank); InputError if missing or bad.
-  Specimen load_specimen(const std::string &path);
+  Specimen
+  load_specimen(const std::string &path);
 
   /// Void fraction of the region [lo, hi] (balls cut by its edges count in part), sampled on a
   /// 400 x 400 grid of points: within about 1e-3 of the exact area fraction.
-  double porosity_in(const std::vector<Balls::Record> &balls, const Vec2 &lo, const Vec2 &hi);
+  double
+  porosity_in(const std::vector<Balls::Record> &balls, const Vec2 &lo, const Vec2 &hi);
   /// 2D porosity of balls in a box: 1 - sum(pi R^2) / area.
-  double porosity(const std::vector<Balls::Record> &balls, const Vec2 &lo, const Vec2 &hi);
+  double
+  porosity(const std::vector<Balls::Record> &balls, const Vec2 &lo, const Vec2 &hi);
 } // namespace cairn::dem

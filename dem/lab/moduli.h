@@ -16,7 +16,8 @@ namespace cairn::dem
    * Equivalently, a uniaxial test on a plane-strain specimen measures E_2D = E / (1 - nu^2) and
    * nu_2D = nu / (1 - nu).
    */
-  inline Moduli plane_strain_moduli(const Moduli &m2d)
+  inline Moduli
+  plane_strain_moduli(const Moduli &m2d)
   {
     const double nu = m2d.poisson_ratio;
     return {m2d.youngs_modulus * (1 + 2 * nu) / ((1 + nu) * (1 + nu)), nu / (1 + nu)};

@@ -29,10 +29,10 @@ namespace cairn::test
       d.hi = -d.lo;
       dem::SimulationParameters p;
       dem::LinearLaw            law;
-      law.kn = kn;
-      law.ks = ks;
-      law.mu = 0.5;
-      sim    = std::make_unique<dem::Simulation>(MPI_COMM_WORLD, d, p, law, law);
+      law.kn         = kn;
+      law.ks         = ks;
+      law.mu         = 0.5;
+      sim            = std::make_unique<dem::Simulation>(MPI_COMM_WORLD, d, p, law, law);
       const double L = 2 * R, h = L * std::sqrt(3.0) / 2;
       const int    n = static_cast<int>(std::ceil(r_pack / h)) + 1;
       for (int j = -n; j <= n; ++j)
@@ -41,8 +41,8 @@ namespace cairn::test
             const dem::Vec2 x((i + 0.5 * (std::abs(j) % 2)) * L, (j + 0.5) * h);
             if (x.norm() <= r_pack)
               {
-                sim->add_ball(dem::Simulation::make_ball(static_cast<dem::BallId>(X.size()), x,
-                                                         R, density));
+                sim->add_ball(
+                  dem::Simulation::make_ball(static_cast<dem::BallId>(X.size()), x, R, density));
                 X.push_back(x);
               }
           }
@@ -55,7 +55,8 @@ namespace cairn::test
         }
     }
 
-    static dem::ParallelBondLaw bond()
+    static dem::ParallelBondLaw
+    bond()
     {
       dem::ParallelBondLaw b;
       b.modulus         = bond_modulus;
@@ -64,7 +65,8 @@ namespace cairn::test
     }
 
     /// REFERENCE.md 3.3: the lattice's 2D Lame constants, contact and bond springs in parallel.
-    static coupling::Lame lame(bool bonded)
+    static coupling::Lame
+    lame(bool bonded)
     {
       const auto sec = bond().section(R, R);
       return coupling::Lame::hexagonal_lattice(kn + (bonded ? sec.kn * sec.area : 0),
@@ -72,13 +74,18 @@ namespace cairn::test
     }
 
     /// Normal stiffness of a bonded pair, contact and bond (N/m): the ties' stiffness.
-    static double pair_normal_stiffness()
+    static double
+    pair_normal_stiffness()
     {
       const auto sec = bond().section(R, R);
       return kn + sec.kn * sec.area;
     }
 
     /// 1 - n of the hexagonal lattice: pi R^2 over the cell area (sqrt(3)/2) (2R)^2.
-    static double solid_fraction() { return M_PI / (2 * std::sqrt(3.0)); }
+    static double
+    solid_fraction()
+    {
+      return M_PI / (2 * std::sqrt(3.0));
+    }
   };
 } // namespace cairn::test

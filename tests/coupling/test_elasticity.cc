@@ -14,7 +14,8 @@ namespace
 {
   constexpr double tol = 1e-12;
 
-  Mat2 strain()
+  Mat2
+  strain()
   {
     Mat2 e;
     e << -3e-4, 1e-4, 1e-4, -1e-4;
@@ -100,7 +101,7 @@ TEST(PolarStress, OfTheInSituStress)
 {
   // sigma1 horizontal: at theta = 90 degrees sigma_theta (along x) is sigma1, sigma_r sigma3;
   // at 45 degrees both are the mean and tau_rtheta = (s1 - s3)/2 in magnitude.
-  const Mat2 s = in_situ_stress(20, 10, 0);
+  const Mat2 s   = in_situ_stress(20, 10, 0);
   const auto p90 = polar_stress(s, M_PI / 2), p45 = polar_stress(s, M_PI / 4);
   EXPECT_NEAR(p90[0], 10, tol * 20);
   EXPECT_NEAR(p90[1], 20, tol * 20);

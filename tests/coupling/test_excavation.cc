@@ -29,7 +29,8 @@ using dem::Vec2;
 
 namespace
 {
-  Mat2 strain()
+  Mat2
+  strain()
   {
     Mat2 e;
     e << -2e-4, 0.5e-4, 0.5e-4, -1e-4;
@@ -41,7 +42,7 @@ namespace
 
 TEST(Excavation, SupportsKeepTheRemainingBallsInEquilibrium)
 {
-  test::Lattice lattice(4.0, true);
+  test::Lattice    lattice(4.0, true);
   dem::Simulation &sim = *lattice.sim;
   sim.displace([&](const dem::Balls::Record &b) -> Vec2 { return strain() * b.x; });
   sim.refresh_forces();
@@ -68,21 +69,22 @@ TEST(Excavation, SupportsKeepTheRemainingBallsInEquilibrium)
 
 TEST(Excavation, SupportsOfTheUpperWallAgainstTheClosedForm)
 {
-  test::Lattice lattice(4.0, true);
+  test::Lattice    lattice(4.0, true);
   dem::Simulation &sim = *lattice.sim;
   sim.displace([&](const dem::Balls::Record &b) -> Vec2 { return strain() * b.x; });
   sim.refresh_forces();
-  const Opening o = excavate(sim, a, 3 * test::Lattice::R, 4 * test::Lattice::R);
+  const Opening o     = excavate(sim, a, 3 * test::Lattice::R, 4 * test::Lattice::R);
   Vec2          upper = Vec2::Zero();
   for (std::size_t k = 0; k < o.supports.ids.size(); ++k) // every rank holds them all
     if (o.supports.x[k].y() > 0)
       upper += o.supports.force[k];
   // The closed form: the pairs (u above the diameter, l below) with a ball in the opening,
   // each pushing u by -L (k_n n n^T + k_s t t^T) eps n (n the unit vector from l to u).
-  const auto   sec = test::Lattice::bond().section(test::Lattice::R, test::Lattice::R);
-  const double kn = test::Lattice::kn + sec.kn * sec.area, ks = test::Lattice::ks + sec.ks * sec.area;
-  const double L  = 2 * test::Lattice::R;
-  const Mat2   e  = strain();
+  const auto   sec      = test::Lattice::bond().section(test::Lattice::R, test::Lattice::R);
+  const double kn       = test::Lattice::kn + sec.kn * sec.area,
+               ks       = test::Lattice::ks + sec.ks * sec.area;
+  const double L        = 2 * test::Lattice::R;
+  const Mat2   e        = strain();
   Vec2         expected = Vec2::Zero();
   long         pairs    = 0;
   for (const Vec2 &Xu : lattice.X)

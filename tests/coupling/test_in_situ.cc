@@ -20,10 +20,10 @@ using namespace cairn::coupling;
 
 TEST(InSitu, StrainOfTheLatticeIsTheLameRelations)
 {
-  constexpr double    r_pack = 4.0, r_in = 3.0, r_meas = 2.8, tolerance = 5e-3;
-  test::Lattice       lattice(r_pack, true);
-  const Lame          exact = test::Lattice::lame(true);
-  OverlapParameters   op;
+  constexpr double  r_pack = 4.0, r_in = 3.0, r_meas = 2.8, tolerance = 5e-3;
+  test::Lattice     lattice(r_pack, true);
+  const Lame        exact = test::Lattice::lame(true);
+  OverlapParameters op;
   op.r_inner = r_in;
   op.r_outer = r_pack - 0.2;
   op.penalty = test::Lattice::pair_normal_stiffness(); // penalty factor 1, as the tunnel's
@@ -38,12 +38,15 @@ TEST(InSitu, StrainOfTheLatticeIsTheLameRelations)
 
   const Mat2  sigma0 = in_situ_stress(20e6, 10e6, 30);
   InSituState state;
-  state.lame.lambda = 0.7 * exact.lambda;
-  state.lame.mu     = 0.7 * exact.mu;
+  state.lame.lambda      = 0.7 * exact.lambda;
+  state.lame.mu          = 0.7 * exact.mu;
   const Mat2 sigma_start = ring_stress(*lattice.sim, r_meas); // zero: touching, unloaded
   state.sigma            = sigma_start;
   int iterations         = 0;
-  install_in_situ(zone, {sigma0, r_meas, tolerance}, sigma_start, state,
+  install_in_situ(zone,
+                  {sigma0, r_meas, tolerance},
+                  sigma_start,
+                  state,
                   [&](const InSituIteration &) { ++iterations; });
   EXPECT_GT(iterations, 1); // the soft guess needed a correction
   EXPECT_LT(relative_error(state.sigma, sigma0), tolerance);

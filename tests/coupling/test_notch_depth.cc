@@ -1,5 +1,5 @@
-// The depth of a notch read from crack records (coupling/analysis/notch_depth.h, the tunnel's depth of
-// failure) against depths worked out by hand for crack fields of known shape: cracks laid at a
+// The depth of a notch read from crack records (coupling/analysis/notch_depth.h, the tunnel's depth
+// of failure) against depths worked out by hand for crack fields of known shape: cracks laid at a
 // uniform density rho over a band of a sector (a point set of equal-area cells, so that a
 // window's count is rho times its area to within one row of cells), with a window counted as
 // failed at rho_f = rho / 4.
@@ -27,24 +27,28 @@ namespace
   constexpr int    cells_theta = 40; // cells across the sector: row spacing ~ 0.014 m at r = 13 m
 
   /// Cracks at density rho over r_lo <= r < r_hi within the sector |theta - centre| <= half.
-  void add_band(std::vector<Crack> &cracks, double r_lo, double r_hi, double centre)
+  void
+  add_band(std::vector<Crack> &cracks, double r_lo, double r_hi, double centre)
   {
-    const double d_r2 = cells_theta / (rho * half); // r^2 step of one row of cells (area = cells / rho)
+    const double d_r2 =
+      cells_theta / (rho * half); // r^2 step of one row of cells (area = cells / rho)
     for (double r2 = r_lo * r_lo + 0.5 * d_r2; r2 < r_hi * r_hi; r2 += d_r2)
       for (int i = 0; i < cells_theta; ++i)
         {
           const double t = centre - half + (i + 0.5) * 2 * half / cells_theta, r = std::sqrt(r2);
-          cracks.push_back({0, 0.0, r * std::cos(t), r * std::sin(t), 0.0, 0.0,
-                            BondFailure::tension, 0, 1});
+          cracks.push_back(
+            {0, 0.0, r * std::cos(t), r * std::sin(t), 0.0, 0.0, BondFailure::tension, 0, 1});
         }
   }
 
-  NotchDepthParameters parameters(double step)
+  NotchDepthParameters
+  parameters(double step)
   {
     return {a, a + 10, axis, half, w, step, rho_f};
   }
 
-  double expected_depth(double d, double step)
+  double
+  expected_depth(double d, double step)
   {
     const double r0 = -f * w + std::sqrt(f * f * w * w - f * w * w + d * d);
     return a + std::floor((r0 - a) / step + 1e-9) * step + w;
@@ -124,8 +128,8 @@ TEST(NotchDepth, TheTwoNotchesAndTheirSectorsApart)
   add_band(cracks, a, 13.6, axis + M_PI);
   add_band(cracks, a, 16.0, axis + M_PI / 4 + 0.01 + half);
   for (int k = 0; k < 20; ++k) // 20 cracks spread over 3 m of the crown's sector: 2.5 per m^2
-    cracks.push_back({0, 0.0, 0.1 * std::sin(0.3 * k), 14.5 + 0.15 * k, 0.0, 0.0,
-                      BondFailure::shear, 0, 1});
+    cracks.push_back(
+      {0, 0.0, 0.1 * std::sin(0.3 * k), 14.5 + 0.15 * k, 0.0, 0.0, BondFailure::shear, 0, 1});
   const auto depth = notch_depths(cracks, parameters(0.05));
   EXPECT_NEAR(depth[0], expected_depth(14.0, 0.05), 0.05 + row);
   EXPECT_NEAR(depth[1], expected_depth(13.6, 0.05), 0.05 + row);

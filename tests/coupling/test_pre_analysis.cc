@@ -16,12 +16,12 @@ TEST(PreAnalysis, IsotropicStressReachesWhereKirschFallsBelowTheLevel)
 {
   PreAnalysisInput in;
   in.radius = 10;
-  in.sigma1 = in.sigma3 = 10e6;
-  in.level  = 6e6;
-  in.margin = 2;
-  const double bound = 10 * std::sqrt(2 * 10e6 / 6e6);            // 18.257 m
-  const double last  = 10 + std::floor((bound - 10) / 0.05) * 0.05; // 18.25 m
-  const PreAnalysis pre = pre_analysis(in);
+  in.sigma1 = in.sigma3   = 10e6;
+  in.level                = 6e6;
+  in.margin               = 2;
+  const double      bound = 10 * std::sqrt(2 * 10e6 / 6e6);              // 18.257 m
+  const double      last  = 10 + std::floor((bound - 10) / 0.05) * 0.05; // 18.25 m
+  const PreAnalysis pre   = pre_analysis(in);
   EXPECT_NEAR(pre.r_in, last + 2, 1e-9);
   EXPECT_FALSE(pre.at_reach);
 }
@@ -32,8 +32,8 @@ TEST(PreAnalysis, BelowTheLevelEverywhereTheZoneIsTheOpeningAndTheMargin)
   PreAnalysisInput in;
   in.radius = 10;
   in.sigma1 = in.sigma3 = 10e6;
-  in.level  = 30e6;
-  in.margin = 2;
+  in.level              = 30e6;
+  in.margin             = 2;
   const PreAnalysis pre = pre_analysis(in);
   EXPECT_NEAR(pre.r_in, 12, 1e-12);
   EXPECT_FALSE(pre.at_reach);
@@ -44,11 +44,11 @@ TEST(PreAnalysis, AnInSituDeviatorAboveTheLevelIsCaughtAtTheReach)
   // sigma1 - sigma3 = 10 MPa far from the opening, the level 5 MPa: exceeded out to the
   // search's end, reach x a = 60 m; the farthest grid radius below 60 m is the last point.
   PreAnalysisInput in;
-  in.radius = 10;
-  in.sigma1 = 20e6;
-  in.sigma3 = 10e6;
-  in.level  = 5e6;
-  in.margin = 2;
+  in.radius             = 10;
+  in.sigma1             = 20e6;
+  in.sigma3             = 10e6;
+  in.level              = 5e6;
+  in.margin             = 2;
   const PreAnalysis pre = pre_analysis(in);
   EXPECT_TRUE(pre.at_reach);
   EXPECT_GT(pre.r_in, 60 - 0.05 + 2 - 1e-9);

@@ -36,7 +36,8 @@ using dem::Vec2;
 
 namespace
 {
-  bool root()
+  bool
+  root()
   {
     int rank = 0;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -45,14 +46,19 @@ namespace
 
   constexpr double a = 13, A = -2e-3, B = 1e-3, C = 4e-4, deg = M_PI / 180;
 
-  Vec2 imposed(const Vec2 &X)
+  Vec2
+  imposed(const Vec2 &X)
   {
     const double t = std::atan2(X.y(), X.x());
     const Vec2   er(std::cos(t), std::sin(t)), et(-std::sin(t), std::cos(t));
     return (A + B * std::cos(2 * t)) * er + C * std::sin(2 * t) * et;
   }
 
-  double expected_crown() { return A - B * std::sin(20 * deg) / (20 * std::sin(1 * deg)); }
+  double
+  expected_crown()
+  {
+    return A - B * std::sin(20 * deg) / (20 * std::sin(1 * deg));
+  }
 } // namespace
 
 TEST(WallMeasures, MeanRadialDisplacementOfAnImposedField)
@@ -93,14 +99,16 @@ TEST(WallMeasures, WallConvergenceReadsOnlyTheWallBalls)
 
 TEST(WallMeasures, SectorRingAverageOfAReferenceField)
 {
-  const test::Lattice lattice(2.0, false);
+  const test::Lattice                   lattice(2.0, false);
   const std::vector<dem::Balls::Record> none;
-  const double        theta = 0.3, r0 = 13.4, r1 = 14.2;
-  const WallStress    ws{*lattice.sim,
+  const double                          theta = 0.3, r0 = 13.4, r1 = 14.2;
+  const WallStress                      ws{*lattice.sim,
                       [&](double r, double t) { return r * std::cos(t - theta); },
-                      none, 0.1, MPI_COMM_WORLD};
-  const double h = (r1 - r0) / 20, d = 2 * deg;
-  const double radial =
+                      none,
+                      0.1,
+                      MPI_COMM_WORLD};
+  const double                          h = (r1 - r0) / 20, d = 2 * deg;
+  const double                          radial =
     ((r1 * r1 * r1 - r0 * r0 * r0) / 3 - (r1 - r0) * h * h / 12) / ((r1 * r1 - r0 * r0) / 2);
   const double angular = std::sin(11 * d / 2) / (11 * std::sin(d / 2));
   EXPECT_NEAR(ws.contact_points(theta, r0, r1).second, radial * angular, 1e-12 * r1);
@@ -113,10 +121,13 @@ TEST(WallMeasures, BallsMeasureOfAStrainedLatticeIsItsStress)
   eps << -2e-4, 0.5e-4, 0.5e-4, -1e-4;
   lattice.sim->displace([&](const dem::Balls::Record &b) -> Vec2 { return eps * b.x; });
   lattice.sim->refresh_forces();
-  const Mat2                       sigma = test::Lattice::lame(true).stress(eps);
-  const auto                       all   = lattice.sim->gather_balls();
-  const WallStress ws{*lattice.sim, [](double, double) { return 5e6; }, all,
-                      1 - test::Lattice::solid_fraction(), MPI_COMM_WORLD};
+  const Mat2       sigma = test::Lattice::lame(true).stress(eps);
+  const auto       all   = lattice.sim->gather_balls();
+  const WallStress ws{*lattice.sim,
+                      [](double, double) { return 5e6; },
+                      all,
+                      1 - test::Lattice::solid_fraction(),
+                      MPI_COMM_WORLD};
   for (const double theta : {M_PI / 2, 0.0, 0.7})
     {
       // A sector ring inside the lattice (r < 3 m), away from its outer balls.

@@ -23,16 +23,17 @@ namespace
 
   struct Values
   {
-    double        x = 0;
-    long          n = 0;
-    unsigned int  u = 0;
+    double        x    = 0;
+    long          n    = 0;
+    unsigned int  u    = 0;
     std::uint64_t seed = 0;
     bool          b = false, flag = false;
     std::string   text;
     double        from_text = 0;
   };
 
-  ParameterBlock block(Values &v)
+  ParameterBlock
+  block(Values &v)
   {
     ParameterBlock b("Outer/Inner");
     b.add("x", v.x, "0.27e-3", Double(), "a double");
@@ -42,7 +43,10 @@ namespace
     b.add("b", v.b, "false", Bool(), "a bool");
     b.add_flag("mode", v.flag, "remove", Selection("remove|keep"), "a flag", "keep");
     b.add("text", v.text, "", dealii::Patterns::Anything(), "a string");
-    b.add_text("pair", "1, 2", dealii::Patterns::Anything(), "read by a function",
+    b.add_text("pair",
+               "1, 2",
+               dealii::Patterns::Anything(),
+               "read by a function",
                [&v](const std::string &t) { v.from_text = t.size(); });
     return b;
   }
@@ -95,7 +99,7 @@ TEST(ParameterBlock, AfterParseRunsOnceTheEntriesAreRead)
   dealii::ParameterHandler prm;
   double                   a = 0, b = 0;
   std::vector<double>      seen;
-  auto make = [&] {
+  auto                     make = [&] {
     ParameterBlock s("S");
     s.add("a", a, "1e-6", Double(), "");
     s.after_parse([&] { seen.push_back(a + b); });
@@ -115,8 +119,9 @@ TEST(ParameterBlock, LeavesItsSubsectionWhenAReaderThrows)
   dealii::ParameterHandler prm;
   prm.declare_entry("top", "1", Double(), "");
   ParameterBlock throwing("A/B");
-  throwing.add_text("t", "x", dealii::Patterns::Anything(), "",
-                    [](const std::string &) { throw std::runtime_error("bad"); });
+  throwing.add_text("t", "x", dealii::Patterns::Anything(), "", [](const std::string &) {
+    throw std::runtime_error("bad");
+  });
   throwing.declare(prm);
   EXPECT_THROW(throwing.parse(prm), std::runtime_error);
   EXPECT_EQ(prm.get("top"), "1"); // back at the top level
@@ -126,7 +131,7 @@ TEST(ParameterBlock, WithoutLeavesAnEntryOut)
 {
   dealii::ParameterHandler prm;
   Values                   v;
-  v.x = 7; // what the variable held before
+  v.x              = 7; // what the variable held before
   ParameterBlock b = block(v);
   b.without("x");
   b.declare(prm);

@@ -6,11 +6,11 @@
 
 #include <gtest/gtest.h>
 
-#include "fem/elastic_far_field.h"
-#include "fem/kirsch.h"
-
 #include <cmath>
 #include <sstream>
+
+#include "fem/elastic_far_field.h"
+#include "fem/kirsch.h"
 
 using namespace dealii;
 using cairn::fem::ElasticFarField;
@@ -38,9 +38,8 @@ namespace
         const double th = 2. * pi * (0.618034 * i - std::floor(0.618034 * i));
         const double s  = (i % 7 + 0.5) / 7.;
         // radius from just outside the hole to just inside the box along th
-        const double rmax =
-          0.999 * half / std::max(std::abs(std::cos(th)), std::abs(std::sin(th)));
-        const double r = 1.001 * a + s * (rmax - 1.001 * a);
+        const double rmax = 0.999 * half / std::max(std::abs(std::cos(th)), std::abs(std::sin(th)));
+        const double r    = 1.001 * a + s * (rmax - 1.001 * a);
         p.emplace_back(r * std::cos(th), r * std::sin(th));
       }
     // the crown, the side wall (mesh vertices on the hole) and a corner
@@ -53,8 +52,11 @@ namespace
   KirschSolution
   kirsch_of(const ElasticFarFieldParameters &prm)
   {
-    return {prm.hole_radius, prm.sigma1,          prm.sigma3,
-            prm.sigma1_angle * pi / 180., prm.shear_modulus(),
+    return {prm.hole_radius,
+            prm.sigma1,
+            prm.sigma3,
+            prm.sigma1_angle * pi / 180.,
+            prm.shear_modulus(),
             prm.poisson_ratio};
   }
 } // namespace
@@ -75,8 +77,8 @@ TEST(ElasticFarField, UniformStrainIsReproducedExactly)
       ElasticFarField<2> ff(MPI_COMM_WORLD, prm);
       ff.setup();
 
-      const double g00 = 1.e-3, g01 = -4.e-4, g10 = 2.5e-4, g11 = -7.e-4;
-      const double c0 = 0.02, c1 = -0.01;
+      const double                   g00 = 1.e-3, g01 = -4.e-4, g10 = 2.5e-4, g11 = -7.e-4;
+      const double                   c0 = 0.02, c1 = -0.01;
       FunctionFromFunctionObjects<2> field(
         {[=](const Point<2> &x) { return c0 + g00 * x[0] + g01 * x[1]; },
          [=](const Point<2> &x) { return c1 + g10 * x[0] + g11 * x[1]; }});
@@ -91,24 +93,20 @@ TEST(ElasticFarField, UniformStrainIsReproducedExactly)
       const auto sigma = ff.evaluate_stress(pts);
       ASSERT_EQ(u.size(), pts.size());
 
-      const double lambda = prm.lame_lambda(), mu = prm.shear_modulus();
+      const double          lambda = prm.lame_lambda(), mu = prm.shear_modulus();
       SymmetricTensor<2, 2> eps;
       eps[0][0] = g00;
       eps[1][1] = g11;
       eps[0][1] = 0.5 * (g01 + g10);
       const SymmetricTensor<2, 2> sigma_exact =
-        prm.in_situ_stress() + lambda * trace(eps) * unit_symmetric_tensor<2>() +
-        2. * mu * eps;
+        prm.in_situ_stress() + lambda * trace(eps) * unit_symmetric_tensor<2>() + 2. * mu * eps;
       double u_scale = 0.;
       for (const auto &p : pts)
-        u_scale = std::max(u_scale, Tensor<1, 2>({field.value(p, 0),
-                                                  field.value(p, 1)})
-                                      .norm());
+        u_scale = std::max(u_scale, Tensor<1, 2>({field.value(p, 0), field.value(p, 1)}).norm());
       for (unsigned int i = 0; i < pts.size(); ++i)
         {
           const Tensor<1, 2> ue({field.value(pts[i], 0), field.value(pts[i], 1)});
-          EXPECT_LE((u[i] - ue).norm(), 1e-10 * u_scale)
-            << "Q" << degree << " point " << pts[i];
+          EXPECT_LE((u[i] - ue).norm(), 1e-10 * u_scale) << "Q" << degree << " point " << pts[i];
           EXPECT_LE((sigma[i] - sigma_exact).norm(), 1e-10 * sigma_exact.norm())
             << "Q" << degree << " point " << pts[i];
         }
@@ -215,10 +213,10 @@ TEST(ElasticFarField, KirschCrownAndSideWall)
 TEST(ElasticFarField, OneAndTwoRanksAgree)
 {
   ElasticFarFieldParameters prm;
-  prm.cells_around_hole  = 16;
-  prm.global_refinements = 1;
-  prm.relative_tolerance = 1e-12;
-  prm.sigma1_angle       = 30.;
+  prm.cells_around_hole           = 16;
+  prm.global_refinements          = 1;
+  prm.relative_tolerance          = 1e-12;
+  prm.sigma1_angle                = 30.;
   const std::vector<Point<2>> pts = sample_points(prm.hole_radius, 35., 20);
 
   ElasticFarField<2> world(MPI_COMM_WORLD, prm);
@@ -255,8 +253,7 @@ TEST(ElasticFarField, OneAndTwoRanksAgree)
 // Tolerance 1e-7 relative from the solver tolerance 1e-12 (as in (c)).
 TEST(ElasticFarField, ResolvePathIsReciprocal)
 {
-  for (const auto method :
-       {cairn::fem::SolverMethod::cg_amg, cairn::fem::SolverMethod::direct})
+  for (const auto method : {cairn::fem::SolverMethod::cg_amg, cairn::fem::SolverMethod::direct})
     {
       ElasticFarFieldParameters prm;
       prm.cells_around_hole  = 16;
@@ -298,8 +295,7 @@ TEST(ElasticFarField, ResolvePathIsReciprocal)
 // (e) Bad input gives a one-line error that starts with the parameter path.
 TEST(ElasticFarFieldParameters, BadInputIsRejected)
 {
-  const auto expect_error = [](const ElasticFarFieldParameters &p,
-                               const std::string               &path) {
+  const auto expect_error = [](const ElasticFarFieldParameters &p, const std::string &path) {
     try
       {
         p.validate();
@@ -313,7 +309,7 @@ TEST(ElasticFarFieldParameters, BadInputIsRejected)
   ElasticFarFieldParameters p;
   p.hole_radius = 40.;
   expect_error(p, "Geometry/hole radius");
-  p             = {};
+  p                = {};
   p.youngs_modulus = -1.;
   expect_error(p, "Material/Young's modulus");
   p               = {};

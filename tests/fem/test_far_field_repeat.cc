@@ -7,15 +7,14 @@
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
-
-#include "fem/elastic_far_field.h"
-
 #include <petscvec.h>
 
 #include <cmath>
 #include <cstring>
 #include <sstream>
 #include <vector>
+
+#include "fem/elastic_far_field.h"
 
 using namespace dealii;
 namespace fem = cairn::fem;
@@ -68,9 +67,12 @@ namespace
   /// 4000 points in the band with springs and two sets of forces; point i goes to rank
   /// i % nranks (as balls are split over the ranks).
   void
-  band_problem(const unsigned int rank, const unsigned int nranks,
-               std::vector<Point<2>> &points, std::vector<double> &k,
-               std::vector<Tensor<1, 2>> &f1, std::vector<Tensor<1, 2>> &f2)
+  band_problem(const unsigned int         rank,
+               const unsigned int         nranks,
+               std::vector<Point<2>>     &points,
+               std::vector<double>       &k,
+               std::vector<Tensor<1, 2>> &f1,
+               std::vector<Tensor<1, 2>> &f2)
   {
     for (unsigned int i = 0; i < 4000; ++i)
       if (i % nranks == rank)
@@ -89,9 +91,9 @@ namespace
 
   struct Round
   {
-    std::vector<double>                  unit_rhs, rhs, x1, x2;
-    std::vector<SymmetricTensor<2, 2>>   stress;
-    std::vector<Tensor<1, 2>>            displacement;
+    std::vector<double>                unit_rhs, rhs, x1, x2;
+    std::vector<SymmetricTensor<2, 2>> stress;
+    std::vector<Tensor<1, 2>>          displacement;
   };
 } // namespace
 
@@ -131,7 +133,7 @@ TEST(ElasticFarField, DirectSolveIsBitwiseRepeatable)
       fe.add_point_forces(points, f1, rhs);
       r.rhs = owned_values(rhs);
       fe.solve(rhs, x);
-      r.x1 = owned_values(x);
+      r.x1                      = owned_values(x);
       fem::LA::MPI::Vector rhs2 = fe.make_rhs();
       fe.add_point_forces(points, f2, rhs2);
       fe.solve(rhs2, x);
@@ -144,12 +146,13 @@ TEST(ElasticFarField, DirectSolveIsBitwiseRepeatable)
   for (unsigned int round = 1; round < rounds.size(); ++round)
     {
       const Round &a = rounds[0], &b = rounds[round];
-      const int    same[6] = {same_bits(a.unit_rhs, b.unit_rhs), same_bits(a.rhs, b.rhs),
-                              same_bits(a.x1, b.x1),             same_bits(a.x2, b.x2),
+      const int    same[6] = {same_bits(a.unit_rhs, b.unit_rhs),
+                              same_bits(a.rhs, b.rhs),
+                              same_bits(a.x1, b.x1),
+                              same_bits(a.x2, b.x2),
                               same_bits(a.stress, b.stress),
                               same_bits(a.displacement, b.displacement)};
-      const char  *what[6] = {"unit rhs", "rhs", "solution", "re-solve",
-                              "stress", "displacement"};
+      const char  *what[6] = {"unit rhs", "rhs", "solution", "re-solve", "stress", "displacement"};
       for (unsigned int i = 0; i < 6; ++i)
         EXPECT_EQ(Utilities::MPI::min(same[i], MPI_COMM_WORLD), 1)
           << what[i] << " of round " << round << " differs from round 0";
@@ -162,12 +165,14 @@ TEST(ElasticFarField, DirectSolveIsBitwiseRepeatable)
 // re-solve, must agree bit for bit (on 1 rank the two runs are the same program).
 TEST(ElasticFarField, DirectSolveIsRankIndependent)
 {
-  const unsigned int rank   = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
-  const unsigned int nranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
-  const fem::ElasticFarFieldParameters fp = band_far_field();
+  const unsigned int                   rank   = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  const unsigned int                   nranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+  const fem::ElasticFarFieldParameters fp     = band_far_field();
   std::ostringstream                   quiet;
 
-  const auto run = [&](MPI_Comm comm, const unsigned int r, const unsigned int n,
+  const auto run = [&](MPI_Comm                     comm,
+                       const unsigned int           r,
+                       const unsigned int           n,
                        const std::vector<Point<2>> &at) {
     std::vector<Point<2>>     points;
     std::vector<double>       k;
@@ -177,13 +182,13 @@ TEST(ElasticFarField, DirectSolveIsRankIndependent)
     fe.set_point_springs(points, k);
     fe.setup();
     fe.assemble();
-    Round out;
+    Round                out;
     fem::LA::MPI::Vector rhs(fe.unit_rhs()), x = fe.make_rhs();
     fe.add_point_forces(points, f1, rhs);
     fe.solve(rhs, x);
     fe.set_solution(x);
-    out.stress       = fe.evaluate_stress(at);
-    out.displacement = fe.evaluate_displacement(at);
+    out.stress                = fe.evaluate_stress(at);
+    out.displacement          = fe.evaluate_displacement(at);
     fem::LA::MPI::Vector rhs2 = fe.make_rhs();
     fe.add_point_forces(points, f2, rhs2);
     fe.solve(rhs2, x);

@@ -7,7 +7,8 @@
 namespace cairn::dem::test
 {
   /// The square [-h, h]^2.
-  inline Domain box(double h)
+  inline Domain
+  box(double h)
   {
     Domain d;
     d.lo = Vec2(-h, -h);
@@ -15,7 +16,8 @@ namespace cairn::dem::test
     return d;
   }
 
-  inline LinearLaw linear_law(double kn, double ks, double mu)
+  inline LinearLaw
+  linear_law(double kn, double ks, double mu)
   {
     LinearLaw l;
     l.kn = kn;
@@ -29,7 +31,8 @@ namespace cairn::dem::test
   {
     Wall floor, lid, left, right;
   };
-  inline SquareWalls square_walls(double h)
+  inline SquareWalls
+  square_walls(double h)
   {
     SquareWalls w;
     w.floor.p0 = Vec2(-h, -h), w.floor.p1 = Vec2(h, -h);
@@ -39,14 +42,16 @@ namespace cairn::dem::test
     return w;
   }
   /// Adds them in the order floor, lid, left, right (wall ids 0 to 3).
-  inline void add_walls(Simulation &sim, const SquareWalls &w)
+  inline void
+  add_walls(Simulation &sim, const SquareWalls &w)
   {
     for (const auto &wall : {w.floor, w.lid, w.left, w.right})
       sim.add_wall(wall);
   }
 
   /// No local damping, time step dt: the balls of a test of one bond move only as prescribed.
-  inline SimulationParameters undamped(double dt)
+  inline SimulationParameters
+  undamped(double dt)
   {
     SimulationParameters p;
     p.local_damping = 0;
@@ -60,13 +65,15 @@ namespace cairn::dem::test
   {
     Balls::Record a, b;
   };
-  inline BallPair ball_pair(double R, double gap, double density = 2700)
+  inline BallPair
+  ball_pair(double R, double gap, double density = 2700)
   {
     return {Simulation::make_ball(0, Vec2(-R - gap / 2, 0), R, density),
             Simulation::make_ball(1, Vec2(R + gap / 2, 0), R, density)};
   }
   /// The pair added to `sim`, which is then set up.
-  inline void add_pair(Simulation &sim, const BallPair &pair)
+  inline void
+  add_pair(Simulation &sim, const BallPair &pair)
   {
     sim.add_ball(pair.a);
     sim.add_ball(pair.b);

@@ -3,7 +3,8 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
-int main(int argc, char **argv)
+int
+main(int argc, char **argv)
 {
   MPI_Init(&argc, &argv);
   ::testing::InitGoogleTest(&argc, argv);

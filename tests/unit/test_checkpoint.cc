@@ -19,11 +19,16 @@ using namespace cairn::dem::test;
 
 namespace
 {
-  LinearLaw linear(double k) { return linear_law(k, k, 0.5); }
+  LinearLaw
+  linear(double k)
+  {
+    return linear_law(k, k, 0.5);
+  }
 
   /// The message of the GuardError that `f` throws ("" if none).
   template <typename F>
-  std::string guard_message(F f)
+  std::string
+  guard_message(F f)
   {
     try
       {
@@ -37,15 +42,18 @@ namespace
   }
 
   /// A dense random gas in a walled box: a servo lid, gravity, energy tracking.
-  void build_gas(Simulation &sim)
+  void
+  build_gas(Simulation &sim)
   {
     Random rng(7);
     BallId id = 0;
     for (int iy = 0; iy < 14; ++iy)
       for (int ix = 0; ix < 14; ++ix)
         {
-          auto b = Simulation::make_ball(id++, Vec2(-0.65 + 0.1 * ix, -0.65 + 0.1 * iy),
-                                         rng.uniform(0.03, 0.049), 2000);
+          auto b  = Simulation::make_ball(id++,
+                                         Vec2(-0.65 + 0.1 * ix, -0.65 + 0.1 * iy),
+                                         rng.uniform(0.03, 0.049),
+                                         2000);
           b.v     = Vec2(rng.uniform(-1, 1), rng.uniform(-1, 1));
           b.omega = rng.uniform(-5, 5);
           sim.add_ball(b);
@@ -57,7 +65,8 @@ namespace
     add_walls(sim, walls);
   }
 
-  SimulationParameters gas_parameters()
+  SimulationParameters
+  gas_parameters()
   {
     SimulationParameters p;
     p.gravity        = Vec2(0, -9.81);
@@ -68,7 +77,8 @@ namespace
     return p;
   }
 
-  void expect_same(const Simulation &a, const Simulation &b)
+  void
+  expect_same(const Simulation &a, const Simulation &b)
   {
     const auto ra = a.gather_balls(), rb = b.gather_balls();
     ASSERT_EQ(ra.size(), rb.size());
@@ -81,9 +91,8 @@ namespace
         EXPECT_EQ(std::memcmp(&ra[k].theta, &rb[k].theta, sizeof(double)), 0);
       }
     EXPECT_EQ(a.step(), b.step());
-    EXPECT_EQ(std::memcmp(&a.diagnostics().damping_work, &b.diagnostics().damping_work,
-                          sizeof(double)),
-              0);
+    EXPECT_EQ(
+      std::memcmp(&a.diagnostics().damping_work, &b.diagnostics().damping_work, sizeof(double)), 0);
     EXPECT_EQ(a.diagnostics().kinetic_energy, b.diagnostics().kinetic_energy);
     EXPECT_EQ(a.diagnostics().strain_energy, b.diagnostics().strain_energy);
     EXPECT_EQ(a.rebuilds(), b.rebuilds());
@@ -93,7 +102,8 @@ namespace
   }
 
   /// Runs 3000 steps uninterrupted and 1300 + checkpoint + (a new engine) 1700, compares.
-  void check_resume(const ContactModel &law)
+  void
+  check_resume(const ContactModel &law)
   {
     const auto p = gas_parameters();
     Simulation whole(MPI_COMM_WORLD, box(1), p, law, law);
@@ -148,8 +158,8 @@ TEST(Guards, LargeMoveStopsTheRun)
   SimulationParameters p;
   p.time_step = 1e-4;
   Simulation sim(MPI_COMM_WORLD, box(10), p, linear(1e6), linear(1e6));
-  auto b = Simulation::make_ball(3, Vec2(0, 0), 0.01, 1000);
-  b.v    = Vec2(100, 0);
+  auto       b = Simulation::make_ball(3, Vec2(0, 0), 0.01, 1000);
+  b.v          = Vec2(100, 0);
   sim.add_ball(b);
   sim.setup();
   const std::string m = guard_message([&] { sim.cycle(1); });
@@ -212,18 +222,21 @@ TEST(Guards, ModerateOverlapRuns)
   EXPECT_EQ(guard_message([&] { sim.cycle(1); }), "");
 }
 
-TEST(Checkpoint, ResumeIsBitwiseIdenticalLinear) { check_resume(linear(2e6)); }
+TEST(Checkpoint, ResumeIsBitwiseIdenticalLinear)
+{
+  check_resume(linear(2e6));
+}
 
 TEST(Checkpoint, ResumeIsBitwiseIdenticalKelvin)
 {
-  check_resume(KelvinLaw({2e6, 2e6, 2e3}, {2e6, 2e6, 2e3}, 0.5,
-                         ViscoelasticIntegrator::exponential));
+  check_resume(
+    KelvinLaw({2e6, 2e6, 2e3}, {2e6, 2e6, 2e3}, 0.5, ViscoelasticIntegrator::exponential));
 }
 
 TEST(Checkpoint, ResumeIsBitwiseIdenticalBurgers)
 {
-  check_resume(BurgersLaw({2e6, 2e6, 2e3, 1e9}, {2e6, 2e6, 2e3, 1e9}, 0.5,
-                          ViscoelasticIntegrator::trapezoidal));
+  check_resume(BurgersLaw(
+    {2e6, 2e6, 2e3, 1e9}, {2e6, 2e6, 2e3, 1e9}, 0.5, ViscoelasticIntegrator::trapezoidal));
 }
 
 TEST(Checkpoint, RefusesAnotherContactLaw)

@@ -24,7 +24,8 @@ namespace
   constexpr double kn = 1e9, ks = 5e8, mu = 0.5;
   constexpr double A = 2 * R; // strength section, lambda = 1, unit thickness
 
-  double coarse()
+  double
+  coarse()
   {
     int size;
     MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -35,12 +36,13 @@ namespace
   {
     long        steps = -1; ///< increments applied when the bond broke
     BondFailure mode  = BondFailure::none;
-    Vec2        f_before;   ///< force on ball b in the step before the break
-    Vec2        f_after;    ///< ... 5000 steps after it
+    Vec2        f_before; ///< force on ball b in the step before the break
+    Vec2        f_after;  ///< ... 5000 steps after it
   };
 
   /// Two balls overlapping by u0, bonded; b moves with vb, both spin with omega.
-  BondRun run(const Vec2 &vb, double omega, long max_steps)
+  BondRun
+  run(const Vec2 &vb, double omega, long max_steps)
   {
     const LinearLaw law = linear_law(kn, ks, mu);
     Simulation      sim(MPI_COMM_WORLD, box(2), undamped(dt), law, law);
@@ -55,7 +57,7 @@ namespace
     EXPECT_EQ(sim.install_contact_bonds(1.0, s, 0.0), 1);
     EXPECT_TRUE(sim.contact_bonds());
     BondRun r;
-    Vec2 last = Vec2::Zero();
+    Vec2    last = Vec2::Zero();
     for (long k = 0; k < max_steps; ++k)
       {
         sim.cycle(1);
@@ -65,9 +67,9 @@ namespace
       }
     r.f_before = last;
     sim.cycle(5000);
-    r.f_after = sim.contact_force(1);
+    r.f_after         = sim.contact_force(1);
     const auto cracks = sim.gather_cracks();
-    int rank;
+    int        rank;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     long buf[2] = {-1, 0};
     if (rank == 0 && cracks.size() == 1)
@@ -86,9 +88,9 @@ TEST(ContactBond, CarriesTensionAndBreaksAtTheNormalStrength)
 {
   // F_n starts at kn u0 (the contact's force) and falls by kn v dt per step; failure when
   // -F_n = sigma_c A: n* = ceil((sigma_c A + kn u0) / (kn v dt)).
-  const double v   = 1e-3 * coarse();
-  const double inc = kn * v * dt;
-  const long   n   = static_cast<long>(std::ceil((sigma_c * A + kn * u0) / inc));
+  const double  v   = 1e-3 * coarse();
+  const double  inc = kn * v * dt;
+  const long    n   = static_cast<long>(std::ceil((sigma_c * A + kn * u0) / inc));
   const BondRun r   = run(Vec2(v, 0), 0, 2 * n);
   EXPECT_EQ(r.mode, BondFailure::tension);
   EXPECT_LE(std::abs(r.steps - n), 1);
@@ -105,9 +107,9 @@ TEST(ContactBond, CarriesShearBeyondFrictionAndBreaksAtTheShearStrength)
   // Both balls spin the same way: du_s = -omega (d_a + d_b) dt with d_a + d_b = 2 R - u0,
   // the overlap stays u0. F_s grows by ks omega (2 R - u0) dt per step, far beyond
   // mu kn u0 = 5e3 N (no slip while bonded); failure when |F_s| = tau_c A.
-  const double w   = 1e-3 * coarse();
-  const double inc = ks * w * (2 * R - u0) * dt;
-  const long   n   = static_cast<long>(std::ceil(tau_c * A / inc));
+  const double  w   = 1e-3 * coarse();
+  const double  inc = ks * w * (2 * R - u0) * dt;
+  const long    n   = static_cast<long>(std::ceil(tau_c * A / inc));
   const BondRun r   = run(Vec2::Zero(), w, 2 * n);
   EXPECT_EQ(r.mode, BondFailure::shear);
   EXPECT_LE(std::abs(r.steps - n), 1);

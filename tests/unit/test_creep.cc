@@ -16,7 +16,8 @@ using namespace cairn::dem;
 namespace
 {
   /// Creep compliance of the Burgers chain times F (cm = 0: generalized Kelvin, no C_m term).
-  double creep(const ViscoelasticUnit &u, double f, double t)
+  double
+  creep(const ViscoelasticUnit &u, double f, double t)
   {
     return f / u.km + f / u.kk * (1.0 - std::exp(-u.kk * t / u.ck)) + f * t * u.inv_cm;
   }
@@ -32,8 +33,8 @@ TEST(Creep, KelvinChainUnderConstantForceIsExactForAnyStep)
   // chain). The end must be at F j(t) after every step. The Kelvin unit's update is the exact
   // semigroup u_k(t + h) = F/K_k + (u_k - F/K_k) exp(-K_k h/C_k): only round-off, a few ulp
   // per step over 9 steps; 1e-13 relative.
-  const ViscoelasticUnit u  = ViscoelasticUnit::kelvin(1e7, 2e7, 2e9); // t_r = C_k/K_k = 100 s
-  const double           tr = u.ck / u.kk, F = 1e3;
+  const ViscoelasticUnit    u  = ViscoelasticUnit::kelvin(1e7, 2e7, 2e9); // t_r = C_k/K_k = 100 s
+  const double              tr = u.ck / u.kk, F = 1e3;
   KelvinContactState::Chain s{F, 0.0}; // instantaneous elastic state
   double                    t = 0, end = F / u.km;
   for (const double h : steps_over_tr)
@@ -54,8 +55,8 @@ TEST(Creep, BurgersChainUnderConstantForceIsExactForAnyStep)
 {
   // The same for the Burgers chain: the dashpot's creep F h/C_m is exact for constant force.
   // 1e-13 relative as above.
-  const ViscoelasticUnit u  = ViscoelasticUnit::burgers(1e7, 5e6, 5e8, 1e12); // C_m/K_m = 1e5 s
-  const double           tr = u.ck / u.kk, F = -2e3; // a shear chain pushed the other way
+  const ViscoelasticUnit  u  = ViscoelasticUnit::burgers(1e7, 5e6, 5e8, 1e12); // C_m/K_m = 1e5 s
+  const double            tr = u.ck / u.kk, F = -2e3; // a shear chain pushed the other way
   ViscoelasticUnit::State s = ViscoelasticUnit::instantaneous(F);
   double                  t = 0;
   for (const double h : steps_over_tr)
@@ -132,9 +133,9 @@ TEST(Creep, BallOnAWallCreepsAsItsTwoChains)
   SimulationParameters p;
   p.local_damping = 0.7;
   const KelvinParameters n{1e7, 5e6, 5e14}, s{5e6, 1e7, 2e14}; // t_r 1e8 s, 2e7 s
-  const KelvinLaw law(n, s, 10.0, ViscoelasticIntegrator::exponential);
-  Simulation      sim(MPI_COMM_WORLD, test::box(1), p, law, law);
-  Wall            floor;
+  const KelvinLaw        law(n, s, 10.0, ViscoelasticIntegrator::exponential);
+  Simulation             sim(MPI_COMM_WORLD, test::box(1), p, law, law);
+  Wall                   floor;
   floor.p0 = Vec2(-1, 0);
   floor.p1 = Vec2(1, 0);
   sim.add_wall(floor);
@@ -169,6 +170,7 @@ TEST(Creep, BallOnAWallCreepsAsItsTwoChains)
     }
   // the time is the creep steps' and the explicit steps' (at a constant explicit step);
   // round-off of the sums of ~1e4 terms: 1e-12 relative
-  EXPECT_NEAR(sim.time(), stepper.state().creep_time + sim.step() * sim.time_step(),
+  EXPECT_NEAR(sim.time(),
+              stepper.state().creep_time + sim.step() * sim.time_step(),
               1e-12 * sim.time());
 }

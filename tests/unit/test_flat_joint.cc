@@ -21,7 +21,8 @@ namespace
 {
   constexpr double R = 0.5, kn = 1e9, ks = 5e8, l = 0.5;
 
-  FlatJointLaw law(double mu = 0.0, double phi = 0.0)
+  FlatJointLaw
+  law(double mu = 0.0, double phi = 0.0)
   {
     FlatJointLaw f;
     f.modulus           = kn * (R + R);
@@ -34,7 +35,8 @@ namespace
   }
 
   /// A new interface installed at zero overlap with the given strengths (std 0).
-  FlatJointLaw::State install(const FlatJointLaw &f, double sigma_b, double c_b)
+  FlatJointLaw::State
+  install(const FlatJointLaw &f, double sigma_b, double c_b)
   {
     BondStrengths s;
     s.tensile_mean = sigma_b;
@@ -47,14 +49,20 @@ namespace
   {
     std::vector<BondBreak> cracks;
     std::vector<long>      crack_steps;
-    bool                   gone = false;
+    bool                   gone      = false;
     long                   gone_step = -1;
   };
 
   /// Applies `n` steps; overlap(k) and the increments of step k (1-based).
   template <typename Overlap>
-  Steps run(const FlatJointLaw &f, FlatJointLaw::State &st, long n, Overlap overlap,
-            double du_n, double du_s, double dtheta)
+  Steps
+  run(const FlatJointLaw  &f,
+      FlatJointLaw::State &st,
+      long                 n,
+      Overlap              overlap,
+      double               du_n,
+      double               du_s,
+      double               dtheta)
   {
     const auto sec = f.section(R, R);
     Steps      out;
@@ -71,7 +79,11 @@ namespace
     return out;
   }
 
-  double rel(double scale) { return 1e-12 * std::abs(scale); }
+  double
+  rel(double scale)
+  {
+    return 1e-12 * std::abs(scale);
+  }
 } // namespace
 
 TEST(FlatJoint, SectionAndStiffness)
@@ -94,12 +106,14 @@ TEST(FlatJoint, PureTensionBreaksBothElementsAtTheTensileStrength)
 {
   const auto f  = law();
   auto       st = install(f, 1.95e5, 1e9);
-  auto       r  = run(f, st, 10, [](long k) { return -1e-5 * k; }, -1e-5, 0, 0);
+  auto       r  = run(
+    f, st, 10, [](long k) { return -1e-5 * k; }, -1e-5, 0, 0);
   EXPECT_FALSE(r.gone);
   EXPECT_NEAR(st.fn, -kn * 1e-4, rel(1e5));
   EXPECT_NEAR(st.m, 0, rel(1e4));
   EXPECT_EQ(st.bonded_elements(2), 2);
-  r = run(f, st, 100, [](long k) { return -1e-4 - 1e-5 * k; }, -1e-5, 0, 0);
+  r = run(
+    f, st, 100, [](long k) { return -1e-4 - 1e-5 * k; }, -1e-5, 0, 0);
   ASSERT_EQ(r.cracks.size(), 2u);
   for (std::size_t c = 0; c < 2; ++c)
     {
@@ -125,11 +139,13 @@ TEST(FlatJoint, PureShearBreaksAtTheCohesion)
 {
   const auto f  = law(0.5, 0.5);
   auto       st = install(f, 1e9, 0.975e5);
-  auto       r  = run(f, st, 19, [](long) { return 0.0; }, 0, 1e-5, 0);
+  auto       r  = run(
+    f, st, 19, [](long) { return 0.0; }, 0, 1e-5, 0);
   EXPECT_TRUE(r.cracks.empty());
   EXPECT_NEAR(st.fs, -2 * 2500.0 * 19, rel(1e5));
   EXPECT_NEAR(st.fn, 0, rel(1e5));
-  r = run(f, st, 5, [](long) { return 0.0; }, 0, 1e-5, 0);
+  r = run(
+    f, st, 5, [](long) { return 0.0; }, 0, 1e-5, 0);
   ASSERT_EQ(r.cracks.size(), 2u);
   EXPECT_EQ(r.crack_steps[0], 1);
   EXPECT_EQ(r.cracks[0].mode, BondFailure::shear);
@@ -145,7 +161,8 @@ TEST(FlatJoint, CompressionRaisesTheShearStrengthByTanPhi)
 {
   const auto f  = law(0.5, M_PI / 4);
   auto       st = install(f, 1e9, 0.975e5);
-  auto       r  = run(f, st, 30, [](long) { return 1e-5; }, 0, 1e-5, 0);
+  auto       r  = run(
+    f, st, 30, [](long) { return 1e-5; }, 0, 1e-5, 0);
   ASSERT_EQ(r.cracks.size(), 2u);
   EXPECT_EQ(r.crack_steps[0], 22);
   EXPECT_EQ(r.crack_steps[1], 22);
@@ -162,17 +179,20 @@ TEST(FlatJoint, CompressionRaisesTheShearStrengthByTanPhi)
 // = 1/12 m^3. The largest tension is at x = -0.5 in element 0, k_n theta / 2: with sigma_b =
 // 0.975e5 Pa it breaks at theta = 2e-4 (step 20), alone; element 1 is in compression
 // (g >= 0) and stays. Then element 0 (open) carries nothing and element 1 its compression:
-// F_n = k_n int_0^0.5 theta x dx = k_n theta / 8, M = -k_n int_0^0.5 theta x^2 dx = -k_n theta / 24.
+// F_n = k_n int_0^0.5 theta x dx = k_n theta / 8, M = -k_n int_0^0.5 theta x^2 dx = -k_n theta
+// / 24.
 TEST(FlatJoint, BendingOpensOneEndFirst)
 {
   const auto f  = law();
   auto       st = install(f, 0.975e5, 1e9);
-  auto       r  = run(f, st, 19, [](long) { return 0.0; }, 0, 0, 1e-5);
+  auto       r  = run(
+    f, st, 19, [](long) { return 0.0; }, 0, 0, 1e-5);
   EXPECT_TRUE(r.cracks.empty());
   const double th19 = 19e-5;
   EXPECT_NEAR(st.fn, 0, rel(kn * th19));
   EXPECT_NEAR(st.m, -kn * th19 / 12, rel(kn * th19));
-  r = run(f, st, 1, [](long) { return 0.0; }, 0, 0, 1e-5);
+  r = run(
+    f, st, 1, [](long) { return 0.0; }, 0, 0, 1e-5);
   ASSERT_EQ(r.cracks.size(), 1u);
   EXPECT_EQ(r.cracks[0].mode, BondFailure::tension);
   EXPECT_DOUBLE_EQ(r.cracks[0].offset, -0.25);
@@ -183,7 +203,8 @@ TEST(FlatJoint, BendingOpensOneEndFirst)
   EXPECT_NEAR(st.fn, kn * th / 8, rel(kn * th));
   EXPECT_NEAR(st.m, -kn * th / 24, rel(kn * th));
   // further bending never puts element 1 in tension: no more cracks
-  r = run(f, st, 100, [](long) { return 0.0; }, 0, 0, 1e-5);
+  r = run(
+    f, st, 100, [](long) { return 0.0; }, 0, 0, 1e-5);
   EXPECT_TRUE(r.cracks.empty());
   EXPECT_FALSE(r.gone);
 }
@@ -194,15 +215,17 @@ TEST(FlatJoint, BendingOpensOneEndFirst)
 // F_n = k_n * 1 m * u = 1e4 N, centred: M = 0.
 TEST(FlatJoint, PartlyBrokenInterfaceCarriesTensionOnlyWhereBonded)
 {
-  const auto f  = law(0.5);
-  auto       st = install(f, 1e9, 1e9);
+  const auto f         = law(0.5);
+  auto       st        = install(f, 1e9, 1e9);
   st.element[0].bonded = 0;
-  auto r = run(f, st, 1, [](long) { return -1e-5; }, -1e-5, 0, 0);
+  auto r               = run(
+    f, st, 1, [](long) { return -1e-5; }, -1e-5, 0, 0);
   EXPECT_TRUE(r.cracks.empty());
   EXPECT_FALSE(r.gone); // element 1 still bonded
   EXPECT_NEAR(st.fn, -5000, rel(5000));
   EXPECT_NEAR(st.m, 1250, rel(5000));
-  r = run(f, st, 1, [](long) { return 1e-5; }, 2e-5, 0, 0);
+  r = run(
+    f, st, 1, [](long) { return 1e-5; }, 2e-5, 0, 0);
   EXPECT_NEAR(st.fn, 1e4, rel(1e4));
   EXPECT_NEAR(st.m, 0, rel(1e4));
 }
@@ -214,20 +237,24 @@ TEST(FlatJoint, PartlyBrokenInterfaceCarriesTensionOnlyWhereBonded)
 // unloads elastically (+1000 N per element per step) from the limit.
 TEST(FlatJoint, BrokenInterfaceSlidesAtCoulomb)
 {
-  const auto f  = law(0.5);
-  auto       st = install(f, 1e9, 1e9);
+  const auto f         = law(0.5);
+  auto       st        = install(f, 1e9, 1e9);
   st.element[0].bonded = st.element[1].bonded = 0;
-  run(f, st, 2, [](long) { return 1e-5; }, 0, 4e-6, 0);
+  run(
+    f, st, 2, [](long) { return 1e-5; }, 0, 4e-6, 0);
   EXPECT_NEAR(st.fn, 1e4, rel(1e4));
   EXPECT_NEAR(st.fs, -4000, rel(1e4));
-  auto r = run(f, st, 5, [](long) { return 1e-5; }, 0, 4e-6, 0);
+  auto r = run(
+    f, st, 5, [](long) { return 1e-5; }, 0, 4e-6, 0);
   EXPECT_NEAR(st.fs, -5000, rel(1e4));
   EXPECT_NEAR(st.element[0].fs, -2500, rel(1e4));
   EXPECT_FALSE(r.gone);
-  run(f, st, 1, [](long) { return 1e-5; }, 0, -4e-6, 0);
+  run(
+    f, st, 1, [](long) { return 1e-5; }, 0, -4e-6, 0);
   EXPECT_NEAR(st.fs, -3000, rel(1e4));
   // open the interface (no load left): it is gone
-  r = run(f, st, 1, [](long) { return -1e-6; }, -1.1e-5, 0, 0);
+  r = run(
+    f, st, 1, [](long) { return -1e-6; }, -1.1e-5, 0, 0);
   EXPECT_TRUE(r.gone);
   EXPECT_EQ(st.fn, 0);
   EXPECT_EQ(st.fs, 0);
@@ -242,13 +269,15 @@ TEST(FlatJoint, BrokenInterfaceSlidesAtCoulomb)
 // (worked on the whole interface, independent of the split into elements).
 TEST(FlatJoint, BrokenInterfaceUnderCompressionResistsRotation)
 {
-  const auto f  = law(0.5);
-  auto       st = install(f, 1e9, 1e9);
+  const auto f         = law(0.5);
+  auto       st        = install(f, 1e9, 1e9);
   st.element[0].bonded = st.element[1].bonded = 0;
-  auto r = run(f, st, 1, [](long) { return 1e-5; }, 1e-5, 0, 1e-5);
+  auto r                                      = run(
+    f, st, 1, [](long) { return 1e-5; }, 1e-5, 0, 1e-5);
   EXPECT_NEAR(st.fn, 1e4, rel(1e4));
   EXPECT_NEAR(st.m, -kn * 1e-5 / 12, rel(1e4));
-  r = run(f, st, 1, [](long) { return 1e-5; }, 0, 0, 3e-5);
+  r = run(
+    f, st, 1, [](long) { return 1e-5; }, 0, 0, 3e-5);
   EXPECT_NEAR(st.theta, 4e-5, 1e-18);
   EXPECT_NEAR(st.fn, 11250, rel(1e4));
   EXPECT_NEAR(st.m, -2812.5, rel(1e4));
@@ -287,20 +316,20 @@ TEST(FlatJoint, SlitFractionInstallsElementsUnbonded)
 // within one step's increment k_n A v dt (1e-4 of the strength load here; 100 times coarser
 // on several ranks); two cracks at (x_c, +-0.1), each 0.2 m long. (c) The interface is then
 // gone and the pair, apart, a plain contact: no force.
+#include <mpi.h>
+
 #include "dem/simulation.h"
 #include "fixtures.h"
-
-#include <mpi.h>
 
 TEST(FlatJoint, InTheEngineReplacesTheContactAndCracksPerElement)
 {
   int size;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  const double coarse = size > 1 ? 100.0 : 1.0;
+  const double     coarse = size > 1 ? 100.0 : 1.0;
   constexpr double Rb = 0.2, u0 = 1e-5, dt = 1e-5, sigma_b = 1e6;
-  const LinearLaw contact = test::linear_law(1e9, 5e8, 0.5);
-  Simulation      sim(MPI_COMM_WORLD, test::box(2), test::undamped(dt), contact, contact);
-  test::BallPair  pair = test::ball_pair(Rb, -u0);
+  const LinearLaw  contact = test::linear_law(1e9, 5e8, 0.5);
+  Simulation       sim(MPI_COMM_WORLD, test::box(2), test::undamped(dt), contact, contact);
+  test::BallPair   pair = test::ball_pair(Rb, -u0);
   pair.a.fixity = pair.b.fixity = dof_all;
   test::add_pair(sim, pair);
   FlatJointLaw fj;

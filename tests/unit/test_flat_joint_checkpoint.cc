@@ -22,7 +22,8 @@ using namespace cairn::dem::test;
 namespace
 {
 
-  SimulationParameters parameters()
+  SimulationParameters
+  parameters()
   {
     SimulationParameters p;
     p.gravity       = Vec2(0, -9.81);
@@ -31,18 +32,23 @@ namespace
     return p;
   }
 
-  LinearLaw contact() { return linear_law(1e6, 5e5, 0.5); }
+  LinearLaw
+  contact()
+  {
+    return linear_law(1e6, 5e5, 0.5);
+  }
 
   /// 10 x 10 touching balls of radius 0.05 m, random velocities, four walls; flat joints.
-  void build(Simulation &sim)
+  void
+  build(Simulation &sim)
   {
     Random rng(11);
     BallId id = 0;
     for (int iy = 0; iy < 10; ++iy)
       for (int ix = 0; ix < 10; ++ix)
         {
-          auto b  = Simulation::make_ball(id++, Vec2(-0.45 + 0.1 * ix, -0.45 + 0.1 * iy), 0.05,
-                                          2000);
+          auto b =
+            Simulation::make_ball(id++, Vec2(-0.45 + 0.1 * ix, -0.45 + 0.1 * iy), 0.05, 2000);
           b.v     = Vec2(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05));
           b.omega = rng.uniform(-0.5, 0.5);
           sim.add_ball(b);
@@ -50,7 +56,8 @@ namespace
     add_walls(sim, square_walls(0.75));
   }
 
-  void bond(Simulation &sim)
+  void
+  bond(Simulation &sim)
   {
     FlatJointLaw fj;
     fj.modulus         = 1e6;

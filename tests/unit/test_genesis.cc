@@ -18,7 +18,8 @@ namespace
 {
   constexpr double kn = 2e10; // N/m, the seed material's contact stiffness
 
-  SpecimenParameters cell_parameters()
+  SpecimenParameters
+  cell_parameters()
   {
     // The seed material's radii (uniform in [0.16, 0.24] m) in a 6 m x 5 m cell: ~200 balls.
     SpecimenParameters p;
@@ -35,28 +36,34 @@ namespace
   }
 
   /// One cell for all tests (genesis is the slow part).
-  const Specimen &cell()
+  const Specimen &
+  cell()
   {
     static const Specimen s = [] {
       LinearLaw law;
       law.kn = kn;
       law.ks = kn;
       law.mu = 0.5;
-      return make_periodic_specimen(MPI_COMM_WORLD, cell_parameters(), SimulationParameters{},
-                                    law, [](const Simulation &, const char *) {});
+      return make_periodic_specimen(MPI_COMM_WORLD,
+                                    cell_parameters(),
+                                    SimulationParameters{},
+                                    law,
+                                    [](const Simulation &, const char *) {});
     }();
     return s;
   }
 
   /// Shift (in cell lengths) of the minimum image of b - a, and the image difference.
-  Vec2 image(const Vec2 &d, const Vec2 &L, int &sx, int &sy)
+  Vec2
+  image(const Vec2 &d, const Vec2 &L, int &sx, int &sy)
   {
     sx = int(std::round(d.x() / L.x()));
     sy = int(std::round(d.y() / L.y()));
     return Vec2(d.x() - sx * L.x(), d.y() - sy * L.y());
   }
 
-  bool touching(const Balls::Record &a, const Balls::Record &b, const Vec2 &d)
+  bool
+  touching(const Balls::Record &a, const Balls::Record &b, const Vec2 &d)
   {
     const double r = a.radius + b.radius;
     return d.squaredNorm() < r * r;
@@ -77,7 +84,7 @@ TEST(PeriodicGenesis, ReachesPorosityAndStress)
     }
   // Independent Love-Weber mean stress of the returned cell: p = (1/2A) sum_c |d| f_n with
   // f_n = k_n overlap (frictionless genesis: no shear force), every pair once by minimum image.
-  const Vec2 L = s.hi - s.lo;
+  const Vec2 L   = s.hi - s.lo;
   double     sum = 0;
   for (std::size_t i = 0; i < s.balls.size(); ++i)
     for (std::size_t j = i + 1; j < s.balls.size(); ++j)
@@ -88,12 +95,16 @@ TEST(PeriodicGenesis, ReachesPorosityAndStress)
           sum += d.norm() * kn * (s.balls[i].radius + s.balls[j].radius - d.norm());
       }
   const double mean_stress = sum / (2 * L.x() * L.y());
-  int rank;
+  int          rank;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0)
     std::printf("periodic cell: %zu balls, porosity %.4f, mean stress %.4g Pa (engine %.4g), "
                 "%ld floaters removed, %llu steps\n",
-                s.balls.size(), s.porosity, mean_stress, s.mean_stress, s.floaters_removed,
+                s.balls.size(),
+                s.porosity,
+                mean_stress,
+                s.mean_stress,
+                s.floaters_removed,
                 static_cast<unsigned long long>(s.steps));
   // The genesis stops when the mean stress is within Specimen/stress tolerance (5 %) of the
   // target; it accepts up to twice that with a warning.
@@ -118,10 +129,10 @@ TEST(PeriodicGenesis, ReachesPorosityAndStress)
 
 TEST(PeriodicGenesis, TilingHasNoSeams)
 {
-  const Specimen &s = cell();
-  const Vec2      L = s.hi - s.lo;
-  const auto      tiled = tile_specimen(s, s.lo, s.lo + 2 * L, {});
-  const std::size_t n = s.balls.size();
+  const Specimen   &s     = cell();
+  const Vec2        L     = s.hi - s.lo;
+  const auto        tiled = tile_specimen(s, s.lo, s.lo + 2 * L, {});
+  const std::size_t n     = s.balls.size();
   ASSERT_EQ(tiled.size(), 4 * n);
   std::set<BallId> ids;
   for (const auto &b : tiled)
@@ -133,7 +144,7 @@ TEST(PeriodicGenesis, TilingHasNoSeams)
   // The cell's touching pairs by their image shift (sx, sy): in a 2 x 2 tiling a pair with
   // shift s has (2 - |sx|)(2 - |sy|) copies, those with sx != 0 cross the vertical seam, those
   // with sy != 0 the horizontal one. Counts must be equal exactly.
-  long expect_total = 0, expect_vertical = 0, expect_horizontal = 0, across_faces = 0;
+  long             expect_total = 0, expect_vertical = 0, expect_horizontal = 0, across_faces = 0;
   std::vector<int> coordination(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j)
@@ -150,8 +161,8 @@ TEST(PeriodicGenesis, TilingHasNoSeams)
         across_faces += sx != 0 || sy != 0;
       }
   ASSERT_GT(across_faces, 10); // the check below would be empty otherwise
-  const Vec2 mid = s.lo + L;
-  long       total = 0, vertical = 0, horizontal = 0;
+  const Vec2       mid   = s.lo + L;
+  long             total = 0, vertical = 0, horizontal = 0;
   std::vector<int> tiled_coordination(tiled.size(), 0);
   for (std::size_t i = 0; i < tiled.size(); ++i)
     for (std::size_t j = i + 1; j < tiled.size(); ++j)
@@ -193,8 +204,8 @@ TEST(PeriodicGenesis, TileKeepsACutOut)
 {
   const Specimen &s = cell();
   const Vec2      c(7, 4);
-  const auto      disc = tile_specimen(s, Vec2(1, -2), Vec2(13, 10),
-                                       [&](const Vec2 &x) { return (x - c).norm() < 5; });
+  const auto      disc =
+    tile_specimen(s, Vec2(1, -2), Vec2(13, 10), [&](const Vec2 &x) { return (x - c).norm() < 5; });
   // Area pi 25 at porosity ~0.16 of balls of mean R^2 = 0.0403 m^2: ~165 balls.
   EXPECT_GT(disc.size(), 120u);
   for (std::size_t k = 0; k < disc.size(); ++k)
@@ -203,8 +214,8 @@ TEST(PeriodicGenesis, TileKeepsACutOut)
       EXPECT_LT((disc[k].x - c).norm(), 5);
     }
   // Deterministic: the same call gives the same balls.
-  const auto again = tile_specimen(s, Vec2(1, -2), Vec2(13, 10),
-                                   [&](const Vec2 &x) { return (x - c).norm() < 5; });
+  const auto again =
+    tile_specimen(s, Vec2(1, -2), Vec2(13, 10), [&](const Vec2 &x) { return (x - c).norm() < 5; });
   ASSERT_EQ(again.size(), disc.size());
   for (std::size_t k = 0; k < disc.size(); ++k)
     EXPECT_EQ(again[k].x, disc[k].x);
@@ -228,27 +239,26 @@ TEST(PeriodicGenesis, KeptFloatersTouchTheirCages)
   SpecimenParameters p = cell_parameters();
   p.keep_floaters      = true;
   LinearLaw law;
-  law.kn = kn;
-  law.ks = kn;
-  law.mu = 0.5;
-  const Specimen k =
-    make_periodic_specimen(MPI_COMM_WORLD, p, SimulationParameters{}, law,
-                           [](const Simulation &, const char *) {});
+  law.kn           = kn;
+  law.ks           = kn;
+  law.mu           = 0.5;
+  const Specimen k = make_periodic_specimen(
+    MPI_COMM_WORLD, p, SimulationParameters{}, law, [](const Simulation &, const char *) {});
   const Specimen &r = cell();
   ASSERT_GT(r.floaters_removed, 0) << "the cell has no floaters: the check below is empty";
   EXPECT_EQ(k.floaters_removed, 0);
   EXPECT_EQ(k.balls.size(), r.balls.size() + r.floaters_removed);
   EXPECT_GT(k.floaters_grown, 0);
   // A gap of 1e-8 R_min (the cage centre is found to 1e-10 R; bond gaps are far wider).
-  const double gap = 1e-8 * p.rmin;
-  const Vec2   L   = k.hi - k.lo;
+  const double     gap = 1e-8 * p.rmin;
+  const Vec2       L   = k.hi - k.lo;
   std::vector<int> near(k.balls.size(), 0), pinching(k.balls.size(), 0);
   double           sum = 0;
   for (std::size_t i = 0; i < k.balls.size(); ++i)
     for (std::size_t j = i + 1; j < k.balls.size(); ++j)
       {
-        int        sx, sy;
-        const Vec2 d = image(k.balls[j].x - k.balls[i].x, L, sx, sy);
+        int          sx, sy;
+        const Vec2   d = image(k.balls[j].x - k.balls[i].x, L, sx, sy);
         const double g = d.norm() - k.balls[i].radius - k.balls[j].radius;
         if (g < gap)
           ++near[i], ++near[j];

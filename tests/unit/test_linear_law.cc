@@ -13,7 +13,7 @@ TEST(LinearLaw, NormalForceIsStiffnessTimesOverlap)
   law.ks = 1e8;
   law.mu = 0.5;
   LinearLaw::State s;
-  const auto f = law.compute(ContactKinematics{1e-3, 0, 0, 1e-5}, s);
+  const auto       f = law.compute(ContactKinematics{1e-3, 0, 0, 1e-5}, s);
   EXPECT_DOUBLE_EQ(f.fn, 2e5);
   EXPECT_DOUBLE_EQ(f.fs, 0);
 }
@@ -25,7 +25,7 @@ TEST(LinearLaw, ShearIsIncrementalAndCappedByCoulomb)
   law.ks = 1e8;
   law.mu = 0.5;
   LinearLaw::State s;
-  const double overlap = 1e-3; // F_n = 1e5 N, cap 5e4 N
+  const double     overlap = 1e-3; // F_n = 1e5 N, cap 5e4 N
   // Elastic: F_s = -k_s sum(du).
   for (int k = 0; k < 4; ++k)
     law.compute(ContactKinematics{overlap, 0, 1e-4, 1e-5}, s);
@@ -39,7 +39,8 @@ TEST(LinearLaw, ShearIsIncrementalAndCappedByCoulomb)
   EXPECT_NEAR(f.fs, -3e4, 1e-6);
   // Energy: 1/2 k_n u^2 + F_s^2 / (2 k_s).
   EXPECT_NEAR(law.stored_energy(ContactKinematics{overlap, 0, 0, 0}, s),
-              0.5 * 1e8 * 1e-6 + 9e8 / 2e8, 1e-9);
+              0.5 * 1e8 * 1e-6 + 9e8 / 2e8,
+              1e-9);
 }
 
 // Slip dissipation (hard case 5): a contact loaded past the Coulomb limit and then sheared at
@@ -53,11 +54,11 @@ TEST(LinearLaw, SlipWorkIsFrictionTimesSlip)
   law.ks = 1e8;
   law.mu = 0.5;
   LinearLaw::State s;
-  const double overlap = 1e-3, du = 1e-4; // cap 5e4 N = k_s x 5e-4 m: 5 elastic steps
-  double       slip = 0;
+  const double     overlap = 1e-3, du = 1e-4; // cap 5e4 N = k_s x 5e-4 m: 5 elastic steps
+  double           slip = 0;
   for (int k = 0; k < 20; ++k)
     {
-      const LinearLaw::State before = s;
+      const LinearLaw::State  before = s;
       const ContactKinematics kin{overlap, 0, du, 1e-5};
       law.compute(kin, s);
       const double w = law.slip_work(kin, before, s);

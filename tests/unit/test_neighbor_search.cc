@@ -12,7 +12,8 @@ using namespace cairn::dem;
 
 namespace
 {
-  Balls random_balls(std::size_t n, double rmin, double rmax, double L, std::uint64_t seed)
+  Balls
+  random_balls(std::size_t n, double rmin, double rmax, double L, std::uint64_t seed)
   {
     Random rng(seed);
     Balls  b;
@@ -29,7 +30,8 @@ namespace
     return b;
   }
 
-  bool same_pairs(const std::vector<CandidatePair> &a, const std::vector<CandidatePair> &b)
+  bool
+  same_pairs(const std::vector<CandidatePair> &a, const std::vector<CandidatePair> &b)
   {
     if (a.size() != b.size())
       return false;
@@ -44,8 +46,8 @@ TEST(NeighborSearch, MatchesBruteForceWithRadiusRatio10)
 {
   int rank;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  Balls b = random_balls(1500, 0.01, 0.1, 4.0, 11);
-  const double skin = 0.01;
+  Balls                      b    = random_balls(1500, 0.01, 0.1, 4.0, 11);
+  const double               skin = 0.01;
   std::vector<CandidatePair> fast, slow;
   find_pairs(b, skin, 2 * 0.1 + skin, fast);
   find_pairs_brute_force(b, skin, slow);
@@ -60,11 +62,11 @@ TEST(NeighborSearch, PeriodicImagesFindPairsAcrossTheSeam)
   Domain d;
   d.hi       = Vec2(3.0, 2.0);
   d.periodic = {{true, true}};
-  Balls b = random_balls(400, 0.02, 0.08, 2.0, 5);
+  Balls b    = random_balls(400, 0.02, 0.08, 2.0, 5);
   for (auto &x : b.x)
     x.x() *= 1.5;
-  const double skin = 0.01, reach = 2 * 0.08 + skin;
-  MPI_Comm self = MPI_COMM_SELF;
+  const double  skin = 0.01, reach = 2 * 0.08 + skin;
+  MPI_Comm      self = MPI_COMM_SELF;
   Decomposition dec(self, d, reach);
   dec.build_ghosts(b);
   std::vector<CandidatePair> pairs;
@@ -96,15 +98,15 @@ TEST(NeighborSearch, PeriodicImagesFindPairsAcrossTheSeam)
 // The pairs are still exactly the brute-force ones.
 TEST(NeighborSearch, FarAwayBallDoesNotBlowUpTheGrid)
 {
-  Balls b = random_balls(200, 1e-3, 2e-3, 0.05, 5);
+  Balls         b = random_balls(200, 1e-3, 2e-3, 0.05, 5);
   Balls::Record far;
   far.id     = 999999;
   far.x      = Vec2(1e12, -1e12);
   far.radius = 1e-3;
   far.mass = far.inertia = 1;
   b.push_back(far);
-  b.n_owned = b.size();
-  const double skin = 2e-4;
+  b.n_owned                       = b.size();
+  const double               skin = 2e-4;
   std::vector<CandidatePair> fast, slow;
   find_pairs(b, skin, 2 * 2e-3 + skin, fast); // uncapped: 2.5e14 x 2.5e14 cells
   find_pairs_brute_force(b, skin, slow);

@@ -26,7 +26,8 @@ namespace
   };
 
   /// Two bonded balls; b gets velocity vb and spins omega_b, a spins omega_a.
-  Result run(const Vec2 &vb, double omega_a, double omega_b, long max_steps)
+  Result
+  run(const Vec2 &vb, double omega_a, double omega_b, long max_steps)
   {
     const LinearLaw law = linear_law(1e8, 1e8, 0.5);
     Simulation      sim(MPI_COMM_WORLD, box(2), undamped(dt), law, law);
@@ -52,7 +53,7 @@ namespace
           break;
       }
     const auto cracks = sim.gather_cracks();
-    int rank;
+    int        rank;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     if (rank == 0 && cracks.size() == 1)
       {
@@ -68,7 +69,8 @@ namespace
   const double kn = E / (2 * R), ks = kn / 2.0;
 
   /// Load increments are 100 times coarser on several ranks (each step costs messages there).
-  double coarse()
+  double
+  coarse()
   {
     int size;
     MPI_Comm_size(MPI_COMM_WORLD, &size);

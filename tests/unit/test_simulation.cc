@@ -23,14 +23,14 @@ TEST(Simulation, FreeFlightIsExactUnderGravity)
   p.local_damping = 0;
   p.time_step     = 1e-4;
   Simulation sim(MPI_COMM_WORLD, box(10), p, linear_law(1e6, 1e6, 0.5), linear_law(1e6, 1e6, 0.5));
-  auto b = Simulation::make_ball(0, Vec2(0, 5), 0.1, 1000);
-  b.v    = Vec2(1, 0);
+  auto       b = Simulation::make_ball(0, Vec2(0, 5), 0.1, 1000);
+  b.v          = Vec2(1, 0);
   sim.add_ball(b);
   sim.setup();
   const int n = 1000;
   sim.cycle(n);
   const auto all = sim.gather_balls();
-  int rank;
+  int        rank;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0)
     {
@@ -53,8 +53,7 @@ TEST(Simulation, CriticalStepIsPfcEstimate)
   sim.add_ball(Simulation::make_ball(1, Vec2(0.199, 0), 0.1, 1000));
   sim.setup();
   const double m = 1000 * M_PI * 0.01;
-  EXPECT_NEAR(sim.critical_time_step(), std::min(std::sqrt(m / 5e6), std::sqrt(m / 2e6)),
-              1e-15);
+  EXPECT_NEAR(sim.critical_time_step(), std::min(std::sqrt(m / 5e6), std::sqrt(m / 2e6)), 1e-15);
   EXPECT_NEAR(sim.time_step(), 0.8 * sim.critical_time_step(), 1e-15);
 }
 
@@ -79,9 +78,8 @@ TEST(Simulation, RefusesWhatAUserGetsWrong)
   }
   SimulationParameters bad;
   bad.local_damping = 1.2;
-  EXPECT_THROW(
-    Simulation(MPI_COMM_WORLD, box(1), bad, linear_law(1, 1, 0), linear_law(1, 1, 0)),
-    InputError);
+  EXPECT_THROW(Simulation(MPI_COMM_WORLD, box(1), bad, linear_law(1, 1, 0), linear_law(1, 1, 0)),
+               InputError);
 }
 
 TEST(Simulation, RemovalKeepingHistoryRemovesExactlyThePredicatesBalls)
@@ -96,7 +94,7 @@ TEST(Simulation, RemovalKeepingHistoryRemovesExactlyThePredicatesBalls)
   SimulationParameters p;
   p.time_step = 1e-4;
   Simulation sim(MPI_COMM_WORLD, box(10), p, linear_law(1e6, 1e6, 0.5), linear_law(1e6, 1e6, 0.5));
-  BallId id = 0;
+  BallId     id = 0;
   for (int i = 0; i < 40; ++i)
     for (int j = 0; j < 40; ++j)
       sim.add_ball(Simulation::make_ball(id++, Vec2(-3.7 + 0.19 * i, -3.7 + 0.19 * j), 0.1, 1000));
@@ -108,7 +106,7 @@ TEST(Simulation, RemovalKeepingHistoryRemovesExactlyThePredicatesBalls)
   for (const auto &b : sim.gather_balls())
     if (!gone(b, 0))
       expected.insert(b.id);
-  const long removed = sim.remove_balls(gone, true);
+  const long       removed = sim.remove_balls(gone, true);
   std::set<BallId> kept;
   for (const auto &b : sim.gather_balls())
     kept.insert(b.id);
@@ -134,9 +132,9 @@ TEST(Simulation, DisplaceAndRefreshKeepEachBallsVelocityAcrossAMigration)
   p.time_step     = 1e-3;
   p.local_damping = 0;
   Simulation sim(MPI_COMM_WORLD, box(10), p, linear_law(1e6, 1e6, 0.5), linear_law(1e6, 1e6, 0.5));
-  auto vel = [](BallId id) { return Vec2(0.01 * double(id), -0.02 * double(id % 7)); };
-  auto spin = [](BallId id) { return 0.1 * double(id % 5) - 0.2; };
-  BallId id = 0;
+  auto       vel  = [](BallId id) { return Vec2(0.01 * double(id), -0.02 * double(id % 7)); };
+  auto       spin = [](BallId id) { return 0.1 * double(id % 5) - 0.2; };
+  BallId     id   = 0;
   for (int i = 0; i < 12; ++i)
     for (int j = 0; j < 12; ++j, ++id)
       {
@@ -183,12 +181,12 @@ TEST(Simulation, BallStressOfAUniformlyCompressedLatticeDoesNotAliasWithTheRegio
   // case where a contact-point average holds two rows or three against the same area). On 2
   // ranks the strip's balls and pairs straddle the subdomain boundary. Tolerance 1e-9: the
   // sums' fixed-point quantum is 2^-40 of the largest term, the forces are exact.
-  const double R = 0.1, L = 2 * R * (1 - 1e-3), kn = 1e9, h = L * std::sqrt(3.0) / 2;
+  const double         R = 0.1, L = 2 * R * (1 - 1e-3), kn = 1e9, h = L * std::sqrt(3.0) / 2;
   SimulationParameters p;
   p.local_damping = 0;
   p.time_step     = 1e-6;
-  Simulation sim(MPI_COMM_WORLD, box(3), p, linear_law(kn, 0.5 * kn, 0.5),
-                 linear_law(kn, 0.5 * kn, 0.5));
+  Simulation sim(
+    MPI_COMM_WORLD, box(3), p, linear_law(kn, 0.5 * kn, 0.5), linear_law(kn, 0.5 * kn, 0.5));
   BallId id = 0;
   for (int k = -10; k <= 10; ++k)
     for (int i = -10; i <= 10; ++i)
@@ -200,9 +198,8 @@ TEST(Simulation, BallStressOfAUniformlyCompressedLatticeDoesNotAliasWithTheRegio
   for (int o = 0; o < 7; ++o)
     {
       const double y0 = -1.15 * h + o * h / 7, y1 = y0 + 2.3 * h;
-      const auto   bs = sim.ball_stress([&](const Vec2 &x) {
-        return x.y() >= y0 && x.y() < y1 && std::abs(x.x()) < 5 * L;
-      });
+      const auto   bs = sim.ball_stress(
+        [&](const Vec2 &x) { return x.y() >= y0 && x.y() < y1 && std::abs(x.x()) < 5 * L; });
       ASSERT_GT(bs.volume, 0);
       const Eigen::Matrix2d s = solid * bs.moment / bs.volume;
       EXPECT_NEAR(s(0, 0) / sigma, 1, 1e-9) << "offset " << o;

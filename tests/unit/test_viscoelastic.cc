@@ -2,14 +2,13 @@
 // REFERENCE.md 2.2 (and an independent Eigen matrix exponential for Burgers relaxation).
 // Every tolerance is stated and justified next to its check.
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
-
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <limits>
-#include <cmath>
 #include <vector>
 
 #include "dem/contact/viscoelastic.h"
@@ -18,18 +17,20 @@ using namespace cairn::dem;
 
 namespace
 {
-  constexpr auto trap = ViscoelasticIntegrator::trapezoidal;
-  constexpr auto expo = ViscoelasticIntegrator::exponential;
+  constexpr auto   trap = ViscoelasticIntegrator::trapezoidal;
+  constexpr auto   expo = ViscoelasticIntegrator::exponential;
   constexpr double kInf = std::numeric_limits<double>::infinity();
 
   /// Relaxation of the generalized Kelvin chain, REFERENCE.md 2.2.
-  double kelvin_relaxation(double km, double kk, double ck, double u0, double t)
+  double
+  kelvin_relaxation(double km, double kk, double ck, double u0, double t)
   {
     return u0 * (km * kk / (km + kk) + km * km / (km + kk) * std::exp(-t * (km + kk) / ck));
   }
 
   /// Creep of the Burgers chain (cm = inf: generalized Kelvin), REFERENCE.md 2.2.
-  double creep(double km, double kk, double ck, double cm, double f0, double t)
+  double
+  creep(double km, double kk, double ck, double cm, double f0, double t)
   {
     return f0 / km + f0 / kk * (1.0 - std::exp(-kk * t / ck)) +
            (std::isinf(cm) ? 0.0 : f0 * t / cm);
@@ -43,20 +44,26 @@ namespace
   /// Imposes overlap u0 and shear displacement us0 at t = 0 (fresh contact), holds them for
   /// [0, T], and returns the max relative error of f_n and f_s against the closed form.
   template <class Law>
-  RelaxationError relax_kelvin(const Law &law, const KelvinParameters &n, const KelvinParameters &s,
-                               double u0, double us0, double dt, double T)
+  RelaxationError
+  relax_kelvin(const Law              &law,
+               const KelvinParameters &n,
+               const KelvinParameters &s,
+               double                  u0,
+               double                  us0,
+               double                  dt,
+               double                  T)
   {
     typename Law::State st;
     RelaxationError     e;
     const int           steps = static_cast<int>(std::lround(T / dt));
     for (int i = 0; i <= steps; ++i)
       {
-        const double t = i * dt;
-        const auto   f = law.compute({u0, 0.0, i == 0 ? us0 : 0.0, dt}, st);
+        const double t  = i * dt;
+        const auto   f  = law.compute({u0, 0.0, i == 0 ? us0 : 0.0, dt}, st);
         const double fn = kelvin_relaxation(n.km, n.kk, n.ck, u0, t);
         const double fs = -kelvin_relaxation(s.km, s.kk, s.ck, us0, t); // f_s opposes u_s
-        e.normal = std::max(e.normal, std::abs(f.fn - fn) / std::abs(fn));
-        e.shear  = std::max(e.shear, std::abs(f.fs - fs) / std::abs(fs));
+        e.normal        = std::max(e.normal, std::abs(f.fn - fn) / std::abs(fn));
+        e.shear         = std::max(e.shear, std::abs(f.fs - fs) / std::abs(fs));
       }
     return e;
   }
@@ -101,9 +108,9 @@ TEST(Viscoelastic, SeedRelaxationNormalAndShear)
 TEST(Viscoelastic, FreshContactIsInstantaneousElastic)
 {
   // t = 0 of the analytic solution: F = K_m u0, Kelvin unit unstrained (exact arithmetic).
-  const KelvinLaw law({2e7, 3e8, 1e6}, {5e6, 1e7, 1e5}, 0.5, expo, seed_dt);
+  const KelvinLaw  law({2e7, 3e8, 1e6}, {5e6, 1e7, 1e5}, 0.5, expo, seed_dt);
   KelvinLaw::State st;
-  const auto f = law.compute({0.01, 0.0, 1e-3, seed_dt}, st);
+  const auto       f = law.compute({0.01, 0.0, 1e-3, seed_dt}, st);
   EXPECT_DOUBLE_EQ(f.fn, 2e7 * 0.01);
   EXPECT_DOUBLE_EQ(f.fs, -5e6 * 1e-3);
   EXPECT_EQ(st.normal.uk, 0.0);
@@ -124,7 +131,7 @@ TEST(Viscoelastic, RelaxationAnyStiffnessRatio)
         for (auto integ : {trap, expo})
           {
             const KelvinLaw law(p, p, 10.0, integ, dt);
-            const auto      e = relax_kelvin(law, p, p, 0.01, 0.003, dt, 5 * tau);
+            const auto      e   = relax_kelvin(law, p, p, 0.01, 0.003, dt, 5 * tau);
             const double    tol = integ == trap ? 1e-3 : 1e-12;
             EXPECT_LT(e.normal, tol) << "ratio " << ratio << " ck " << ck;
             EXPECT_LT(e.shear, tol) << "ratio " << ratio << " ck " << ck;
@@ -136,7 +143,7 @@ TEST(Viscoelastic, RelaxationWithoutPrecomputedStep)
 {
   // compute() with a dt other than the precomputed one recomputes the coefficients: same result
   // (bit for bit: same arithmetic).
-  const KelvinLaw a(seed, seed, 10.0, expo, seed_dt), b(seed, seed, 10.0, expo);
+  const KelvinLaw  a(seed, seed, 10.0, expo, seed_dt), b(seed, seed, 10.0, expo);
   KelvinLaw::State sa, sb;
   for (int i = 0; i < 100; ++i)
     {
@@ -154,14 +161,15 @@ namespace
   /// f_n = F0 (f_n is affine in the overlap while the chain is attached, so two trial
   /// evaluations find it exactly). Returns the max relative error of the overlap.
   template <class Law>
-  double creep_through_compute(const Law &law, double f0, double cm, double dt, double T)
+  double
+  creep_through_compute(const Law &law, double f0, double cm, double dt, double T)
   {
     const auto         &n = law.normal;
     typename Law::State st;
     double              u = f0 / n.km;
     law.compute({u, 0.0, 0.0, dt}, st); // fresh: f = K_m u0 = F0
-    double     err   = 0.0;
-    const int  steps = static_cast<int>(std::lround(T / dt));
+    double    err   = 0.0;
+    const int steps = static_cast<int>(std::lround(T / dt));
     for (int i = 1; i <= steps; ++i)
       {
         auto         sa = st, sb = st;
@@ -208,8 +216,8 @@ TEST(Viscoelastic, CreepUnderPrescribedForceIsExact)
   // the exponential integrator: round-off only (1e-12 over 5000 steps).
   for (double cm : {kInf, 1e8})
     {
-      const auto unit = std::isinf(cm) ? ViscoelasticUnit::kelvin(1e7, 1e7, 1e7)
-                                       : ViscoelasticUnit::burgers(1e7, 1e7, 1e7, cm);
+      const auto unit = std::isinf(cm) ? ViscoelasticUnit::kelvin(1e7, 1e7, 1e7) :
+                                         ViscoelasticUnit::burgers(1e7, 1e7, 1e7, cm);
       const auto c    = unit.step(seed_dt, expo);
       auto       s    = ViscoelasticUnit::instantaneous(1e5);
       double     err  = 0.0;
@@ -218,7 +226,7 @@ TEST(Viscoelastic, CreepUnderPrescribedForceIsExact)
           unit.advance_force(1e5, c, s);
           const double u   = s.uk + s.uc + s.f / unit.km;
           const double ref = creep(1e7, 1e7, 1e7, cm, 1e5, i * seed_dt);
-          err = std::max(err, std::abs(u - ref) / ref);
+          err              = std::max(err, std::abs(u - ref) / ref);
         }
       EXPECT_LT(err, 1e-12);
     }
@@ -234,14 +242,14 @@ TEST(Viscoelastic, PrescribedForceRampIsExact)
   const auto   unit = ViscoelasticUnit::burgers(1e7, kk, ck, cm);
   for (auto integ : {trap, expo})
     {
-      const auto c = unit.step(dt, integ);
+      const auto              c = unit.step(dt, integ);
       ViscoelasticUnit::State s;
-      const double scale = rate / kk * 5.0;
+      const double            scale = rate / kk * 5.0;
       for (int i = 1; i <= 500; ++i)
         {
           const double t = i * dt;
           unit.advance_force(rate * t, c, s);
-          const double uk = rate / kk * (t - ck / kk * (1 - std::exp(-kk * t / ck)));
+          const double uk  = rate / kk * (t - ck / kk * (1 - std::exp(-kk * t / ck)));
           const double tol = integ == expo ? 1e-12 : 1e-5;
           EXPECT_NEAR(s.uk, uk, tol * scale) << i;
           EXPECT_NEAR(s.uc, rate * t * t / (2 * cm), 1e-12 * rate * 25 / (2 * cm)) << i; // exact
@@ -257,27 +265,27 @@ TEST(Viscoelastic, BurgersRelaxationAgainstEigen)
   // a held overlap, y(0) = (0, -u0), f = -K_m (y_1 + y_2); exp(-M t) from Eigen's eigensolver.
   // Exponential: round-off (1e-11: the eigenvector basis of M costs a digit); trapezoidal at
   // dt/tau = 2e-3: 1e-3 acceptance (second order, ~1e-6 expected).
-  const double km = 1e7, kk = 3e7, ck = 1e7, cm = 5e7, u0 = 0.05;
+  const double    km = 1e7, kk = 3e7, ck = 1e7, cm = 5e7, u0 = 0.05;
   Eigen::Matrix2d M;
   M << (km + kk) / ck, km / ck, km / cm, km / cm;
   Eigen::EigenSolver<Eigen::Matrix2d> es(M);
-  const Eigen::Matrix2d V = es.eigenvectors().real(), Vi = V.inverse();
-  const Eigen::Vector2d l = es.eigenvalues().real(), y0(0.0, -u0);
-  const double tau = ck / (km + kk), dt = tau / 500;
+  const Eigen::Matrix2d               V = es.eigenvectors().real(), Vi = V.inverse();
+  const Eigen::Vector2d               l   = es.eigenvalues().real(), y0(0.0, -u0);
+  const double                        tau = ck / (km + kk), dt = tau / 500;
 
   for (auto integ : {trap, expo})
     {
-      const BurgersLaw law({km, kk, ck, cm}, {km, kk, ck, cm}, 10.0, integ, dt);
+      const BurgersLaw  law({km, kk, ck, cm}, {km, kk, ck, cm}, 10.0, integ, dt);
       BurgersLaw::State st;
-      double err = 0.0;
+      double            err = 0.0;
       for (int i = 0; i <= 5000; ++i) // 10 tau, beyond which f has decayed by the slow mode
         {
-          const double t = i * dt;
-          const auto   f = law.compute({u0, 0.0, 0.0, dt}, st);
+          const double          t = i * dt;
+          const auto            f = law.compute({u0, 0.0, 0.0, dt}, st);
           const Eigen::Vector2d e(std::exp(-l(0) * t), std::exp(-l(1) * t));
-          const Eigen::Vector2d y = V * e.asDiagonal() * Vi * y0;
-          const double ref = -km * (y(0) + y(1));
-          err = std::max(err, std::abs(f.fn - ref) / ref);
+          const Eigen::Vector2d y   = V * e.asDiagonal() * Vi * y0;
+          const double          ref = -km * (y(0) + y(1));
+          err                       = std::max(err, std::abs(f.fn - ref) / ref);
         }
       EXPECT_LT(err, integ == trap ? 1e-3 : 1e-11) << static_cast<int>(integ);
     }
@@ -288,14 +296,14 @@ TEST(Viscoelastic, BurgersWithHugeCmIsKelvin)
   // C_m = 1e30: the dashpot adds dt f/C_m ~ 1e-28 m per step; forces agree to 1e-12 relative.
   for (auto integ : {trap, expo})
     {
-      const KelvinLaw  k({1e7, 2e8, 1e6}, seed, 10.0, integ, seed_dt);
-      const BurgersLaw b({1e7, 2e8, 1e6, 1e30}, {1e7, 1e7, 1e7, 1e30}, 10.0, integ, seed_dt);
+      const KelvinLaw   k({1e7, 2e8, 1e6}, seed, 10.0, integ, seed_dt);
+      const BurgersLaw  b({1e7, 2e8, 1e6, 1e30}, {1e7, 1e7, 1e7, 1e30}, 10.0, integ, seed_dt);
       KelvinLaw::State  sk;
       BurgersLaw::State sb;
       for (int i = 0; i < 2000; ++i)
         {
           const ContactKinematics kin{0.01 + 1e-6 * i, 0.0, 1e-5, seed_dt};
-          const auto fk = k.compute(kin, sk), fb = b.compute(kin, sb);
+          const auto              fk = k.compute(kin, sk), fb = b.compute(kin, sb);
           EXPECT_NEAR(fb.fn, fk.fn, 1e-12 * fk.fn);
           EXPECT_NEAR(fb.fs, fk.fs, 1e-12 * std::abs(fk.fs));
         }
@@ -363,10 +371,10 @@ TEST(Viscoelastic, LargeStepExponentialMonotoneAndExact)
 {
   // dt = 100 tau: the exact update is the closed form at every step (round-off, 1e-12), so it
   // decreases monotonically from K_m u0 to the relaxed force and never leaves that interval.
-  const double    tau = 0.5, dt = 100 * tau;
-  const KelvinLaw law(seed, seed, 10.0, expo, dt);
+  const double     tau = 0.5, dt = 100 * tau;
+  const KelvinLaw  law(seed, seed, 10.0, expo, dt);
   KelvinLaw::State st;
-  double prev = kInf;
+  double           prev = kInf;
   for (int i = 0; i < 50; ++i)
     {
       const double f = law.compute({seed_u0, 0.0, 0.0, dt}, st).fn;
@@ -385,10 +393,10 @@ TEST(Viscoelastic, LargeStepBurgersExponentialMonotone)
   const BurgersParameters p{1e7, 1e7, 1e7, 1e8};
   for (double r : {1e-3, 1.0, 100.0, 1e10})
     {
-      const double     dt = r * 0.5;
-      const BurgersLaw law(p, p, 10.0, expo, dt);
+      const double      dt = r * 0.5;
+      const BurgersLaw  law(p, p, 10.0, expo, dt);
       BurgersLaw::State st;
-      double prev = kInf;
+      double            prev = kInf;
       for (int i = 0; i < 50; ++i)
         {
           const double f = law.compute({seed_u0, 0.0, 0.0, dt}, st).fn;
@@ -410,11 +418,11 @@ TEST(Viscoelastic, LargeStepTrapezoidalBoundedNeverGrows)
   // R = (1 - z/2)/(1 + z/2), z = dt/tau = 100: R = -49/51 = -0.961. It flips sign every step and
   // decays slowly (A-stable, not L-stable); |deviation| never grows and stays below the initial
   // one. Checked: sign flip, dev_{n+1}/dev_n = -49/51 (1e-9), bounded by the initial value.
-  const double    tau = 0.5, dt = 100 * tau, relaxed = 2.5e5;
-  const KelvinLaw law(seed, seed, 10.0, trap, dt);
+  const double     tau = 0.5, dt = 100 * tau, relaxed = 2.5e5;
+  const KelvinLaw  law(seed, seed, 10.0, trap, dt);
   KelvinLaw::State st;
-  double dev = law.compute({seed_u0, 0.0, 0.0, dt}, st).fn - relaxed;
-  const double dev0 = dev;
+  double           dev  = law.compute({seed_u0, 0.0, 0.0, dt}, st).fn - relaxed;
+  const double     dev0 = dev;
   for (int i = 1; i < 200; ++i)
     {
       const double d = law.compute({seed_u0, 0.0, 0.0, dt}, st).fn - relaxed;
@@ -434,22 +442,22 @@ TEST(Viscoelastic, TrapezoidalSecondOrder)
 {
   // Max error over 5 tau at dt/tau = 0.2, 0.1, 0.05, 0.025: ratios ~4 on halving dt (measured;
   // accepted 3.7-4.3, the leading-order error dominates at these steps). Kelvin and Burgers.
-  const KelvinParameters kp{1e7, 3e7, 1e7};
+  const KelvinParameters  kp{1e7, 3e7, 1e7};
   const BurgersParameters bp{1e7, 3e7, 1e7, 1e7};
-  const double tau = 0.25;
-  auto kelvin_error = [&](double dt) {
+  const double            tau          = 0.25;
+  auto                    kelvin_error = [&](double dt) {
     const KelvinLaw law(kp, kp, 10.0, trap, dt);
     return relax_kelvin(law, kp, kp, 0.01, 0.001, dt, 5 * tau).normal;
   };
   auto burgers_error = [&](double dt) { // against the exact (exponential) update at the same times
-    const BurgersLaw a(bp, bp, 10.0, trap, dt), b(bp, bp, 10.0, expo, dt);
+    const BurgersLaw  a(bp, bp, 10.0, trap, dt), b(bp, bp, 10.0, expo, dt);
     BurgersLaw::State sa, sb;
-    double err = 0.0;
+    double            err = 0.0;
     for (int i = 0; i <= std::lround(5 * tau / dt); ++i)
       {
         const double fa = a.compute({0.01, 0.0, 0.0, dt}, sa).fn;
         const double fb = b.compute({0.01, 0.0, 0.0, dt}, sb).fn;
-        err = std::max(err, std::abs(fa - fb) / fb);
+        err             = std::max(err, std::abs(fa - fb) / fb);
       }
     return err;
   };
@@ -481,7 +489,7 @@ TEST(Viscoelastic, CyclicShearThroughSlipAndBack)
       KelvinLaw::State st;
       double           us = 0.0, dir = 1.0, prev_fs = 0.0, prev_uk = 0.0;
       int              slipping_steps = 0, reversals = 0, returns = 0;
-      bool             was_slipping   = false;
+      bool             was_slipping = false;
       for (int i = 0; i < 40000; ++i) // 2 full cycles
         {
           if (std::abs(us) >= 0.02 - 1e-12 && us * dir > 0)
@@ -523,7 +531,7 @@ TEST(Viscoelastic, CyclicShearThroughSlipAndBack)
           prev_uk      = st.shear.uk;
         }
       EXPECT_GE(reversals, 3);
-      EXPECT_GE(returns, 3); // left the cap after every reversal
+      EXPECT_GE(returns, 3);            // left the cap after every reversal
       EXPECT_GT(slipping_steps, 10000); // it did slip, and for a long time
     }
 }
@@ -569,7 +577,7 @@ TEST(Viscoelastic, ContactOpensAndClosesFresh)
       for (int i = 0; i < 500; ++i)
         law.compute({seed_u0, 0.0, i == 0 ? 1e-3 : 0.0, seed_dt}, st);
       EXPECT_LT(st.normal.f, 0.9 * 1e7 * seed_u0); // relaxed somewhat
-      st = KelvinLaw::State{};                        // contact opened
+      st           = KelvinLaw::State{};           // contact opened
       const auto f = law.compute({0.02, 0.0, 2e-3, seed_dt}, st);
       EXPECT_DOUBLE_EQ(f.fn, 1e7 * 0.02);
       EXPECT_DOUBLE_EQ(f.fs, -4e6 * 2e-3);
@@ -601,7 +609,7 @@ TEST(Viscoelastic, NoTensionGapAndRecovery)
       int          i   = 1;
       for (; i < 3000; ++i)
         {
-          f = law.compute({0.01, 0.0, 0.0, seed_dt}, st);
+          f                = law.compute({0.01, 0.0, 0.0, seed_dt}, st);
           const double ref = uk1 * std::exp(-1e7 * i * seed_dt / 1e7);
           if (ref < 0.01)
             break; // the chain reaches the surface again
@@ -663,8 +671,8 @@ TEST(Viscoelastic, InvalidConstantsThrow)
 TEST(Viscoelastic, StoredEnergy)
 {
   // Fresh contact: only the series springs are strained, E = f_n^2/(2 K_m) + f_s^2/(2 K_ms).
-  const KelvinLaw  law(seed, {4e6, 1e7, 1e6}, 0.5, expo, seed_dt);
-  KelvinLaw::State st;
+  const KelvinLaw         law(seed, {4e6, 1e7, 1e6}, 0.5, expo, seed_dt);
+  KelvinLaw::State        st;
   const ContactKinematics k{0.02, 0.0, 1e-3, seed_dt};
   law.compute(k, st);
   EXPECT_DOUBLE_EQ(law.stored_energy(k, st), 0.5 * 1e7 * 0.02 * 0.02 + 0.5 * 4e6 * 1e-3 * 1e-3);
@@ -693,8 +701,8 @@ TEST(Viscoelastic, SlipWorkKelvinIsCapTimesSlip)
   KelvinLaw::State       st;
   law.compute({un, 0.0, 0.0, dt}, st);
   law.compute({un, 0.0, 1.0, dt}, st); // slips at once
-  const double uk_s = st.shear.uk;
-  double       work = 0;
+  const double uk_s  = st.shear.uk;
+  double       work  = 0;
   const int    steps = 2000;
   for (int i = 1; i <= steps; ++i)
     {
@@ -707,7 +715,7 @@ TEST(Viscoelastic, SlipWorkKelvinIsCapTimesSlip)
   const double ref    = cap * (steps * du - (uk_end - uk_s));
   EXPECT_NEAR(work, ref, 1e-10 * ref);
   // elastic steps (below the cap) dissipate nothing
-  KelvinLaw::State       e;
+  KelvinLaw::State e;
   law.compute({un, 0.0, 0.0, dt}, e);
   const KelvinLaw::State before = e;
   law.compute({un, 0.0, 1e-6, dt}, e);
