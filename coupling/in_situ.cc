@@ -38,13 +38,19 @@ namespace cairn::coupling
   }
 
   std::uint64_t
-  strain_increment(CoupledZone &zone, Mat2 &eps, const Mat2 &d)
+  strain_increment(CoupledZone                                   &zone,
+                   Mat2                                          &eps,
+                   const Mat2                                    &d,
+                   const std::function<void(const RelaxState &)> &at_exchange)
   {
     eps += d;
     zone.sim.displace([&](const dem::Balls::Record &b) -> Vec2 { return d * b.x; });
     zone.cpl.set_reference_strain(eps);
     zone.cpl.exchange();
-    return zone.cpl.relax(zone.control, zone.progress).steps;
+    RelaxControl c = zone.control;
+    if (at_exchange)
+      c.at_exchange = at_exchange;
+    return zone.cpl.relax(c, zone.progress).steps;
   }
 
   void
@@ -52,18 +58,38 @@ namespace cairn::coupling
                   const InSituTarget                                 &target,
                   const Mat2                                          sigma_start,
                   InSituState                                        &state,
-                  const std::function<void(const InSituIteration &)> &record)
+                  const std::function<void(const InSituIteration &)> &record,
+                  const InSituCheckpoints                            &checkpoints)
   {
-    double error = 1;
-    for (int it = 0; it < target.iterations && error > target.tolerance; ++it)
+    const InSituPoint *start = checkpoints.start;
+    double             error = 1; // a resumed installation is inside an iteration: above tolerance
+    for (int it = start ? start->iteration : 0; it < target.iterations && error > target.tolerance;
+         ++it)
       {
+        // The constants and the stress change only at the end of an iteration: a resumed one
+        // has the same increment.
         const Mat2    deps  = state.lame.strain(target.sigma0 - state.sigma);
         const int     parts = it == 0 ? target.first_parts : 1;
-        std::uint64_t steps = 0;
-        for (int p = 0; p < parts; ++p)
+        std::uint64_t steps = start ? start->steps : 0;
+        for (int p = start ? start->part : 0; p < parts; ++p)
           {
-            const Mat2 d = deps / parts;
-            steps += strain_increment(zone, state.eps, d);
+            std::function<void(const RelaxState &)> at_exchange;
+            if (checkpoints.at_exchange)
+              at_exchange = [&, it, p](const RelaxState &s) {
+                checkpoints.at_exchange({it, p, steps, s});
+              };
+            if (start)
+              {
+                // The checkpoint's part: its increment and exchange are in the restored zone
+                // (eps included); its relaxation continues.
+                RelaxControl c = zone.control;
+                c.at_exchange  = at_exchange;
+                c.start        = &start->relax;
+                steps += zone.cpl.relax(c, zone.progress).steps;
+                start = nullptr;
+              }
+            else
+              steps += strain_increment(zone, state.eps, deps / parts, at_exchange);
           }
         state.steps += steps;
         state.sigma = ring_stress(zone.sim, target.measure_radius);

@@ -30,9 +30,13 @@ namespace cairn::coupling
   worst_ring_error(const dem::Simulation &sim, const Mat2 &sigma0, double r_hi, int rings);
 
   /// An affine strain increment d of the zone (balls and tie references: eps += d), one
-  /// exchange, relaxed; returns the relaxation's steps. Collective.
+  /// exchange, relaxed (zone.control, with `at_exchange` after each exchange if given);
+  /// returns the relaxation's steps. Collective.
   std::uint64_t
-  strain_increment(CoupledZone &zone, Mat2 &eps, const Mat2 &d);
+  strain_increment(CoupledZone                                   &zone,
+                   Mat2                                          &eps,
+                   const Mat2                                    &d,
+                   const std::function<void(const RelaxState &)> &at_exchange = {});
 
   /// The zone's installed state: its strain, measured stress and secant constants.
   struct InSituState
@@ -63,6 +67,24 @@ namespace cairn::coupling
     Lame          lame;
   };
 
+  /// Where install_in_situ is at an exchange of one of its relaxations: enough, with the
+  /// InSituState and the zone's balls, to continue it from a checkpoint.
+  struct InSituPoint
+  {
+    int           iteration = 0, part = 0;
+    std::uint64_t steps = 0; ///< the iteration's steps before this part's relaxation
+    RelaxState    relax;     ///< the relaxation of this part
+  };
+
+  /// The checkpoints of an installation: `at_exchange` after every exchange of its
+  /// relaxations (it may throw to stop the run); `start`: continue from that point (the zone
+  /// and the InSituState restored as they were there), null: a fresh installation.
+  struct InSituCheckpoints
+  {
+    std::function<void(const InSituPoint &)> at_exchange;
+    const InSituPoint                       *start = nullptr;
+  };
+
   /**
    * @brief Strains the zone to the target stress with its measured constants: eps is
    * corrected by C^-1 (sigma0 - sigma), C the secant constants fitted to the strain and the
@@ -70,14 +92,16 @@ namespace cairn::coupling
    * `tolerance` of sigma0 (coupling/README.md, "In-situ state"). The first increment goes in
    * `first_parts` relaxed sub-steps (a jump to the full in-situ strain would load bonds beyond
    * their equilibrium share before the packing's non-affine relaxation and break some).
-   * `state` holds the first guess of the constants and the zone's stress on entry. Collective.
+   * `state` holds the first guess of the constants and the zone's stress on entry.
+   * `checkpoints`: the safe points and the resumption (InSituCheckpoints). Collective.
    */
   void
   install_in_situ(CoupledZone                                        &zone,
                   const InSituTarget                                 &target,
                   const Mat2                                          sigma_start,
                   InSituState                                        &state,
-                  const std::function<void(const InSituIteration &)> &record = {});
+                  const std::function<void(const InSituIteration &)> &record      = {},
+                  const InSituCheckpoints                            &checkpoints = {});
 
   /// What a probe of the zone's constants measured.
   struct ProbeResult

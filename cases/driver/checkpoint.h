@@ -48,7 +48,8 @@ namespace cairn
    *
    * A file holds a header (magic "CAIRNCKP", version, rank count, step, scene, the parameters
    * of the run, the git revision of the build that wrote it, the phase of the scene: "" for
-   * its main loop, "genesis" for its specimen genesis), the scene's own state (bytes the
+   * its main loop, "genesis" for its specimen genesis, a scene's own name for another of its
+   * phases, e.g. the tunnel's "in-situ" set-up), the scene's own state (bytes the
    * scene writes: its loop variables, histories, the byte length of its CSV files...), the DEM
    * state (Simulation::write_checkpoint) and an FNV-1a checksum. Rank 0 writes it to
    * `checkpoint.bin.tmp`, fsyncs, renames the previous one to `checkpoint.1.bin` and the new
@@ -89,7 +90,7 @@ namespace cairn
     {
       return resumed_step_;
     }
-    /// The phase of the checkpoint resumed from ("" or "genesis").
+    /// The phase of the checkpoint resumed from ("", "genesis" or a scene's own).
     const std::string &
     resumed_phase() const
     {
@@ -104,8 +105,9 @@ namespace cairn
 
     /**
      * The phase the next checkpoints belong to (written in their header): "genesis" for a
-     * specimen genesis, "" for what follows it. A phase other than the current one has a
-     * simulation of its own, whose steps count from 0: the interval of steps starts again.
+     * specimen genesis, "" for the scene's main loop, a scene's own name for its other
+     * phases. The interval of steps starts again with a new phase (a genesis has a
+     * simulation of its own, whose steps count from 0).
      */
     void
     begin_phase(const std::string &phase);

@@ -37,8 +37,9 @@ namespace cairn::tunnel
         , prm_(prm)
         , checkpoint_(ctx.checkpoint)
         , resuming_(checkpoint_ && checkpoint_->resuming_main())
-        , // not a genesis checkpoint
-        root_(dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
+        , resuming_setup_(checkpoint_ && checkpoint_->resuming() &&
+                          checkpoint_->resumed_phase() == setup_phase)
+        , root_(dealii::Utilities::MPI::this_mpi_process(ctx.comm) == 0)
         , progress_(ctx.comm, prm.dem.progress_interval_s)
         , g_(make_geometry(prm, ctx.pcout))
         , sim_(ctx.comm, zone_domain(prm, g_), prm.dem.sim, prm.dem.ball_law, prm.dem.wall_law)
@@ -66,6 +67,10 @@ namespace cairn::tunnel
       }
 
     private:
+      /// The checkpoints' phase from the zone's making to the end of the coupled in-situ
+      /// relaxation (the scene bytes: a SetupPoint).
+      static constexpr const char *setup_phase = "in-situ";
+
       void
       make_zone();
       void
@@ -94,11 +99,30 @@ namespace cairn::tunnel
       {
         return {ctx_, prm_, g_, state_, sim_, *cpl_, *far_, resuming_};
       }
+      /// A safe point of the in-situ set-up: a checkpoint of the phase "in-situ" if one is due
+      /// (throws Interrupted after a signal). `point` fills in where the set-up is.
+      void
+      setup_safe_point(const std::function<void(SetupPoint &)> &point)
+      {
+        checkpoint_->safe_point(sim_, [&](dem::ByteWriter &w) {
+          SetupPoint s;
+          point(s);
+          s.total_steps   = state_.total_steps;
+          s.n_bonds       = state_.n_bonds;
+          s.porosity      = state_.porosity;
+          s.sigma_genesis = sigma_genesis_;
+          s.in_situ       = state_.in_situ;
+          s.fields([&](const auto &v) { w.put(v); });
+        });
+      }
 
-      const RunContext                        &ctx_;
-      const Parameters                        &prm_;
-      Checkpointer *const                      checkpoint_; ///< null: no checkpoints
-      const bool                               resuming_, root_;
+      const RunContext   &ctx_;
+      const Parameters   &prm_;
+      Checkpointer *const checkpoint_; ///< null: no checkpoints
+      /// resuming_: a checkpoint of the stages (phase ""); resuming_setup_: of the in-situ
+      /// set-up, whose point is setup_.
+      const bool                               resuming_, resuming_setup_, root_;
+      SetupPoint                               setup_;
       Progress                                 progress_;
       const Geometry                           g_;
       State                                    state_;
@@ -119,11 +143,19 @@ namespace cairn::tunnel
       const Parameters &p = prm_;
       if (resuming_)
         checkpoint_->restore(sim_);
+      else if (resuming_setup_)
+        {
+          dem::ByteReader saved = checkpoint_->scene_state();
+          setup_.fields([&](auto &v) { saved.get(v); });
+          checkpoint_->restore(sim_);
+          state_.porosity = setup_.porosity;
+          state_.n_bonds  = setup_.n_bonds;
+        }
       else
         {
           const Packing packing = make_packing(ctx_, p, g_, progress_);
           if (checkpoint_)
-            checkpoint_->begin_phase(""); // the zone's simulation from here
+            checkpoint_->begin_phase(setup_phase); // the zone's simulation from here
           state_.porosity = packing.porosity;
           for (const auto &b : packing.balls)
             sim_.add_ball(b);
@@ -132,7 +164,7 @@ namespace cairn::tunnel
             p.bonds_in_situ ? 0 : sim_.install_bonds(p.bonds.law, p.bonds.strengths, p.bonds.gap);
         }
       const auto [kn, ks] = pair_stiffness(p, g_.rmean);
-      cpl_.emplace(sim_, overlap_parameters(p, g_, kn, resuming_));
+      cpl_.emplace(sim_, overlap_parameters(p, g_, kn, resuming_ || resuming_setup_));
       zone_.emplace(coupling::CoupledZone{
         sim_, *cpl_, relax_control(p, g_), [this](const coupling::RelaxResult &) {
           progress_.update(sim_, -1);
@@ -143,6 +175,19 @@ namespace cairn::tunnel
                                        std::to_string(state_.n_bonds) + " bonds")
                  << ", porosity " << state_.porosity << ", dt = " << sim_.time_step() << " s"
                  << std::endl;
+      if (resuming_setup_)
+        {
+          sigma_genesis_     = setup_.sigma_genesis;
+          state_.in_situ     = setup_.in_situ;
+          state_.total_steps = setup_.total_steps;
+          cpl_->set_reference_strain(state_.in_situ.eps);
+          ctx_.pcout << "tunnel: resuming the in-situ set-up at step " << sim_.step() << " ("
+                     << (setup_.where == SetupPoint::Where::installation ?
+                           "installation " + std::to_string(setup_.installation.iteration) :
+                           std::string("the coupled relaxation"))
+                     << ")" << std::endl;
+          return;
+        }
       sigma_genesis_       = coupling::ring_stress(sim_, g_.r_meas);
       state_.in_situ.lame  = coupling::Lame::hexagonal_lattice(kn, ks); // the first guess
       state_.in_situ.sigma = sigma_genesis_;
@@ -166,12 +211,31 @@ namespace cairn::tunnel
                        << sim_.step() << std::endl;
           return;
         }
-      InstallationLog log(ctx_);
+      if (resuming_setup_ && setup_.where == SetupPoint::Where::coupled)
+        return; // installed (and bonded) before the checkpoint
+      std::optional<InstallationLog> log;
+      if (resuming_setup_)
+        log.emplace(ctx_, setup_.installation_bytes);
+      else
+        log.emplace(ctx_);
+      // Safe points at the exchanges of the installation's relaxations.
+      coupling::InSituCheckpoints checkpoints;
+      if (checkpoint_)
+        checkpoints.at_exchange = [&](const coupling::InSituPoint &at) {
+          setup_safe_point([&](SetupPoint &s) {
+            s.where              = SetupPoint::Where::installation;
+            s.installation       = at;
+            s.installation_bytes = log->bytes();
+          });
+        };
+      if (resuming_setup_)
+        checkpoints.start = &setup_.installation;
       coupling::install_in_situ(*zone_,
                                 {g_.sigma0, g_.r_meas, prm_.installation_tolerance},
                                 sigma_genesis_,
                                 state_.in_situ,
-                                std::ref(log));
+                                std::ref(*log),
+                                checkpoints);
       if (prm_.bonds_in_situ)
         install_bonds_in_situ();
       state_.total_steps += state_.in_situ.steps;
@@ -205,10 +269,13 @@ namespace cairn::tunnel
       far_->tie(*cpl_);
       if (!resuming_)
         {
+          // Resuming the coupled relaxation, this exchange gives the checkpoint's anchors
+          // again (they are a function of the balls' positions) and the far field's solution.
           const double ch = cpl_->exchange();
-          ctx_.pcout << "tunnel: far field tied: first anchor change " << ch
-                     << " m, largest far-field displacement in the band "
-                     << cpl_->max_far_field_displacement() << " m" << std::endl;
+          if (!(resuming_setup_ && setup_.where == SetupPoint::Where::coupled))
+            ctx_.pcout << "tunnel: far field tied: first anchor change " << ch
+                       << " m, largest far-field displacement in the band "
+                       << cpl_->max_far_field_displacement() << " m" << std::endl;
         }
       far_->build_coarse();
     }
@@ -219,9 +286,19 @@ namespace cairn::tunnel
     {
       if (resuming_)
         return;
-      const auto r = cpl_->relax(zone_->control,
-                                 zone_->progress,
-                                 prm_.coarse_every > 0 ? &far_->coarse() : nullptr);
+      // Safe points at its exchanges.
+      coupling::RelaxControl control = zone_->control;
+      if (checkpoint_)
+        control.at_exchange = [&](const coupling::RelaxState &at) {
+          setup_safe_point([&](SetupPoint &s) {
+            s.where   = SetupPoint::Where::coupled;
+            s.coupled = at;
+          });
+        };
+      if (resuming_setup_ && setup_.where == SetupPoint::Where::coupled)
+        control.start = &setup_.coupled;
+      const auto r =
+        cpl_->relax(control, zone_->progress, prm_.coarse_every > 0 ? &far_->coarse() : nullptr);
       state_.total_steps += r.steps;
       ctx_.pcout << "tunnel: coupled in-situ equilibrium after " << r.steps << " steps ("
                  << r.exchanges << " exchanges), ratio " << r.ratio << ", anchor change "
@@ -300,7 +377,11 @@ namespace cairn::tunnel
                             "; continue with --resume " + ctx_.output_dir.string());
       };
       if (!resuming_)
-        stage_checkpoint(0);
+        {
+          if (checkpoint_)
+            checkpoint_->begin_phase(""); // the stages from here
+          stage_checkpoint(0);
+        }
       coupling::StageHooks hooks;
       if (checkpoint_)
         hooks.at_exchange = [&](unsigned int k, const coupling::RelaxState &s) {

@@ -220,6 +220,58 @@ namespace cairn::tunnel
       io(last_stage_converged);
     }
   };
+  /// Where the in-situ set-up is at one of its safe points (an exchange of the installation's
+  /// relaxations or of the coupled in-situ relaxation) and what it has done: the scene bytes
+  /// of a checkpoint of the phase "in-situ" (the zone's balls are the simulation's part).
+  struct SetupPoint
+  {
+    /// installation: inside install_in_situ at `installation`; coupled: inside the coupled
+    /// in-situ relaxation at `coupled`.
+    enum class Where : std::uint32_t
+    {
+      installation = 0,
+      coupled      = 1
+    };
+    Where                 where = Where::installation;
+    coupling::InSituPoint installation;
+    coupling::RelaxState  coupled;
+    std::uint64_t         total_steps = 0, installation_bytes = 0; ///< installation.csv's length
+    long                  n_bonds       = 0;
+    double                porosity      = 0;
+    Mat2                  sigma_genesis = Mat2::Zero(); ///< the zone's stress as made
+    coupling::InSituState in_situ;
+
+    /// The figures, in one order for writing and for reading.
+    template <typename IO>
+    void
+    fields(IO &&io)
+    {
+      io(where);
+      io(installation.iteration);
+      io(installation.part);
+      io(installation.steps);
+      for (coupling::RelaxState *s : {&installation.relax, &coupled})
+        {
+          io(s->result.steps);
+          io(s->result.exchanges);
+          io(s->result.ratio);
+          io(s->result.anchor_change);
+          io(s->last_break);
+          io(s->last_cracks);
+        }
+      io(total_steps);
+      io(installation_bytes);
+      io(n_bonds);
+      io(porosity);
+      io(sigma_genesis);
+      io(in_situ.eps);
+      io(in_situ.sigma);
+      io(in_situ.lame.lambda);
+      io(in_situ.lame.mu);
+      io(in_situ.steps);
+    }
+  };
+
   /// The figures of the results, from the measurements to the summary and the report.
   struct Results
   {
@@ -241,8 +293,16 @@ namespace cairn::tunnel
   {
   public:
     explicit InstallationLog(const RunContext &ctx);
+    /// installation.csv of a resumed set-up, continued from its length at the checkpoint.
+    InstallationLog(const RunContext &ctx, std::uint64_t bytes);
     void
     operator()(const coupling::InSituIteration &i);
+    /// Bytes of installation.csv so far (rank 0): what a checkpoint records.
+    std::uint64_t
+    bytes()
+    {
+      return csv_.bytes();
+    }
 
   private:
     CsvWriter                   csv_;

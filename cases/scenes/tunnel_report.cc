@@ -30,6 +30,11 @@ namespace cairn::tunnel
     , pcout_(ctx.pcout)
   {}
 
+  InstallationLog::InstallationLog(const RunContext &ctx, const std::uint64_t bytes)
+    : csv_(ctx.output_dir / "installation.csv", ctx.comm, bytes)
+    , pcout_(ctx.pcout)
+  {}
+
   void
   InstallationLog::operator()(const coupling::InSituIteration &i)
   {

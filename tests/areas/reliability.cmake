@@ -254,3 +254,32 @@ set_tests_properties(checkpoint.kill_anywhere_lab_1rank checkpoint.kill_anywhere
   PROPERTIES ENVIRONMENT "${CAIRN_MPI_ENV}" TIMEOUT 900 LABELS reliability
   PASS_REGULAR_EXPRESSION "bitwise identical: True" FAIL_REGULAR_EXPRESSION "FAIL")
 set_tests_properties(checkpoint.kill_anywhere_lab_2ranks PROPERTIES PROCESSORS 2)
+# The tunnel: the smallest coupled case with every phase, a 3 m tunnel in a zone r < 7 m
+# (band to 9 m, far field 40 m wide), a 4 m cell (103 balls, 73 000 steps) made by its genesis
+# and tiled (1 817 balls; the genesis is about 1.3 s of a 6.5 s run on 1 rank, a third of the
+# run on 2), the installation (4 iterations) and the coupled in-situ relaxation (safe points at
+# their exchanges: checkpoints of the phase "in-situ"), two stages of 2 000 steps; the weaker
+# rock of tunnel_small_* (9 cracks). Checkpoints every 300 steps (the set-up has about 3 600);
+# interrupted 8 times on 1 rank, 6 on 2, so that several moments fall in the genesis and the
+# set-up. cracks.csv, stages.csv,
+# installation.csv byte-identical, summary.json key by key (the far field's numbers included)
+# but for wall time, memory and the checkpoints' count and size.
+set(_kat ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/kill_anywhere.py
+         --cairn $<TARGET_FILE:cairn> --mpiexec ${MPIEXEC_EXECUTABLE}
+         --case ${CMAKE_SOURCE_DIR}/cases/tunnel.prm --interval-steps 300
+         --files cracks.csv,stages.csv,installation.csv
+         --ignore peak_memory_bytes --ignore bytes_per_ball
+         --set "Tunnel/radius=3" --set "Tunnel/zone radius=7" --set "Tunnel/band width=2"
+         --set "Tunnel/far field width=40" --set "Specimen/cell size=4" --set "Tunnel/stages=2"
+         --set "Bonds/tensile strength mean=12e6" --set "Bonds/shear strength mean=12e6"
+         --set "Tunnel/sigma_c=26.6e6" --set "Specimen/floaters=remove")
+add_test(NAME checkpoint.kill_anywhere_tunnel_1rank
+  COMMAND ${_kat} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/kill_anywhere_tunnel_1rank --seed 1
+          --kills 8)
+add_test(NAME checkpoint.kill_anywhere_tunnel_2ranks
+  COMMAND ${_kat} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/kill_anywhere_tunnel_2ranks --seed 2
+          --kills 6 --np 2)
+set_tests_properties(checkpoint.kill_anywhere_tunnel_1rank checkpoint.kill_anywhere_tunnel_2ranks
+  PROPERTIES ENVIRONMENT "${CAIRN_MPI_ENV}" TIMEOUT 600 LABELS reliability
+  PASS_REGULAR_EXPRESSION "bitwise identical: True" FAIL_REGULAR_EXPRESSION "FAIL")
+set_tests_properties(checkpoint.kill_anywhere_tunnel_2ranks PROPERTIES PROCESSORS 2)

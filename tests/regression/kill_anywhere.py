@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """kill_anywhere.py: a run killed at several random moments over its whole duration (the
-specimen genesis included) and resumed after each ends bitwise identical to an uninterrupted
-one.
+specimen genesis included, and the tunnel's tiling and in-situ set-up) and resumed after each
+ends bitwise identical to an uninterrupted one.
 
     kill_anywhere.py --cairn BIN --case PRM --workdir DIR [--np N] [--seed S] [--kills K]
                      [--interval-steps I] [--set a/b=c]... [--term-in-genesis]
@@ -16,9 +16,10 @@ one.
    the case, with `--resume DIR/run` once a checkpoint exists (else afresh: nothing was saved
    yet), for the time between its moment and the previous one, then is signalled.
    After SIGTERM the run must write a final checkpoint and stop with exit code 3 ("stopped by a
-   signal"; through Open MPI's mpirun, itself signalled, 1), status "interrupted" in
-   summary.json. A SIGTERM is sent once the run has printed its first line ("cairn: scene"),
-   when its handlers are installed; before that, inside MPI's start-up, there is nothing to
+   signal"; through Open MPI's mpirun, 1), status "interrupted" in summary.json. On several
+   ranks the SIGTERM goes to every rank (as from a batch system), not to mpirun. A SIGTERM
+   is sent once the run has printed its first line ("cairn: scene"), when its handlers are
+   installed; before that, inside MPI's start-up, there is nothing to
    save and the signal ends the process.
 3. A last resume completes the run.
 4. --files (cracks.csv and the CSV histories) must be byte-identical to the reference's, and
@@ -63,7 +64,9 @@ def command(args, out, resume):
 class Run:
     """A cairn process whose stdout lines are collected with the time they came."""
 
-    def __init__(self, cmd):
+    def __init__(self, cmd, ranks=None):
+        """ranks: the executable's name if cmd is a launcher (mpirun) starting it."""
+        self.ranks = ranks
         self.t0 = time.monotonic()
         self.lines = []
         self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -94,8 +97,21 @@ class Run:
                     os.kill(pid, signal.SIGKILL)
                 except ProcessLookupError:
                     pass
-        else:
+        elif self.ranks is None:
             self.proc.send_signal(signal.SIGTERM)
+        else:
+            # On several ranks the SIGTERM goes to the ranks, as a batch system sends it to
+            # every process of the job: Open MPI's mpirun, signalled itself, forwards it and
+            # kills the ranks a moment later, which on a loaded machine can come before they
+            # have written their checkpoint and summary.
+            for pid in descendants(self.proc.pid):
+                try:
+                    with open(f"/proc/{pid}/cmdline", "rb") as f:
+                        argv = f.read().split(b"\0")
+                    if os.path.basename(argv[0].decode()) == self.ranks:
+                        os.kill(pid, signal.SIGTERM)
+                except (OSError, IndexError):
+                    pass
         return True
 
     def wait(self, timeout=3600):
@@ -199,7 +215,8 @@ def main():
     previous = 0.0
     for sig, moment in plan:
         resume = saved()
-        r = Run(command(args, run_dir, resume))
+        r = Run(command(args, run_dir, resume),
+                os.path.basename(args.cairn) if args.np > 1 else None)
         # A resumed run first starts up again (MPI, reading the checkpoint): its time to the
         # first line is added, so that the moments keep their place in the run's timeline.
         delay = max(0.05, moment - previous + (t_first if resume else 0.0))
