@@ -254,27 +254,30 @@ namespace cairn::coupling
   OverlapCoupling::TieForces
   OverlapCoupling::tie_forces() const
   {
-    const dem::Balls &b      = sim_.balls();
-    double            loc[4] = {0, 0, 0, 0};
-    long              n      = 0;
-    for (std::size_t i = 0; i < b.n_owned; ++i)
-      if (b.tether_k[i] > 0)
+    // Summed on rank 0 over the band balls in increasing id order, then broadcast: the same
+    // bits on any rank count (the forces nearly cancel, so a sum per rank and then over the
+    // ranks would depend on the partition in its last digits).
+    const std::vector<dem::Balls::Record> all     = sim_.gather_balls(); // rank 0, sorted by id
+    double                                sums[4] = {0, 0, 0, 0};
+    long                                  n       = 0;
+    for (const auto &b : all)
+      if (b.tether_k > 0)
         {
-          const Vec2 f = b.tether_k[i] * (b.tether_x[i] - b.x[i]);
-          const Vec2 r = b.x[i] - prm_.centre;
-          loc[0] += f.x();
-          loc[1] += f.y();
-          loc[2] += r.x() * f.y() - r.y() * f.x();
-          loc[3] += f.norm();
+          const Vec2 f = b.tether_k * (b.tether_x - b.x);
+          const Vec2 r = b.x - prm_.centre;
+          sums[0] += f.x();
+          sums[1] += f.y();
+          sums[2] += r.x() * f.y() - r.y() * f.x();
+          sums[3] += f.norm();
           ++n;
         }
-    double    glob[4];
+    MPI_Bcast(sums, 4, MPI_DOUBLE, 0, sim_.comm());
+    MPI_Bcast(&n, 1, MPI_LONG, 0, sim_.comm());
     TieForces t;
-    MPI_Allreduce(loc, glob, 4, MPI_DOUBLE, MPI_SUM, sim_.comm());
-    MPI_Allreduce(&n, &t.balls, 1, MPI_LONG, MPI_SUM, sim_.comm());
-    t.sum       = Vec2(glob[0], glob[1]);
-    t.moment    = glob[2];
-    t.magnitude = glob[3];
+    t.sum       = Vec2(sums[0], sums[1]);
+    t.moment    = sums[2];
+    t.magnitude = sums[3];
+    t.balls     = n;
     return t;
   }
 } // namespace cairn::coupling

@@ -127,7 +127,8 @@ namespace cairn::coupling
           fem::ElasticFarField<2>                        *coarse   = nullptr);
 
     /// Sum over the band balls of the tie forces and of their magnitudes (N); and the
-    /// moment about the centre (N m). All ranks.
+    /// moment about the centre (N m). Summed in ball-id order: the same bits on any rank
+    /// count. All ranks; collective.
     struct TieForces
     {
       dem::Vec2 sum    = dem::Vec2::Zero();

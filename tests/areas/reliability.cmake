@@ -80,12 +80,11 @@ set_tests_properties(checkpoint.tunnel_kill_2ranks checkpoint.tunnel_sigterm_2ra
 # The small failing tunnel of tests/areas/tunnel.cmake (tunnel_small_*: 18 m zone, ~150
 # cracks): 2 ranks twice, and 1 rank against 2 ranks, give summary.json files equal in every
 # number (the far field's elastic_box_convergence_* and in_situ_band_stress_* included) but
-# the wall time and the memory. 1 against 2 ranks also leaves out the rank count, the
-# checkpoint's size (one block per rank) and the tie forces' totals in_situ_tie_force_*
-# (OverlapCoupling::tie_forces sums per rank, then over the ranks: forces that nearly cancel,
-# so their last digits depend on the rank count; not far-field numbers). Tolerance: none
-# (bitwise): the particles are rank-independent (dem/forces.h) and the far field's direct
-# solve sums every contribution in a rank-independent order and factorizes on one rank.
+# the wall time and the memory. 1 against 2 ranks also leaves out the rank count and the
+# checkpoint's size (one block per rank). Tolerance: none (bitwise): the particles are
+# rank-independent (dem/forces.h), the far field's direct solve sums every contribution in a
+# rank-independent order and factorizes on one rank, and the tie forces' totals
+# in_situ_tie_force_* are summed in ball-id order (OverlapCoupling::tie_forces).
 set(_same_summary ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/compare_summaries.py)
 add_test(NAME reproducibility.tunnel_2ranks_twice_summary
   COMMAND ${_same_summary} ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_small_2ranks/summary.json
@@ -96,8 +95,7 @@ set_tests_properties(reproducibility.tunnel_2ranks_twice_summary PROPERTIES
 add_test(NAME reproducibility.tunnel_1_vs_2_ranks_summary
   COMMAND ${_same_summary} ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_small_1rank/summary.json
           ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_small_2ranks/summary.json
-          --all -wall_s -peak_memory_bytes -bytes_per_ball -ranks -checkpoint_bytes
-          -in_situ_tie_force_sum_N -in_situ_tie_force_mean_N)
+          --all -wall_s -peak_memory_bytes -bytes_per_ball -ranks -checkpoint_bytes)
 set_tests_properties(reproducibility.tunnel_1_vs_2_ranks_summary PROPERTIES
   FIXTURES_REQUIRED "tunnel_small_1rank;tunnel_small_2ranks")
 # Kill and resume: the small lab specimen (about 400 balls and 760 bonds) in uniaxial compression, run
