@@ -21,7 +21,6 @@
 #include <deal.II/numerics/vector_tools_evaluate.h>
 
 #include <petscsys.h>
-#include <petscvec.h>
 
 #include <algorithm>
 #include <array>
@@ -33,6 +32,7 @@
 
 #include "dem/lab/moduli.h"
 #include "kirsch.h"
+#include "owned_values.h"
 
 namespace cairn::fem
 {
@@ -59,33 +59,6 @@ namespace cairn::fem
       std::ostringstream s;
       s << v;
       return s.str();
-    }
-
-    /// This rank's owned entries of a non-ghosted vector.
-    std::vector<double>
-    owned_values(const LA::MPI::Vector &v)
-    {
-      const PetscScalar *a;
-      PetscInt           n;
-      VecGetLocalSize(v, &n);
-      VecGetArrayRead(v, &a);
-      std::vector<double> out(a, a + n);
-      VecRestoreArrayRead(v, &a);
-      return out;
-    }
-
-    /// v_i = w_i (or v_i += w_i) over this rank's owned entries of a non-ghosted vector.
-    void
-    set_owned_values(LA::MPI::Vector &v, const std::vector<double> &w, const bool add)
-    {
-      PetscScalar *a;
-      PetscInt     n;
-      VecGetLocalSize(v, &n);
-      AssertThrow(static_cast<std::size_t>(n) == w.size(), ExcInternalError());
-      VecGetArray(v, &a);
-      for (PetscInt i = 0; i < n; ++i)
-        a[i] = add ? a[i] + w[i] : w[i];
-      VecRestoreArray(v, &a);
     }
   } // namespace
 
@@ -750,12 +723,10 @@ namespace cairn::fem
         rpe.reinit(spring_points_, triangulation_, mapping_);
         if (Utilities::MPI::min(rpe.all_points_found() ? 1 : 0, comm_) == 0)
           throw std::invalid_argument("set_point_springs: a point lies outside the far-field mesh");
-        const unsigned int                   n = fe_.n_dofs_per_cell();
-        FullMatrix<double>                   cell_matrix(n, n);
-        std::vector<types::global_dof_index> dofs(n);
-        std::vector<double>                  buffer;
-        std::vector<double>                  phi(n);
-        const auto                           fn =
+        // n, cell_matrix and dofs: the cell loop's (the same element).
+        std::vector<double> buffer;
+        std::vector<double> phi(n);
+        const auto          fn =
           [&](const ArrayView<const double>                                       &k,
               const typename Utilities::MPI::RemotePointEvaluation<dim>::CellData &cell_data) {
             for (unsigned int c = 0; c < cell_data.cells.size(); ++c)

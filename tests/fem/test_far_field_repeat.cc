@@ -7,7 +7,6 @@
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
-#include <petscvec.h>
 
 #include <cmath>
 #include <cstring>
@@ -15,25 +14,14 @@
 #include <vector>
 
 #include "fem/elastic_far_field.h"
+#include "fem/owned_values.h"
 
 using namespace dealii;
 namespace fem = cairn::fem;
+using fem::owned_values;
 
 namespace
 {
-  /// This rank's owned entries of v.
-  std::vector<double>
-  owned_values(const fem::LA::MPI::Vector &v)
-  {
-    const PetscScalar *a;
-    PetscInt           n;
-    VecGetLocalSize(v, &n);
-    VecGetArrayRead(v, &a);
-    std::vector<double> out(a, a + n);
-    VecRestoreArrayRead(v, &a);
-    return out;
-  }
-
   template <typename T>
   bool
   same_bits(const std::vector<T> &x, const std::vector<T> &y)
