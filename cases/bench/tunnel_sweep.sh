@@ -1,7 +1,8 @@
 #!/bin/sh
-# Sweep of the coupled tunnel (cases/tunnel.prm) over sigma_max/sigma_c, contact models and
-# seeds; then tunnel_sweep_report.py plots r_f/a against Martin et al. (1999) and the Kirsch +
-# brittle Hoek-Brown depth (REFERENCE.md 4.2) and prints the table.
+# Sweep of the coupled tunnel (cases/tunnel.prm, or CASE=tunnel_granite.prm: a case file in
+# cases/) over sigma_max/sigma_c, contact models and seeds; then tunnel_sweep_report.py plots
+# r_f/a against Martin et al. (1999) and the Kirsch + brittle Hoek-Brown depth (REFERENCE.md
+# 4.2) and prints the table.
 #   cases/bench/tunnel_sweep.sh [BUILD [RANKS [OUT]]] [--set "a/b=value"]...
 # Environment: D="0.5 0.75 1 1.25 1.5 2", MODELS="linear kelvin", SEEDS="1 2 3 4 5" (a depth
 # of failure scatters between packings: the report gives each load's mean over the seeds with
@@ -9,14 +10,17 @@
 # "Bonds/install at=in-situ").
 # BALL_SCALE=s (default 1): ball radii s x [0.16, 0.24] m and the bonding gap s x 1e-4 m; the
 # time step scales with the radius, so the stage step counts (minimum, quiet, maximum) are
-# divided by s to keep the physical times of the case file.
+# divided by s to keep the physical times of the case file (cases/tunnel.prm's radii only).
 set -e
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}; ranks=${2:-2}; out=${3:-tunnel-sweep}
 [ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift
 mkdir -p "$out"
 D=${D:-"0.5 0.75 1 1.25 1.5 2"}; MODELS=${MODELS:-"linear kelvin"}; SEEDS=${SEEDS:-"1 2 3 4 5"}
-BALL_SCALE=${BALL_SCALE:-1}
+BALL_SCALE=${BALL_SCALE:-1}; CASE=${CASE:-tunnel.prm}
+if [ "$BALL_SCALE" != 1 ] && [ "$CASE" != tunnel.prm ]; then
+  echo "BALL_SCALE: scales cases/tunnel.prm's radii and gap only, not those of $CASE" >&2; exit 2
+fi
 scaled() { awk -v s="$BALL_SCALE" -v v="$1" -v p="$2" 'BEGIN { printf "%.6g", v * s ^ p }'; }
 if [ "$BALL_SCALE" != 1 ]; then
   set -- --set "Specimen/minimum radius=$(scaled 0.16 1)" --set "Specimen/maximum radius=$(scaled 0.24 1)" \
@@ -35,7 +39,7 @@ for model in $MODELS; do
         echo "== $dir: done before, kept"; continue
       fi
       echo "== $model contacts, sigma_max/sigma_c = $d, seed $seed -> $dir"
-      mpirun --oversubscribe -np "$ranks" "$build/cairn" "$here/../tunnel.prm" \
+      mpirun --oversubscribe -np "$ranks" "$build/cairn" "$here/../$CASE" \
         --set "Contact/model=$model" --set "Tunnel/sigma_max over sigma_c=$d" \
         --set "Specimen/seed=$seed" --set "Bonds/seed=$((seed + 10))" "$@" \
         --output "$dir" > "$dir.log" 2>&1 || echo "   failed: see $dir.log"

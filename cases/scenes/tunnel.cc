@@ -128,8 +128,7 @@ namespace cairn::tunnel
           for (const auto &b : packing.balls)
             sim_.add_ball(b);
           sim_.setup();
-          state_.n_bonds =
-            p.bonds_in_situ ? 0 : sim_.install_bonds(p.bonds.law, p.bonds.strengths, p.bonds.gap);
+          state_.n_bonds = p.bonds_in_situ ? 0 : install_bonds(sim_, p.bonds);
         }
       const auto [kn, ks] = pair_stiffness(p, g_.rmean);
       cpl_.emplace(sim_, overlap_parameters(p, g_, kn, resuming_));
@@ -182,7 +181,7 @@ namespace cairn::tunnel
     {
       // Bonds at the in-situ state (zero force), then the bonded zone's constants from a probe.
       const BondSettings &bonds     = prm_.bonds;
-      state_.n_bonds                = sim_.install_bonds(bonds.law, bonds.strengths, bonds.gap);
+      state_.n_bonds                = install_bonds(sim_, bonds);
       const coupling::Lame unbonded = state_.in_situ.lame;
       const auto           probe    = coupling::probe_constants(*zone_, g_.r_meas, state_.in_situ);
       ctx_.pcout << "tunnel: " << state_.n_bonds << " bonds installed at the in-situ stress; "

@@ -32,7 +32,7 @@ namespace cairn::tunnel
     DemConfig        dem;
     std::string      packing;               ///< random | lattice
     SpecimenSettings specimen;              ///< a periodic cell tiled over the zone
-    BondSettings     bonds;                 ///< parallel bonds
+    BondSettings     bonds;                 ///< parallel bonds, contact bonds or flat joints
     bool             bonds_in_situ = false; ///< Bonds/install at = in-situ
 
     double radius = 0, sigma_c = 0, sigma_max_over_sigma_c = 0, stress_ratio = 0,
@@ -108,7 +108,8 @@ namespace cairn::tunnel
   Packing
   make_packing(const RunContext &ctx, const Parameters &p, const Geometry &g, Progress &progress);
 
-  /// Normal and shear stiffness of a contact and a bond between two balls of radius r (N/m).
+  /// Normal and shear stiffness of a bonded pair of balls of radius r (N/m): contact and
+  /// parallel bond, the contact alone with contact bonds, the interface with flat joints.
   std::pair<double, double>
   pair_stiffness(const Parameters &p, double r);
   /// The band (or the full model's boundary balls) and the ties' stiffness k_p.

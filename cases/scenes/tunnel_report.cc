@@ -69,6 +69,7 @@ namespace cairn::tunnel
     summary.set("dem_balls", sim.total_balls() + (resuming ? state.opening.removed : 0));
     summary.set("band_balls", cpl.band_balls());
     summary.set("bonds_installed", state.n_bonds);
+    summary.set("bond_type", bond_type_name(prm.bonds.type));
     summary.set("porosity", state.porosity);
     summary.set("fem_dofs", static_cast<long>(fe ? fe->n_dofs() : 0));
     summary.set("far_field", std::string(prm.full_particle_model() ? "none" : "coupled"));

@@ -47,6 +47,8 @@ namespace cairn::tunnel
       d.tensile_strength_std  = "0.3e6";
       d.shear_strength_mean   = "30e6";
       d.shear_strength_std    = "0.3e6";
+      d.cohesion_mean         = "30e6"; // flat joints: c_b = the shear strength
+      d.cohesion_std          = "0.3e6";
       d.gap                   = "1e-4";
       return d;
     }
@@ -65,17 +67,8 @@ namespace cairn::tunnel
                      "random: periodic-cell genesis tiled over the zone; lattice: "
                      "hexagonal lattice of equal touching discs (coupling tests).");
     blocks.push_back(own_specimen);
-    // Parallel bonds only: the tunnel has no Bonds/type and none of the flat joint's entries.
-    ParameterBlock parallel = bond_block(bonds, bond_defaults());
-    for (const char *name : {"type",
-                             "elements",
-                             "cohesion mean",
-                             "cohesion std",
-                             "friction angle",
-                             "residual friction",
-                             "slit fraction"})
-      parallel.without(name);
-    blocks.push_back(parallel);
+    // Bonds/type: parallel (the default), contact or flat joint, with the flat joints' entries.
+    blocks.push_back(bond_block(bonds, bond_defaults()));
     ParameterBlock own_bonds("Bonds");
     own_bonds.add("unbreakable",
                   unbreakable_,
@@ -242,7 +235,7 @@ namespace cairn::tunnel
     require_positive("Specimen/minimum radius", specimen.genesis.rmin);
     if (!(specimen.genesis.rmax >= specimen.genesis.rmin))
       throw InputError("Specimen/maximum radius: must not be below the minimum radius");
-    dem::check_bond_settings(bonds.law, bonds.strengths, bonds.gap);
+    check_bond_settings(bonds);
     // sigma_max = 3 sigma1 - sigma3 = (3 k0 - 1) sigma3.
     sigma3 = sigma_max_over_sigma_c * sigma_c / (3 * stress_ratio - 1);
     sigma1 = stress_ratio * sigma3;
@@ -364,10 +357,18 @@ namespace cairn::tunnel
   std::pair<double, double>
   pair_stiffness(const Parameters &p, const double r)
   {
-    const auto   sec = p.bonds.law.section(r, r);
+    if (p.bonds.type == BondType::flat_joint)
+      {
+        // The interface replaces the contact: its stresses over its length 2 Rbar.
+        const auto sec = p.bonds.joint.section(r, r);
+        return {sec.kn * 2 * sec.rbar, sec.ks * 2 * sec.rbar};
+      }
     const double kn =
       std::visit([](const auto &l) { return l.normal_stiffness(); }, p.dem.ball_law);
     const double ks = std::visit([](const auto &l) { return l.shear_stiffness(); }, p.dem.ball_law);
+    if (p.bonds.contact())
+      return {kn, ks}; // contact bonds: the contact springs alone
+    const auto sec = p.bonds.law.section(r, r);
     return {kn + sec.kn * sec.area, ks + sec.ks * sec.area};
   }
 
