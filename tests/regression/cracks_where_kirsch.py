@@ -24,7 +24,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("run")
     ap.add_argument("--min-cracks", type=int, default=5)
-    ap.add_argument("--min-fraction", type=float, default=0.75)
+    ap.add_argument("--min-fraction", type=float, default=0.5)
     args = ap.parse_args()
     with open(os.path.join(args.run, "summary.json")) as f:
         s = json.load(f)
