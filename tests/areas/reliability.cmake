@@ -43,12 +43,11 @@ add_test(NAME fuzz.prm_bounded
           --cairn $<TARGET_FILE:cairn> --count 60 --seed 1 --jobs 2 --timeout 60)
 set_tests_properties(fuzz.prm_bounded PROPERTIES PROCESSORS 2 TIMEOUT 600
   ENVIRONMENT "${CAIRN_MPI_ENV}")
-# Kill and resume of the coupled tunnel: checkpoints at the end of the
-# excavation set-up and of every stage; killed (SIGKILL) at a random moment after the first,
-# resumed: cracks.csv and stages.csv byte-identical, summary.json equal except wall time,
-# checkpoint counts and peak memory (a resumed run skips the set-up). SIGTERM: the run stops
+# SIGTERM to the coupled tunnel, on the failing 18 m zone (cracks in every stage): the run stops
 # at the next exchange with one line naming the last checkpoint (the end of the previous
-# stage), exit 3; resumed, bitwise identical. On 1 and 2 ranks (a resume on 2 ranks needs the
+# stage), exit 3; resumed: cracks.csv and stages.csv byte-identical, summary.json equal except
+# wall time, checkpoint counts and peak memory (a resumed run skips the set-up). SIGKILLs at
+# random moments over a whole tunnel run are checkpoint.kill_anywhere_tunnel_* below. On 1 and 2 ranks (a resume on 2 ranks needs the
 # kept velocities put back by ball id, not by slot: the restart's rebuild renumbers the balls).
 # The far field's own results in summary.json (the elastic reference of the same box,
 # elastic_box_convergence_*, and the far-field stress in the band, in_situ_band_stress_*) are
@@ -61,22 +60,16 @@ set(_krt ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/kill_and_r
          --set "Tunnel/zone radius=18" --set "Tunnel/stages=3" --set "Tunnel/sigma_c=26.6e6"
          --set "Bonds/tensile strength mean=12e6" --set "Bonds/shear strength mean=12e6"
          --set "Specimen/floaters=remove")
-add_test(NAME checkpoint.tunnel_kill_1rank
-  COMMAND ${_krt} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_kill_1rank --seed 8)
 add_test(NAME checkpoint.tunnel_sigterm_1rank
   COMMAND ${_krt} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_sigterm_1rank --seed 10
           --signal TERM)
-add_test(NAME checkpoint.tunnel_kill_2ranks
-  COMMAND ${_krt} --np 2 --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_kill_2ranks --seed 3)
 add_test(NAME checkpoint.tunnel_sigterm_2ranks
   COMMAND ${_krt} --np 2 --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_sigterm_2ranks
           --seed 10 --signal TERM)
-set_tests_properties(checkpoint.tunnel_kill_1rank checkpoint.tunnel_sigterm_1rank
-                     checkpoint.tunnel_kill_2ranks checkpoint.tunnel_sigterm_2ranks PROPERTIES
+set_tests_properties(checkpoint.tunnel_sigterm_1rank checkpoint.tunnel_sigterm_2ranks PROPERTIES
   ENVIRONMENT "${CAIRN_MPI_ENV}" TIMEOUT 900
   PASS_REGULAR_EXPRESSION "bitwise identical: True" FAIL_REGULAR_EXPRESSION "FAIL")
-set_tests_properties(checkpoint.tunnel_kill_2ranks checkpoint.tunnel_sigterm_2ranks PROPERTIES
-  PROCESSORS 2)
+set_tests_properties(checkpoint.tunnel_sigterm_2ranks PROPERTIES PROCESSORS 2)
 # The small failing tunnel of tests/areas/tunnel.cmake (tunnel_small_*: 18 m zone, ~150
 # cracks): 2 ranks twice, and 1 rank against 2 ranks, give summary.json files equal in every
 # number (the far field's elastic_box_convergence_* and in_situ_band_stress_* included) but
