@@ -117,22 +117,30 @@ namespace cairn::dem
   CreepStepReport
   CreepStepper::step(Simulation &sim, const double limit)
   {
+    return step(sim, limit, [this](Simulation &s, bool &converged) {
+      return equilibrate(s, converged);
+    });
+  }
+
+  CreepStepReport
+  CreepStepper::step(Simulation &sim, const double limit, const Equilibrium &equilibrium)
+  {
     CreepStepReport r;
     // The step: the stepper's, cut to the limit, halved until no chain loses more than
     // maximum_drop of its force in the creep (the clamp at 0 would otherwise act).
     double dt = std::min(state_.step, limit);
-    r.drop    = sim.max_creep_drop(dt);
+    r.drop    = sim.max_creep_drop(dt, prm_.drop_losses_only);
     while (r.drop > prm_.maximum_drop && dt > prm_.minimum_step)
       {
         dt     = std::max(0.5 * dt, prm_.minimum_step);
-        r.drop = sim.max_creep_drop(dt);
+        r.drop = sim.max_creep_drop(dt, prm_.drop_losses_only);
       }
     const auto &d0      = sim.diagnostics();
     const long  cracks0 = d0.cracks_tension + d0.cracks_shear;
     const auto  before  = sim.gather_pair_forces();
 
     sim.advance_creep(dt);
-    r.explicit_steps = equilibrate(sim, r.converged);
+    r.explicit_steps = equilibrium(sim, r.converged);
 
     const auto after  = sim.gather_pair_forces();
     double     change = relative_force_change(before, after); // rank 0

@@ -33,6 +33,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -118,13 +119,22 @@ namespace cairn::dem
   /// The relative drop of a contact's force in the creep step: |(K_m du_c) of the normal and
   /// the shear chain| over |(f_n, f_s)| (a chain's own force can be near 0, the shear chain of a
   /// contact along a principal direction: its own ratio would say nothing about the contact).
+  ///
+  /// `losses_only`: the relative decrease of |(f_n, f_s)| instead, with f_n clamped at 0
+  /// (the same number when both chains lose in proportion; 0 for a contact whose force grows,
+  /// e.g. an unloaded contact whose Kelvin units recover: its gain relative to its own small
+  /// force says nothing about the clamp).
   template <typename Chain>
   double
-  contact_drop(const ContactCreepStep &c, const Chain &n, const Chain &t)
+  contact_drop(const ContactCreepStep &c, const Chain &n, const Chain &t, bool losses_only = false)
   {
     const double f = std::hypot(n.f, t.f);
-    return f > 0 ? std::hypot(creep_force_loss(c.normal, n), creep_force_loss(c.shear, t)) / f :
-                   0.0;
+    if (!(f > 0))
+      return 0.0;
+    const double ln = creep_force_loss(c.normal, n), ls = creep_force_loss(c.shear, t);
+    if (!losses_only)
+      return std::hypot(ln, ls) / f;
+    return std::max(0.0, f - std::hypot(std::max(0.0, n.f - ln), t.f - ls)) / f;
   }
 
   /// Creep steps of the laws: the linear law does not creep.
@@ -171,21 +181,43 @@ namespace cairn::dem
     creep_chain(c.shear, false, s.shear);
   }
 
+  /// A contact at rest at the force it carries: each chain's Kelvin unit at f/K_k, the
+  /// force unchanged (`c` of any step: only 1/K_k is used). The state of a contact that has
+  /// carried its force for ever: its Kelvin units no longer move; a Burgers dashpot keeps
+  /// flowing at f/C_m.
+  inline void
+  settle_contact(const ContactCreepStep &, LinearLaw::State &)
+  {}
+  template <typename State>
+  void
+  settle_contact(const ContactCreepStep &c, State &s)
+  {
+    bool loaded;
+    if constexpr (std::is_same_v<State, KelvinContactState>)
+      loaded = s.loaded();
+    else
+      loaded = s.loaded;
+    if (!loaded)
+      return;
+    s.normal.uk = s.normal.f * c.normal.inv_kk;
+    s.shear.uk  = s.shear.f * c.shear.inv_kk;
+  }
+
   /// The relative drop of the contact's force in the creep step (contact_drop).
   inline double
-  contact_creep_drop(const ContactCreepStep &, const LinearLaw::State &)
+  contact_creep_drop(const ContactCreepStep &, const LinearLaw::State &, bool)
   {
     return 0.0;
   }
   inline double
-  contact_creep_drop(const ContactCreepStep &c, const KelvinContactState &s)
+  contact_creep_drop(const ContactCreepStep &c, const KelvinContactState &s, bool losses_only)
   {
-    return s.loaded() ? contact_drop(c, s.normal, s.shear) : 0.0;
+    return s.loaded() ? contact_drop(c, s.normal, s.shear, losses_only) : 0.0;
   }
   inline double
-  contact_creep_drop(const ContactCreepStep &c, const ViscoelasticContactState &s)
+  contact_creep_drop(const ContactCreepStep &c, const ViscoelasticContactState &s, bool losses_only)
   {
-    return s.loaded ? contact_drop(c, s.normal, s.shear) : 0.0;
+    return s.loaded ? contact_drop(c, s.normal, s.shear, losses_only) : 0.0;
   }
 
   /// The force of one touching contact or intact bond, named by its pair (for a wall contact
@@ -214,7 +246,11 @@ namespace cairn::dem
     /// the step is halved before it is taken until it is below this (keeps the forces
     /// positive, the Coulomb cap mu f_n away from f_s and the equilibrium short).
     double maximum_drop = 0.5;
-    long   crack_budget = 10; ///< bonds broken per creep step; above it the next step is halved
+    /// The drop counts only decreases of a contact's force (contact_drop's losses_only): an
+    /// assembly partly unloaded (an excavation) has contacts whose force grows back as their
+    /// Kelvin units recover.
+    bool   drop_losses_only = false;
+    long   crack_budget     = 10; ///< bonds broken per creep step; above it the next step is halved
     double equilibrium_ratio                = 1e-6; ///< unbalanced-force ratio of an equilibrium
     std::uint64_t check_interval            = 100;  ///< explicit steps between checks of the ratio
     std::uint64_t maximum_equilibrium_steps = 1000000; ///< per creep step
@@ -265,6 +301,14 @@ namespace cairn::dem
     /// followed by its equilibrium. The simulation must be in equilibrium when it is called.
     CreepStepReport
     step(Simulation &sim, double limit = HUGE_VAL);
+
+    /// The mechanical equilibrium after a creep step: explicit steps until balance (and
+    /// whatever else the scene keeps in balance with the particles, e.g. a far field tied to
+    /// them); returns the explicit steps taken and sets `converged`. Collective.
+    using Equilibrium = std::function<std::uint64_t(Simulation &sim, bool &converged)>;
+    /// step() with the scene's own equilibrium instead of equilibrate().
+    CreepStepReport
+    step(Simulation &sim, double limit, const Equilibrium &equilibrium);
 
     /// Explicit steps until the unbalanced-force ratio is below the tolerance (at least one
     /// check interval); returns the steps taken. Sets `converged`.

@@ -1651,8 +1651,25 @@ namespace cairn::dem
     time_ += dt;
   }
 
+  void
+  Simulation::settle_viscous_units()
+  {
+    std::visit(
+      [&](auto &store) {
+        if (!creeps(store.ball_law))
+          return;
+        const ContactCreepStep ball = creep_step_of(store.ball_law, 1.0);
+        const ContactCreepStep wall = creep_step_of(store.wall_law, 1.0);
+        for (auto &p : store.pairs)
+          settle_contact(ball, p.s);
+        for (auto &p : store.wall_pairs)
+          settle_contact(wall, p.s);
+      },
+      stores_);
+  }
+
   double
-  Simulation::max_creep_drop(const double dt) const
+  Simulation::max_creep_drop(const double dt, const bool losses_only) const
   {
     double local = 0;
     std::visit(
@@ -1662,9 +1679,9 @@ namespace cairn::dem
         const ContactCreepStep ball = creep_step_of(store.ball_law, dt);
         const ContactCreepStep wall = creep_step_of(store.wall_law, dt);
         for (const auto &p : store.pairs)
-          local = std::max(local, contact_creep_drop(ball, p.s));
+          local = std::max(local, contact_creep_drop(ball, p.s, losses_only));
         for (const auto &p : store.wall_pairs)
-          local = std::max(local, contact_creep_drop(wall, p.s));
+          local = std::max(local, contact_creep_drop(wall, p.s, losses_only));
       },
       stores_);
     double global = local;

@@ -521,10 +521,19 @@ namespace cairn::dem
      */
     void
     advance_creep(double dt);
+    /**
+     * Every loaded viscoelastic chain of the ball and wall contacts at rest at the force it
+     * carries (settle_contact in dem/creep.h: u_k = f/K_k, forces and positions unchanged):
+     * an assembly in equilibrium stays in equilibrium and its Kelvin units stop creeping, the
+     * state of a rock that has carried its load for ever. Nothing for a linear law.
+     */
+    void
+    settle_viscous_units();
     /// The largest relative drop of a contact's force (dem/creep.h, contact_drop) that
-    /// advance_creep(dt) would cause (all ranks), without changing anything.
+    /// advance_creep(dt) would cause (all ranks), without changing anything; `losses_only`:
+    /// decreases of the force only.
     double
-    max_creep_drop(double dt) const;
+    max_creep_drop(double dt, bool losses_only = false) const;
     /// Forces of all touching contacts (ball-ball once, ball-wall) and intact bonds, on rank 0,
     /// sorted by (key, bond); empty elsewhere. Collective.
     std::vector<KeyedForce>

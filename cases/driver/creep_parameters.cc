@@ -33,6 +33,15 @@ namespace cairn
           "Largest relative drop of a contact's force, |K_m du_c| of its two "
           "chains over |(f_n, f_s)|, in a creep step: the step is halved until "
           "it is below.");
+    b.add_flag("drop measure",
+               c.drop_losses_only,
+               d.drop_measure,
+               dealii::Patterns::Selection("change|loss"),
+               "change: the drop of Creep/maximum drop is |K_m du_c| of a contact's chains "
+               "over |(f_n, f_s)|, whatever its sign; loss: only a decrease of |(f_n, f_s)| "
+               "(f_n clamped at 0) counts (an unloaded contact whose Kelvin units recover "
+               "gains force and does not cut the step).",
+               "loss");
     b.add("crack budget",
           c.crack_budget,
           d.crack_budget,

@@ -13,7 +13,10 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <functional>
 #include <optional>
 #include <string>
@@ -27,6 +30,43 @@ namespace cairn::tunnel
   namespace
   {
     using dem::Vec2;
+
+    /// creep.svg: the wall's convergence at crown and side wall against log time in the
+    /// hold, from creep.csv (a resumed hold's file is whole).
+    void
+    plot_creep(const std::filesystem::path &dir)
+    {
+      std::ifstream       in(dir / "creep.csv");
+      std::string         line;
+      std::vector<double> t, crown, wall;
+      std::getline(in, line); // the header
+      while (std::getline(in, line))
+        {
+          std::vector<double> v;
+          std::size_t         pos = 0;
+          while (pos <= line.size())
+            {
+              const std::size_t next = std::min(line.find(',', pos), line.size());
+              v.push_back(std::stod(line.substr(pos, next - pos)));
+              pos = next + 1;
+            }
+          if (v.size() >= 5 && v[0] > 0)
+            {
+              t.push_back(v[1]);
+              crown.push_back(v[3] * 1e3);
+              wall.push_back(v[4] * 1e3);
+            }
+        }
+      if (t.empty())
+        return;
+      PlotAxes axes{"tunnel creep hold: wall convergence against time",
+                    "time after the last stage (days)",
+                    "convergence (mm)"};
+      axes.log_x = true;
+      write_svg_plot(dir / "creep.svg",
+                     axes,
+                     {{"side wall", t, wall}, {"crown", t, crown, false, true}});
+    }
 
     /// One run of the procedure: its phases in the order run() calls them.
     class Procedure
@@ -62,6 +102,7 @@ namespace cairn::tunnel
           }
         excavate();
         run_stages();
+        hold(summary);
         analyse(summary);
       }
 
@@ -82,6 +123,11 @@ namespace cairn::tunnel
       excavate();
       void
       run_stages();
+      void
+      hold(Summary &summary);
+      /// The creep hold's checkpoint bytes (the stage history complete, creep.csv's length).
+      void
+      write_hold_state(dem::ByteWriter &w);
       /// The analyses of the final state and the report of the results.
       void
       analyse(Summary &summary)
@@ -157,7 +203,10 @@ namespace cairn::tunnel
           dem::ByteReader saved = checkpoint_->scene_state();
           state_.read(saved);
           cpl_->set_reference_strain(state_.in_situ.eps);
-          if (state_.stage_running > 0)
+          if (state_.hold_running)
+            ctx_.pcout << "tunnel: resuming the creep hold at t = " << sim_.time() - state_.hold_t0
+                       << " s at step " << sim_.step() << std::endl;
+          else if (state_.stage_running > 0)
             ctx_.pcout << "tunnel: resuming stage " << state_.stage_running << " at step "
                        << sim_.step() << " (" << state_.relax_state.result.steps
                        << " steps of the stage done)" << std::endl;
@@ -236,6 +285,14 @@ namespace cairn::tunnel
       m.tie_balls          = ties.balls;
       m.zone_error         = coupling::relative_error(state_.in_situ.sigma, g_.sigma0);
       m.cracks             = sim_.diagnostics().cracks_tension + sim_.diagnostics().cracks_shear;
+      if (prm_.hold && prm_.settle_in_situ)
+        {
+          // In equilibrium at the in-situ stress: the contacts at rest at their forces.
+          sim_.settle_viscous_units();
+          ctx_.pcout << "tunnel: the viscoelastic contacts at rest at the in-situ stress "
+                        "(Creep/settle in-situ)"
+                     << std::endl;
+        }
     }
 
     /// The balls, bonds and far field at the in-situ state (a resumed run: the snapshots so far).
@@ -323,6 +380,216 @@ namespace cairn::tunnel
         {prm_.stages, prm_.min_stage_steps, prm_.quiet_steps, prm_.coarse_every > 0},
         {state_.stage0, state_.stage_running, state_.relax_state},
         hooks);
+      state_.stages_bytes = history.bytes(); // complete: the hold's checkpoints keep it
+    }
+
+    void
+    Procedure::write_hold_state(dem::ByteWriter &w)
+    {
+      state_.stages_done   = prm_.stages;
+      state_.stage_running = 0;
+      state_.write(w, state_.stages_bytes, vtk_.entries());
+    }
+
+    /// The creep hold after the last stage (Creep/hold): physical time advances by creep steps
+    /// (dem::CreepStepper, docs/creep.md), each followed by the coupled equilibrium.
+    ///
+    /// The far field during the hold: it is elastic and has no time of its own, but it is
+    /// tied to the band, and the band moves as the zone creeps (the contacts shed load onto
+    /// the bonds and the zone converges into the opening). Each creep step's equilibrium is
+    /// therefore the stages' coupled relaxation (OverlapCoupling::relax): explicit steps with
+    /// an exchange every Tunnel/exchange interval steps, i.e. a far-field solve with the band
+    /// balls' present positions and new anchors, until the unbalanced ratio is below
+    /// Creep/equilibrium ratio and the anchors have stopped moving (Tunnel/anchor tolerance),
+    /// with no bond broken in the last Tunnel/quiet steps. Not re-solving it would hold the
+    /// band at its anchors of the end of the excavation, a rigid boundary at r_in that the
+    /// creeping zone would push against: a stiffer far field than the elastic one and a
+    /// convergence too small. A solve is the factorized direct solve, a few hundredths of a
+    /// second against the 100 explicit steps between exchanges.
+    void
+    Procedure::hold(Summary &summary)
+    {
+      if (!prm_.hold)
+        return;
+      const CreepSettings &c   = prm_.creep;
+      const double         a   = prm_.radius;
+      const Report         rep = report();
+      const bool           creeps =
+        std::visit([](const auto &l) { return dem::creeps(l); }, prm_.dem.ball_law);
+      const bool               resume_hold = resuming_ && state_.hold_running;
+      std::optional<CsvWriter> csv;
+      if (resume_hold)
+        csv.emplace(ctx_.output_dir / "creep.csv", ctx_.comm, state_.creep_bytes);
+      else
+        csv.emplace(ctx_.output_dir / "creep.csv",
+                    std::vector<std::string>{"time_s",
+                                             "time_days",
+                                             "creep_step_s",
+                                             "convergence_crown_m",
+                                             "convergence_sidewall_m",
+                                             "cracks_tension",
+                                             "cracks_shear",
+                                             "rf_over_a",
+                                             "support_work_J",
+                                             "explicit_steps",
+                                             "unbalanced_ratio"},
+                    ctx_.comm);
+      dem::CreepStepper stepper =
+        resume_hold ? dem::CreepStepper(c.stepper, state_.creep) : dem::CreepStepper(c.stepper);
+      // Each creep step's equilibrium: the coupled relaxation, far-field solves included.
+      const dem::CreepStepper::Equilibrium equilibrium = [&](dem::Simulation &, bool &done) {
+        coupling::RelaxControl rc = zone_->control;
+        rc.ratio_tolerance        = c.stepper.equilibrium_ratio;
+        rc.max_steps              = c.stepper.maximum_equilibrium_steps;
+        rc.min_steps              = 0;
+        rc.quiet_steps            = prm_.quiet_steps;
+        const coupling::RelaxResult r =
+          cpl_->relax(rc, zone_->progress, prm_.coarse_every > 0 ? &far_->predictor() : nullptr);
+        state_.total_steps += r.steps;
+        done = r.converged;
+        return r.steps;
+      };
+      Results z;
+      // The work of the released supports on the displacement since the excavation,
+      // W = sum_k (-F_k) . (x_k - X_k) over the support balls (the excavation's load; rank 0,
+      // z.all is gathered there): with contacts that only soften in the hold it can only grow
+      // (docs/creep.md, the tunnel in time).
+      const auto support_work = [&] {
+        const coupling::Supports          &sp = state_.opening.supports;
+        std::map<dem::BallId, std::size_t> slot;
+        for (std::size_t k = 0; k < z.all.size(); ++k)
+          slot[z.all[k].id] = k;
+        double w = 0;
+        for (std::size_t k = 0; k < sp.ids.size(); ++k)
+          {
+            const auto it = slot.find(sp.ids[k]);
+            if (it != slot.end())
+              w -= sp.force[k].dot(z.all[it->second].x - sp.x[k]);
+          }
+        MPI_Bcast(&w, 1, MPI_DOUBLE, 0, ctx_.comm);
+        return w;
+      };
+      double     work   = 0;
+      const auto record = [&](double t, double dt, double ratio) {
+        const auto [uc, us] = rep.convergence(z);
+        work                = support_work();
+        const auto &d       = sim_.diagnostics();
+        csv->row({t,
+                  t / 86400,
+                  dt,
+                  uc,
+                  us,
+                  double(d.cracks_tension),
+                  double(d.cracks_shear),
+                  z.rf / a,
+                  work,
+                  double(stepper.state().explicit_steps),
+                  ratio});
+        return std::make_pair(uc, us);
+      };
+      const auto hold_checkpoint = [&] {
+        if (!checkpoint_)
+          return;
+        state_.creep       = stepper.state();
+        state_.creep_bytes = csv->bytes();
+        checkpoint_->safe_point(sim_, [&](dem::ByteWriter &w) { write_hold_state(w); });
+      };
+      if (!resume_hold)
+        {
+          // The stages end at their own tolerance (Tunnel/ratio tolerance): the hold starts
+          // from the equilibrium at Creep/equilibrium ratio.
+          bool converged = true;
+          if (creeps)
+            equilibrium(sim_, converged);
+          state_.hold_converged = converged;
+          state_.hold_t0        = sim_.time();
+          state_.hold_cracks0 = sim_.diagnostics().cracks_tension + sim_.diagnostics().cracks_shear;
+          const auto [uc, us] = record(0.0, 0.0, sim_.diagnostics().unbalanced_ratio);
+          state_.hold_uc0     = uc;
+          state_.hold_us0     = us;
+          state_.hold_w0      = work;
+          state_.hold_running = 1;
+          ctx_.pcout << "tunnel: creep hold of " << c.duration << " s (" << c.duration / 86400
+                     << " days): convergence crown " << uc * 1e3 << " mm, side wall " << us * 1e3
+                     << " mm, r_f/a " << z.rf / a << " at its start" << std::endl;
+          if (!creeps)
+            ctx_.pcout << "tunnel: the contacts are linear: no viscosity, nothing creeps; "
+                          "the hold is skipped (creep.csv holds its start)"
+                       << std::endl;
+          hold_checkpoint();
+        }
+      const double        t0    = state_.hold_t0;
+      const auto          start = std::chrono::steady_clock::now();
+      auto                last  = start;
+      std::vector<double> maps;
+      for (const double t : prm_.map_times)
+        if (t <= c.duration)
+          maps.push_back(t);
+      const auto map_name = [](double t) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%gd", t / 86400);
+        return std::string(b);
+      };
+      double uc = state_.hold_uc0, us = state_.hold_us0;
+      while (creeps && sim_.time() - t0 < c.duration)
+        {
+          const double target =
+            state_.maps_done < maps.size() ? maps[state_.maps_done] : c.duration;
+          const dem::CreepStepReport r =
+            stepper.step(sim_, target - (sim_.time() - t0), equilibrium);
+          state_.hold_converged = state_.hold_converged && r.converged;
+          const double t        = sim_.time() - t0;
+          std::tie(uc, us)      = record(t, r.step, r.ratio);
+          // A map time is reached within the explicit steps' own time past it (the step was
+          // cut to it); 1e-9 of it covers the sum's round-off.
+          while (state_.maps_done < maps.size() && t >= maps[state_.maps_done] * (1 - 1e-9))
+            {
+              const std::string name = map_name(maps[state_.maps_done]);
+              if (root_)
+                rep.wall_crack_map(z, "crack_map_creep_" + name + ".svg", "t = " + name + ": ");
+              ++state_.maps_done;
+            }
+          const auto now  = std::chrono::steady_clock::now();
+          const bool done = !(t < c.duration);
+          if (std::chrono::duration<double>(now - last).count() >= prm_.dem.progress_interval_s ||
+              done)
+            {
+              ctx_.pcout << "  " << dem::progress_line(r) << ", " << std::max(0.0, c.duration - t)
+                         << " s left (" << std::max(0.0, c.duration - t) / 86400
+                         << " days); convergence crown " << uc * 1e3 << " mm, side wall "
+                         << us * 1e3 << " mm, r_f/a " << z.rf / a << std::endl;
+              last = now;
+            }
+          hold_checkpoint(); // throws Interrupted after a signal
+        }
+      const auto &d = sim_.diagnostics();
+      const auto &s = stepper.state();
+      if (z.all.empty()) // a resumed run whose hold had ended (or was skipped): its end
+        {
+          std::tie(uc, us) = rep.convergence(z);
+          work             = support_work();
+        }
+      summary.set("creep_duration_s", creeps ? sim_.time() - t0 : 0.0);
+      summary.set("creep_convergence_crown_m", uc);
+      summary.set("creep_convergence_wall_m", us);
+      summary.set("creep_convergence_crown_start_m", state_.hold_uc0);
+      summary.set("creep_convergence_wall_start_m", state_.hold_us0);
+      summary.set("creep_rf_over_a", z.rf / a);
+      summary.set("creep_support_work_ratio", state_.hold_w0 > 0 ? work / state_.hold_w0 : 1.0);
+      summary.set("creep_cracks", d.cracks_tension + d.cracks_shear - state_.hold_cracks0);
+      summary.set("creep_steps", static_cast<long>(s.creep_steps));
+      summary.set("creep_explicit_steps", static_cast<long>(s.explicit_steps));
+      summary.set("creep_equilibria_converged", state_.hold_converged != 0);
+      summary.set("creep_wall_s",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      ctx_.pcout << "tunnel: creep hold: " << s.creep_steps << " creep steps, " << s.explicit_steps
+                 << " explicit steps; convergence crown " << uc * 1e3 << " mm ("
+                 << state_.hold_uc0 * 1e3 << " at the start), side wall " << us * 1e3 << " mm ("
+                 << state_.hold_us0 * 1e3 << "), r_f/a " << z.rf / a << ", "
+                 << d.cracks_tension + d.cracks_shear - state_.hold_cracks0 << " cracks in the hold"
+                 << std::endl;
+      if (root_ && creeps)
+        plot_creep(ctx_.output_dir);
     }
 
     class TunnelScene : public Scene

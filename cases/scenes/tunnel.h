@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "cases/driver/creep_parameters.h"
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
 #include "cases/driver/scene.h"
@@ -19,6 +20,7 @@
 #include "coupling/excavation.h"
 #include "coupling/far_fields.h"
 #include "coupling/in_situ.h"
+#include "dem/creep.h"
 #include "dem/lab/genesis.h"
 #include "dem/serialize.h"
 
@@ -46,6 +48,11 @@ namespace cairn::tunnel
     double                    ratio_tolerance = 0, anchor_tolerance = 0;
     std::uint64_t             max_stage_steps = 60000, min_stage_steps = 2000, quiet_steps = 1000;
     double                    installation_tolerance = 0, failure_density = 0;
+    /// The creep hold after the last stage (Creep/hold): its duration and stepper, and the
+    /// times in the hold (s) of its crack maps.
+    bool                hold = false, settle_in_situ = true;
+    CreepSettings       creep;
+    std::vector<double> map_times;
 
     /// Measured UCS of the seed material: cases/lab/seed_uniaxial.prm (16 x 32 m, walled
     /// genesis with the floaters kept, platens at 0.025 m/s) over 5 seeds, 40.8 +- 1.4 MPa
@@ -75,7 +82,10 @@ namespace cairn::tunnel
     /// The Specimen and Bonds entries (the shared blocks and the tunnel's own), read into
     /// these members.
     std::vector<ParameterBlock>
-         dem_blocks();
+    dem_blocks();
+    /// The Creep entries: the stepper's (creep_block) and the hold's own.
+    std::vector<ParameterBlock>
+         creep_blocks();
     bool unbreakable_ = false; ///< Bonds/unbreakable
   };
 
@@ -151,6 +161,14 @@ namespace cairn::tunnel
     // whether the last one did: its cracks were still forming, so r_f is a lower bound.
     long stages_not_converged = 0;
     long last_stage_converged = 1;
+    // The creep hold: 1 once it has started (a checkpoint inside it continues it), its
+    // stepper's state, its start (physical time, wall convergence at crown and side wall,
+    // cracks), the crack maps written so far and creep.csv's length.
+    long            hold_running = 0;
+    dem::CreepState creep;
+    double          hold_t0 = 0, hold_uc0 = 0, hold_us0 = 0, hold_w0 = 0;
+    long            hold_cracks0 = 0, hold_converged = 1;
+    std::uint64_t   maps_done = 0, creep_bytes = 0;
 
     /// The checkpoint's scene bytes: fields(), the stage history's bytes, the snapshots.
     void
@@ -218,6 +236,16 @@ namespace cairn::tunnel
       io(relax_state.last_cracks);
       io(stages_not_converged);
       io(last_stage_converged);
+      io(hold_running);
+      io(creep);
+      io(hold_t0);
+      io(hold_uc0);
+      io(hold_us0);
+      io(hold_w0);
+      io(hold_cracks0);
+      io(hold_converged);
+      io(maps_done);
+      io(creep_bytes);
     }
   };
   /// The figures of the results, from the measurements to the summary and the report.
@@ -273,6 +301,18 @@ namespace cairn::tunnel
           const coupling::RelaxResult &r,
           BallVtkSeries               &vtk,
           BondVtkSeries               &bond_vtk) const;
+    /// The depth of failure of the present cracks: z.cracks, z.all, z.rf_side, z.rf,
+    /// z.rf_rings, z.martin, z.theta_max. Collective.
+    void
+    depth_of_failure(Results &z) const;
+    /// The wall's convergence at crown and side wall now (m, positive inward; all ranks) and
+    /// the depth of failure in `z`. Collective.
+    std::pair<double, double>
+    convergence(Results &z) const;
+    /// A crack map with the depth of failure drawn in (crack_map_wall.svg's layout) at `file`
+    /// (rank 0), its title after `when`.
+    void
+    wall_crack_map(const Results &z, const std::string &file, const std::string &when) const;
     /// The analyses of the final state: depth of failure, wall convergence against Kirsch and
     /// against the elastic solution of the same box, sigma_theta beside the wall (and its
     /// profile). Collective.
@@ -288,9 +328,5 @@ namespace cairn::tunnel
     /// The results: summary keys, cracks.csv, the crack maps, the report line and warnings.
     void
     results(const Results &z, Summary &summary) const;
-
-  private:
-    void
-    wall_crack_map(const Results &z) const;
   };
 } // namespace cairn::tunnel

@@ -207,17 +207,15 @@ namespace cairn::tunnel
   /// The depth of failure (docs/tunnel.md: windows 2 R_mean wide slid outward from the wall within
   /// +-15 degrees of the sigma_max axis on each side, failed when the broken fraction of
   /// their initial bonds reaches `failure density`; a notch's depth is the outer edge of its
-  /// failed windows contiguous with the wall; r_f the deeper notch), the wall's convergence
-  /// against Kirsch and against the elastic solution of the same box, sigma_theta beside it.
-  Results
-  Report::analyse() const
+  /// failed windows contiguous with the wall; r_f the deeper notch).
+  void
+  Report::depth_of_failure(Results &z) const
   {
     const Parameters &p = prm;
     const double      a = p.radius;
-    Results           z;
-    z.theta_max = p.theta_max();
-    z.cracks    = sim.gather_cracks();
-    z.all       = sim.gather_balls();
+    z.theta_max         = p.theta_max();
+    z.cracks            = sim.gather_cracks();
+    z.all               = sim.gather_balls();
     const double bonds_per_area =
       state.n_bonds / (p.full_particle_model() ? p.far_field.width * p.far_field.width :
                                                  M_PI * g.r_pack * g.r_pack);
@@ -236,7 +234,27 @@ namespace cairn::tunnel
     const auto rings = depths(2 * g.rmean);
     z.rf_rings       = std::max(rings[0], rings[1]);
     z.martin         = 0.49 + 1.25 * p.sigma_max_over_sigma_c;
-    z.uc             = coupling::wall_convergence(z.all, state.opening.wall, z.theta_max, ctx.comm);
+  }
+
+  std::pair<double, double>
+  Report::convergence(Results &z) const
+  {
+    depth_of_failure(z);
+    return {
+      -coupling::wall_convergence(z.all, state.opening.wall, z.theta_max, ctx.comm),
+      -coupling::wall_convergence(z.all, state.opening.wall, z.theta_max - M_PI / 2, ctx.comm)};
+  }
+
+  /// The depth of failure, the wall's convergence against Kirsch and against the elastic
+  /// solution of the same box, sigma_theta beside it.
+  Results
+  Report::analyse() const
+  {
+    const Parameters &p = prm;
+    const double      a = p.radius;
+    Results           z;
+    depth_of_failure(z);
+    z.uc = coupling::wall_convergence(z.all, state.opening.wall, z.theta_max, ctx.comm);
     z.us = coupling::wall_convergence(z.all, state.opening.wall, z.theta_max - M_PI / 2, ctx.comm);
     // Kirsch (plane strain, the far field's G and nu): u_r at the wall.
     const auto               &fp = far.parameters();
@@ -325,7 +343,7 @@ namespace cairn::tunnel
                         z.cracks,
                         Vec2(-g.r_in, -g.r_in),
                         Vec2(g.r_in, g.r_in));
-        wall_crack_map(z);
+        wall_crack_map(z, "crack_map_wall.svg", "");
       }
     ctx.pcout << "tunnel: depth of failure r_f/a = " << z.rf / a
               << " (Martin et al. 1999: " << z.martin << " +- 0.1), cracks " << d.cracks_tension
@@ -359,7 +377,7 @@ namespace cairn::tunnel
   }
 
   void
-  Report::wall_crack_map(const Results &z) const
+  Report::wall_crack_map(const Results &z, const std::string &file, const std::string &when) const
   {
     const double a = prm.radius, theta_max = z.theta_max;
     // crack_map_wall.svg: the final cracks within 2 a of the axis (or the zone), with what
@@ -400,15 +418,10 @@ namespace cairn::tunnel
       }
     std::ostringstream title;
     title.precision(3);
-    title << "r_f/a: crown " << z.rf_side[0] / a << ", invert " << z.rf_side[1] / a
+    title << when << "r_f/a: crown " << z.rf_side[0] / a << ", invert " << z.rf_side[1] / a
           << " (black; sectors +-15 deg); Martin " << z.martin
           << (martin < L ? " (green)" : " (out of view)");
-    write_crack_map(ctx.output_dir / "crack_map_wall.svg",
-                    title.str(),
-                    z.all,
-                    z.cracks,
-                    Vec2(-L, -L),
-                    Vec2(L, L),
-                    o.str());
+    write_crack_map(
+      ctx.output_dir / file, title.str(), z.all, z.cracks, Vec2(-L, -L), Vec2(L, L), o.str());
   }
 } // namespace cairn::tunnel

@@ -1,5 +1,7 @@
 // The tunnel scene's set-up: its parameters (cases/tunnel.prm documents a run; the far field's
 // options are coupling::FarFieldOptions'), the geometry they give and the packing of the zone.
+#include <deal.II/base/utilities.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -101,6 +103,55 @@ namespace cairn::tunnel
     return blocks;
   }
 
+  std::vector<ParameterBlock>
+  Parameters::creep_blocks()
+  {
+    // A first creep step of 10 s (the stages last a fraction of a second), equilibria to an
+    // unbalanced ratio of 1e-4 (the stages' 1e-3 leaves force noise near the force change
+    // tolerance), one year; the drop counts losses only (the contacts near the wall that the
+    // excavation unloaded gain force as their Kelvin units recover).
+    CreepDefaults d;
+    d.duration                  = "31557600";
+    d.initial_step              = "10";
+    d.equilibrium_ratio         = "1e-4";
+    d.maximum_equilibrium_steps = "60000";
+    d.drop_measure              = "loss"; // the excavation unloads contacts near the wall
+    std::vector<ParameterBlock> blocks;
+    blocks.push_back(creep_block(creep, d));
+    ParameterBlock own("Creep");
+    own.add("hold",
+            hold,
+            "false",
+            dealii::Patterns::Bool(),
+            "After the last stage, hold the excavated tunnel for Creep/duration of physical "
+            "time by creep steps, each followed by the coupled equilibrium (docs/creep.md, "
+            "the tunnel in time): creep.csv, creep.svg and the crack maps at Creep/crack map "
+            "times; the final analysis is that of the end of the hold. Linear contacts do not "
+            "creep: the hold is skipped.");
+    own.add("settle in-situ",
+            settle_in_situ,
+            "true",
+            dealii::Patterns::Bool(),
+            "With Creep/hold: once the zone carries the in-situ stress, every viscoelastic "
+            "contact is put at rest at its force (u_k = f/K_k; Simulation::"
+            "settle_viscous_units): the rock has carried the in-situ stress for ever, only what "
+            "the excavation adds creeps in the hold. false: the in-situ forces creep in the "
+            "hold as well (a zone loaded the moment before the excavation).");
+    own.add_text("crack map times",
+                 "86400, 2592000, 31557600",
+                 dealii::Patterns::List(dealii::Patterns::Double(0)),
+                 "Times in the hold (s) of its crack maps crack_map_creep_<days>d.svg (1 day, "
+                 "30 days, one year); times past Creep/duration are left out.",
+                 [this](const std::string &text) {
+                   map_times.clear();
+                   for (const auto &t : dealii::Utilities::split_string_list(text))
+                     map_times.push_back(std::stod(t));
+                   std::sort(map_times.begin(), map_times.end());
+                 });
+    blocks.push_back(own);
+    return blocks;
+  }
+
   void
   Parameters::declare(dealii::ParameterHandler &prm)
   {
@@ -111,6 +162,8 @@ namespace cairn::tunnel
     declare_dem_parameters(prm, d);
     Parameters p;
     for (const auto &b : p.dem_blocks())
+      b.declare(prm);
+    for (const auto &b : p.creep_blocks())
       b.declare(prm);
     prm.enter_subsection("Tunnel");
     prm.declare_entry("radius", "13", dealii::Patterns::Double(), "a (m)");
@@ -190,6 +243,8 @@ namespace cairn::tunnel
   {
     dem = parse_dem_parameters(prm);
     for (const auto &b : dem_blocks())
+      b.parse(prm);
+    for (const auto &b : creep_blocks())
       b.parse(prm);
     prm.enter_subsection("Tunnel");
     radius                 = prm.get_double("radius");

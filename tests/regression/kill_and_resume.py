@@ -4,10 +4,12 @@ uninterrupted one.
 
     kill_and_resume.py --cairn BIN --case PRM --workdir DIR [--np N] [--seed S]
                        [--interval-steps K] [--signal KILL|TERM] [--set a/b=c]...
+                       [--wait-for FILE]
 
 1. DIR/reference: the case uninterrupted, without checkpoints.
 2. DIR/run: the same with `Checkpoint/interval steps=K`; once its first checkpoint exists it is
-   sent the signal after a random delay (seeded; printed) within the time the reference took.
+   sent the signal after a random delay (seeded; printed) within the time the reference took
+   (with --wait-for FILE: once FILE has appeared in DIR/run, within the rest of that time).
    KILL: SIGKILL to the launcher and every process below it (nothing is written at the kill).
    TERM: SIGTERM to the launcher: the run must write a final checkpoint, print "stopped by a
    signal", say status "interrupted" in summary.json and exit with code 3 (through mpirun,
@@ -176,6 +178,9 @@ def main():
                     help="KEY=R: a summary.json number compared to relative tolerance R "
                          "instead of bitwise (a far-field result: the parallel direct solve "
                          "is reproducible to round-off only)")
+    ap.add_argument("--wait-for", default="",
+                    help="an output file of the run (relative to its folder): the signal comes "
+                         "after it appears, within the rest of the reference's time")
     ap.add_argument("--corrupt-latest", action="store_true",
                     help="kill after two checkpoints, cut checkpoint.bin in half before the "
                          "resume: it must warn and resume from checkpoint.1.bin")
@@ -201,6 +206,11 @@ def main():
     wait_for = ckpt.replace("checkpoint.bin", "checkpoint.1.bin") if args.corrupt_latest else ckpt
     while not os.path.exists(wait_for) and proc.poll() is None:
         time.sleep(0.005)
+    if args.wait_for:
+        # The signal's window starts when this output file appears (a phase of the run,
+        # e.g. the tunnel's creep hold: creep.csv) and spans the rest of the reference's time.
+        while not os.path.exists(os.path.join(run_dir, args.wait_for)) and proc.poll() is None:
+            time.sleep(0.005)
     t_first = time.monotonic() - t0
     if proc.poll() is not None:
         print(proc.communicate())
