@@ -469,8 +469,10 @@ namespace cairn::tunnel
         MPI_Bcast(&w, 1, MPI_DOUBLE, 0, ctx_.comm);
         return w;
       };
-      double     work   = 0;
-      const auto record = [&](double t, double dt, double ratio) {
+      double     work     = 0;
+      bool       measured = false; // z and work hold the present state (z.all: rank 0 only)
+      const auto record   = [&](double t, double dt, double ratio) {
+        measured            = true;
         const auto [uc, us] = rep.convergence(z);
         work                = support_work();
         const auto &d       = sim_.diagnostics();
@@ -564,7 +566,7 @@ namespace cairn::tunnel
         }
       const auto &d = sim_.diagnostics();
       const auto &s = stepper.state();
-      if (z.all.empty()) // a resumed run whose hold had ended (or was skipped): its end
+      if (!measured) // a resumed run whose hold had ended (or was skipped): its end
         {
           std::tie(uc, us) = rep.convergence(z);
           work             = support_work();
