@@ -18,6 +18,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(CAIRN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CAIRN_LONG_TESTS "Also register the ctests that take minutes each (the tunnel's creep hold)" OFF)
 
 # ---------------------------------------------------------------- dependencies
 find_package(deal.II 9.4 QUIET

@@ -93,7 +93,7 @@ set_tests_properties(lab_creep_burgers_bounds.run lab_creep_linear_none.run PROP
 # in the stiffnesses (K2 >= K1/2 in the Loewner order gives P^T K2^-1 P <= 2 P^T K1^-1 P), so
 # the released supports' work W = sum (-F_k).(x_k - X_k) ends within (1, 2] of its start:
 # creep_support_work_ratio. Lower side at 1 + 1e-3, well above the equilibria's noise (the
-# linear run below stays within 1e-4 of 1); upper side 2 (exp(-10) = 4.5e-5 below it would not
+# lab's linear hold stays within 1e-4 of 1); upper side 2 (exp(-10) = 4.5e-5 below it would not
 # be resolved), friction slip would be the only way past it. The wall's convergence grows in
 # the hold (both walls), no bond breaks, every equilibrium converged.
 set(_tunnel_creep_small "Tunnel/zone radius=18" "Tunnel/stages=2" "Bonds/unbreakable=true"
@@ -102,35 +102,39 @@ set(_tunnel_creep_small "Tunnel/zone radius=18" "Tunnel/stages=2" "Bonds/unbreak
     "Contact/Viscoelastic/Normal/K_m=2e10" "Contact/Viscoelastic/Normal/K_k=2e10"
     "Contact/Viscoelastic/Normal/C_k=1.728e15" "Contact/Viscoelastic/Shear/K_m=2e10"
     "Contact/Viscoelastic/Shear/K_k=2e10" "Contact/Viscoelastic/Shear/C_k=1.728e15")
-cairn_case(tunnel_creep_kelvin_bound tunnel.prm NP 2 SET ${_tunnel_creep_small}
-  CHECK "creep_cracks == 0" "cracks_total == 0" "creep_equilibria_converged"
-        "1 + 1e-3 < creep_support_work_ratio <= 2"
-        "creep_convergence_crown_m > creep_convergence_crown_start_m"
-        "creep_convergence_wall_m > creep_convergence_wall_start_m"
-        "creep_duration_s >= 864000")
 # Linear contacts: no viscosity, the hold is skipped and says so; the summary's hold keys are
 # those of its start.
 cairn_case(tunnel_creep_linear_skipped tunnel.prm NP 2 SET ${_tunnel_creep_small}
   "Contact/model=linear"
   CHECK "creep_steps == 0" "creep_support_work_ratio == 1"
         "creep_convergence_crown_m == creep_convergence_crown_start_m")
-# SIGTERM inside the hold (once creep.csv exists), the final checkpoint, and the resume: the
-# CSV files (creep.csv included) byte-identical and summary.json equal to an uninterrupted run's,
-# except the hold's wall time. Checkpoints every 1000 steps: several inside the hold.
-add_test(NAME checkpoint.tunnel_creep_sigterm_in_hold
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/kill_and_resume.py
-          --cairn $<TARGET_FILE:cairn> --mpiexec ${MPIEXEC_EXECUTABLE} --np 2
-          --case ${CMAKE_SOURCE_DIR}/cases/tunnel.prm
-          --files cracks.csv,stages.csv,creep.csv --ignore peak_memory_bytes
-          --ignore bytes_per_ball --ignore creep_wall_s --interval-steps 1000
-          --signal TERM --seed 4 --wait-for creep.csv
-          --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_creep_sigterm_in_hold
-          --set "Tunnel/zone radius=18" --set "Tunnel/stages=2" --set "Contact/model=kelvin"
-          --set "Creep/hold=true" --set "Creep/duration=172800"
-          --set "Contact/Viscoelastic/Normal/K_m=2e10" --set "Contact/Viscoelastic/Normal/K_k=2e10"
-          --set "Contact/Viscoelastic/Normal/C_k=1.728e15"
-          --set "Contact/Viscoelastic/Shear/K_m=2e10" --set "Contact/Viscoelastic/Shear/K_k=2e10"
-          --set "Contact/Viscoelastic/Shear/C_k=1.728e15")
-set_tests_properties(checkpoint.tunnel_creep_sigterm_in_hold PROPERTIES
-  ENVIRONMENT "${CAIRN_MPI_ENV}" TIMEOUT 900 PROCESSORS 2
-  PASS_REGULAR_EXPRESSION "bitwise identical: True" FAIL_REGULAR_EXPRESSION "FAIL")
+# The Kelvin hold above (10 days) and the SIGTERM inside a 2-day hold below take minutes each on
+# the 18 m zone: registered with cmake -DCAIRN_LONG_TESTS=ON, outside the default suite.
+if(CAIRN_LONG_TESTS)
+  cairn_case(tunnel_creep_kelvin_bound tunnel.prm NP 2 SET ${_tunnel_creep_small}
+    CHECK "creep_cracks == 0" "cracks_total == 0" "creep_equilibria_converged"
+          "1 + 1e-3 < creep_support_work_ratio <= 2"
+          "creep_convergence_crown_m > creep_convergence_crown_start_m"
+          "creep_convergence_wall_m > creep_convergence_wall_start_m"
+          "creep_duration_s >= 864000")
+  # SIGTERM inside the hold (once creep.csv exists), the final checkpoint, and the resume: the
+  # CSV files (creep.csv included) byte-identical and summary.json equal to an uninterrupted run's,
+  # except the hold's wall time. Checkpoints every 1000 steps: several inside the hold.
+  add_test(NAME checkpoint.tunnel_creep_sigterm_in_hold
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/kill_and_resume.py
+            --cairn $<TARGET_FILE:cairn> --mpiexec ${MPIEXEC_EXECUTABLE} --np 2
+            --case ${CMAKE_SOURCE_DIR}/cases/tunnel.prm
+            --files cracks.csv,stages.csv,creep.csv --ignore peak_memory_bytes
+            --ignore bytes_per_ball --ignore creep_wall_s --interval-steps 1000
+            --signal TERM --seed 4 --wait-for creep.csv
+            --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_creep_sigterm_in_hold
+            --set "Tunnel/zone radius=18" --set "Tunnel/stages=2" --set "Contact/model=kelvin"
+            --set "Creep/hold=true" --set "Creep/duration=172800"
+            --set "Contact/Viscoelastic/Normal/K_m=2e10" --set "Contact/Viscoelastic/Normal/K_k=2e10"
+            --set "Contact/Viscoelastic/Normal/C_k=1.728e15"
+            --set "Contact/Viscoelastic/Shear/K_m=2e10" --set "Contact/Viscoelastic/Shear/K_k=2e10"
+            --set "Contact/Viscoelastic/Shear/C_k=1.728e15")
+  set_tests_properties(checkpoint.tunnel_creep_sigterm_in_hold PROPERTIES
+    ENVIRONMENT "${CAIRN_MPI_ENV}" TIMEOUT 900 PROCESSORS 2
+    PASS_REGULAR_EXPRESSION "bitwise identical: True" FAIL_REGULAR_EXPRESSION "FAIL")
+endif()
