@@ -106,21 +106,43 @@ namespace cairn::coupling
              const StageStart        &start,
              const StageHooks        &hooks)
   {
+    if (control.at_once && control.stages != 1)
+      throw std::logic_error("run_stages: the release all at once is one stage");
     for (unsigned int k = start.done + 1; k <= control.stages; ++k)
       {
         const double lambda    = relaxation(k, control.stages);
         const bool   continued = start.running == k;
-        if (!continued)
+        if (!continued && control.at_once)
+          supports.apply(zone.sim, 0.0); // all at once: no predictor
+        else if (!continued)
           predict(zone, supports, 1 - lambda, predictor);
         RelaxControl rc = zone.control;
         rc.min_steps    = control.min_steps;
         rc.quiet_steps  = control.quiet_steps;
+        if (control.at_once)
+          {
+            // The dynamic phase first: no convergence and no coarse correction before its end.
+            rc.min_steps += control.dynamic_steps;
+            rc.max_steps += control.dynamic_steps;
+            rc.coarse_every = control.at_once_coarse_every;
+            rc.coarse_from  = control.dynamic_steps;
+          }
         if (continued)
           rc.start = &start.relax;
-        if (hooks.at_exchange)
-          rc.at_exchange = [&hooks, k](const RelaxState &s) { hooks.at_exchange(k, s); };
-        const RelaxResult r =
-          zone.cpl.relax(rc, zone.progress, control.coarse ? &predictor : nullptr);
+        // A dynamic phase's exchanges are those whose step count had not reached its end
+        // before the exchange: the one that reaches it is the last.
+        std::uint64_t before = continued ? start.relax.result.steps : 0;
+        if (hooks.at_exchange || (control.at_once && hooks.in_dynamic_phase))
+          rc.at_exchange = [&, k](const RelaxState &s) {
+            if (control.at_once && hooks.in_dynamic_phase && before < control.dynamic_steps)
+              hooks.in_dynamic_phase(s);
+            before = s.result.steps;
+            if (hooks.at_exchange)
+              hooks.at_exchange(k, s);
+          };
+        const bool        coarse = control.at_once ? control.at_once_coarse_every > 0 :
+                                                     control.coarse;
+        const RelaxResult r = zone.cpl.relax(rc, zone.progress, coarse ? &predictor : nullptr);
         if (hooks.after_stage)
           hooks.after_stage(k, lambda, r);
       }

@@ -72,6 +72,15 @@ namespace cairn::coupling
     std::uint64_t min_steps   = 0;     ///< per stage (RelaxControl::min_steps)
     std::uint64_t quiet_steps = 0;     ///< per stage (RelaxControl::quiet_steps)
     bool          coarse      = false; ///< coarse corrections with the predictor in the relaxation
+    /// The release all at once (one stage; `stages` must be 1): the supports dropped to zero
+    /// with no elastic predictor, `dynamic_steps` explicit steps with the far-field exchanges
+    /// and no coarse correction (the assembly's own dynamic response to the release), then the
+    /// stage's relaxation with a coarse correction every `at_once_coarse_every` exchanges (0:
+    /// none; the far field's quasi-static response, not physics of the release). Its minimum
+    /// and maximum steps count from the end of the dynamic phase.
+    bool          at_once              = false;
+    std::uint64_t dynamic_steps        = 0;
+    unsigned int  at_once_coarse_every = 0;
   };
 
   /// Where a run of the stages starts: after stage `done`, or inside stage `running` (> 0)
@@ -91,13 +100,18 @@ namespace cairn::coupling
     std::function<void(unsigned int k, const RelaxState &)> at_exchange;
     /// After stage k has run to equilibrium (or to its step limit), with its relaxation.
     std::function<void(unsigned int k, double relaxation, const RelaxResult &)> after_stage;
+    /// The release all at once: after every exchange of its dynamic phase (the last one has
+    /// steps >= StageControl::dynamic_steps). Empty: none.
+    std::function<void(const RelaxState &)> in_dynamic_phase;
   };
 
   /**
    * @brief The excavation's stages start.done + 1 .. control.stages: each releases the
    * supports to 1 - relaxation(k), starts with the elastic predictor (skipped for a stage
    * continued from a checkpoint: its supports, ties and anchors are ball state) and relaxes
-   * the coupled zone (zone.control with the stage's minimum and quiet steps). Collective.
+   * the coupled zone (zone.control with the stage's minimum and quiet steps). The release
+   * all at once (control.at_once) instead drops the supports to zero and cycles the zone
+   * dynamically before its relaxation (StageControl). Collective.
    */
   void
   run_stages(CoupledZone             &zone,

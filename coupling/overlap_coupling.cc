@@ -225,7 +225,8 @@ namespace cairn::coupling
       {
         sim_.cycle(c.interval);
         r.steps += c.interval;
-        if (coarse && c.coarse_every > 0 && r.exchanges % c.coarse_every == c.coarse_every - 1)
+        if (coarse && c.coarse_every > 0 && r.exchanges % c.coarse_every == c.coarse_every - 1 &&
+            r.steps > c.coarse_from)
           {
             coarse_correction(*coarse);
             r.steps += 1;

@@ -59,6 +59,9 @@ namespace cairn::coupling
     double        ratio_tolerance  = 1e-4;   ///< unbalanced-force ratio of the particles
     double        anchor_tolerance = 1e-6;   ///< max anchor change per exchange (m)
     unsigned int  coarse_every     = 5;      ///< exchanges between coarse corrections
+    /// No coarse correction until the call has run more than this many steps (a dynamic
+    /// phase first: the first comes after the first cycle that ends past it).
+    std::uint64_t coarse_from = 0;
     std::uint64_t min_steps        = 0;      ///< per call, before convergence is accepted
     /// Converged also needs no bond broken in the last quiet_steps (a failing zone keeps
     /// breaking bonds after the unbalanced force has dropped: progressive failure).

@@ -474,13 +474,49 @@ namespace cairn::tunnel
         report().stage(history, k, lambda, r, vtk_, bond_vtk_);
         stage_checkpoint(k);
       };
-      coupling::run_stages(
-        *zone_,
-        state_.opening.supports,
-        far_->predictor(),
-        {prm_.stages, prm_.min_stage_steps, prm_.quiet_steps, prm_.coarse_every > 0},
-        {state_.stage0, state_.stage_running, state_.relax_state},
-        hooks);
+      if (prm_.release_at_once)
+        {
+          if (!resuming_)
+            {
+              const auto &d     = sim_.diagnostics();
+              state_.energy0[0] = d.damping_work;
+              state_.energy0[1] = d.slip_work;
+              state_.energy0[2] = d.viscous_work;
+              state_.energy0[3] = d.bond_break_energy;
+            }
+          hooks.in_dynamic_phase = [&](const coupling::RelaxState &s) {
+            const auto &d = sim_.diagnostics();
+            state_.dynamic_peak_kinetic =
+              std::max(state_.dynamic_peak_kinetic, d.kinetic_energy);
+            if (s.result.steps < prm_.dynamic_steps)
+              return;
+            Results    z;
+            const auto [uc, us]       = report().convergence(z);
+            state_.dynamic_end_rf     = z.rf / prm_.radius;
+            state_.dynamic_end_steps  = s.result.steps;
+            state_.dynamic_end_cracks = d.cracks_tension + d.cracks_shear;
+            state_.dynamic_end_uc     = uc;
+            state_.dynamic_end_us     = us;
+            ctx_.pcout << "tunnel: the release all at once: " << s.result.steps
+                       << " dynamic steps, cracks " << d.cracks_tension << " tension + "
+                       << d.cracks_shear << " shear, u_r crown " << uc * 1e3 << " mm, side wall "
+                       << us * 1e3 << " mm, r_f/a " << state_.dynamic_end_rf << ", ratio "
+                       << s.result.ratio
+                       << ", largest kinetic energy " << state_.dynamic_peak_kinetic
+                       << " J; relaxation with coarse corrections from here" << std::endl;
+          };
+        }
+      coupling::StageControl control{
+        prm_.stages, prm_.min_stage_steps, prm_.quiet_steps, prm_.coarse_every > 0};
+      control.at_once              = prm_.release_at_once;
+      control.dynamic_steps        = prm_.dynamic_steps;
+      control.at_once_coarse_every = prm_.release_coarse_every;
+      coupling::run_stages(*zone_,
+                           state_.opening.supports,
+                           far_->predictor(),
+                           control,
+                           {state_.stage0, state_.stage_running, state_.relax_state},
+                           hooks);
       state_.stages_bytes = history.bytes(); // complete: the hold's checkpoints keep it
     }
 

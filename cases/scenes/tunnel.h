@@ -49,6 +49,14 @@ namespace cairn::tunnel
     double                    ratio_tolerance = 0, anchor_tolerance = 0;
     std::uint64_t             max_stage_steps = 60000, min_stage_steps = 2000, quiet_steps = 1000;
     double                    installation_tolerance = 0, failure_density = 0;
+    /// Tunnel/release = at once: one stage, the supports dropped at once with no predictor,
+    /// dynamic_steps explicit steps, then the relaxation with a coarse correction every
+    /// release_coarse_every exchanges (coupling::StageControl). track_energy: the DEM's
+    /// energy accounting (Tunnel/track energy).
+    bool          release_at_once      = false;
+    std::uint64_t dynamic_steps        = 2000;
+    unsigned int  release_coarse_every = 1;
+    bool          track_energy         = false;
     /// The creep hold after the last stage (Creep/hold): its duration and stepper, and the
     /// times in the hold (s) of its crack maps.
     bool                hold = false, settle_in_situ = true;
@@ -163,6 +171,15 @@ namespace cairn::tunnel
     // whether the last one did: its cracks were still forming, so r_f is a lower bound.
     long stages_not_converged = 0;
     long last_stage_converged = 1;
+    // The release all at once: the end of its dynamic phase (step count of the stage, cracks,
+    // wall convergence at crown and side wall) and the largest kinetic energy at its
+    // exchanges; the energy accounts at the excavation (Tunnel/track energy: damping, slip,
+    // dashpot work, bond break energy).
+    std::uint64_t dynamic_end_steps = 0;
+    long          dynamic_end_cracks = 0;
+    double        dynamic_end_uc = 0, dynamic_end_us = 0, dynamic_end_rf = 0;
+    double        dynamic_peak_kinetic = 0;
+    double        energy0[4] = {0, 0, 0, 0};
     // The creep hold: where it is (coupling::run_creep_hold; its stops are the crack maps),
     // its start's wall convergence at crown and side wall, supports' work and cracks, and
     // creep.csv's length.
@@ -237,6 +254,14 @@ namespace cairn::tunnel
       io(relax_state.last_cracks);
       io(stages_not_converged);
       io(last_stage_converged);
+      io(dynamic_end_steps);
+      io(dynamic_end_cracks);
+      io(dynamic_end_uc);
+      io(dynamic_end_us);
+      io(dynamic_end_rf);
+      io(dynamic_peak_kinetic);
+      for (double &e : energy0)
+        io(e);
       io(hold.running);
       io(hold.creep);
       io(hold.t0);

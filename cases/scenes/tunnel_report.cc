@@ -113,7 +113,8 @@ namespace cairn::tunnel
                                  "cracks_shear",
                                  "u_r_crown_mm",
                                  "u_r_sidewall_mm",
-                                 "converged"},
+                                 "converged",
+                                 "dynamic_steps"},
                                 ctx.comm);
   }
 
@@ -140,8 +141,10 @@ namespace cairn::tunnel
                  double(d.cracks_shear),
                  uc * 1e3,
                  us * 1e3,
-                 double(r.converged)});
-    ctx.pcout << "tunnel: stage " << k << "/" << prm.stages << " (relaxation " << lambda
+                 double(r.converged),
+                 double(prm.release_at_once ? state.dynamic_end_steps : 0)});
+    ctx.pcout << "tunnel: " << (prm.release_at_once ? "release all at once, " : "") << "stage "
+              << k << "/" << prm.stages << " (relaxation " << lambda
               << "): " << r.steps << " steps, ratio " << r.ratio
               << (r.converged ? "" : " (not converged)") << ", cracks " << d.cracks_tension
               << " tension + " << d.cracks_shear << " shear, u_r crown " << uc * 1e3
@@ -310,6 +313,24 @@ namespace cairn::tunnel
     summary.set("depth_of_failure_ratio_invert", z.rf_side[1] / a);
     summary.set("depth_of_failure_ratio_rings", z.rf_rings / a);
     summary.set("martin_depth_ratio", z.martin);
+    summary.set("release", std::string(prm.release_at_once ? "at once" : "staged"));
+    if (prm.release_at_once)
+      {
+        summary.set("release_dynamic_steps", static_cast<long>(state.dynamic_end_steps));
+        summary.set("release_dynamic_cracks", state.dynamic_end_cracks - state.measures.cracks);
+        summary.set("release_dynamic_rf_over_a", state.dynamic_end_rf);
+        summary.set("release_dynamic_convergence_crown_m", state.dynamic_end_uc);
+        summary.set("release_dynamic_convergence_wall_m", state.dynamic_end_us);
+        summary.set("release_peak_kinetic_energy_J", state.dynamic_peak_kinetic);
+      }
+    if (prm.track_energy && !resuming)
+      {
+        const auto &e = sim.diagnostics();
+        summary.set("excavation_damping_work_J", e.damping_work - state.energy0[0]);
+        summary.set("excavation_slip_work_J", e.slip_work - state.energy0[1]);
+        summary.set("excavation_viscous_work_J", e.viscous_work - state.energy0[2]);
+        summary.set("excavation_bond_break_energy_J", e.bond_break_energy - state.energy0[3]);
+      }
     // A last stage that ended at `maximum stage steps` before it settled (bonds still
     // breaking or out of balance): the notch was still growing, r_f/a is a lower bound.
     summary.set("excavation_converged", state.last_stage_converged != 0);

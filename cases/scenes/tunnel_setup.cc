@@ -217,6 +217,39 @@ namespace cairn::tunnel
                       dealii::Patterns::Integer(0),
                       "A stage is in equilibrium only when no bond broke in its last this "
                       "many steps (progressive failure).");
+    prm.declare_entry(
+      "release",
+      "staged",
+      dealii::Patterns::Anything(),
+      "staged: the supports released in Tunnel/stages equal steps, each started by the elastic "
+      "predictor and relaxed to equilibrium. at once: the seed's procedure (PFC's): one stage "
+      "(Tunnel/stages is not read), the supports dropped to zero at once with no predictor, "
+      "the zone cycled dynamically for Tunnel/dynamic steps explicit steps with the far-field "
+      "exchanges (the far field stays quasi-static), then relaxed like a stage (minimum, "
+      "quiet and maximum stage steps counted after the dynamic phase) with a coarse correction "
+      "every Tunnel/release coarse interval exchanges: the far field's quasi-static response, "
+      "which the band exchanges alone pass on too slowly, not physics of the release, so "
+      "only after the dynamic phase.");
+    prm.declare_entry("dynamic steps",
+                      "2000",
+                      dealii::Patterns::Integer(0),
+                      "Tunnel/release = at once: explicit steps after the release before the "
+                      "relaxation and its coarse corrections start (2000 steps of the seed "
+                      "material: 0.08 s, about 20 transits of a P wave across a 25 m zone).");
+    prm.declare_entry("release coarse interval",
+                      "1",
+                      dealii::Patterns::Integer(0),
+                      "Tunnel/release = at once: exchanges between coarse corrections after "
+                      "the dynamic phase (1: at every exchange; measured on the elastic lattice "
+                      "of cases/verification/coupling_kirsch.prm: every 5th leaves the side "
+                      "wall 18 % short of equilibrium after 20 000 steps, every one 5 %, and "
+                      "settles in 31 500); 0 = none.");
+    prm.declare_entry("track energy",
+                      "false",
+                      dealii::Patterns::Bool(),
+                      "The DEM's energy accounts (local damping, Coulomb slip, contact "
+                      "dashpots, bond break energy) over the excavation in summary.json "
+                      "(excavation_*_work_J); slower. Not on a resumed run.");
     prm.declare_entry("installation tolerance",
                       "0.005",
                       dealii::Patterns::Double(),
@@ -260,6 +293,17 @@ namespace cairn::tunnel
     min_stage_steps        = prm.get_integer("minimum stage steps");
     quiet_steps            = prm.get_integer("quiet steps");
     installation_tolerance = prm.get_double("installation tolerance");
+    const std::string release = prm.get("release");
+    if (release != "staged" && release != "at once")
+      throw InputError("Tunnel/release: must be \"staged\" or \"at once\", got \"" + release +
+                       "\"");
+    release_at_once      = release == "at once";
+    dynamic_steps        = prm.get_integer("dynamic steps");
+    release_coarse_every = prm.get_integer("release coarse interval");
+    track_energy         = prm.get_bool("track energy");
+    if (release_at_once)
+      stages = 1;
+    dem.sim.track_energy = dem.sim.track_energy || track_energy;
     failure_density        = prm.get_double("failure density");
     prm.leave_subsection();
     if (sigma_c == 0)

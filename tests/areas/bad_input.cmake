@@ -42,6 +42,8 @@ cairn_bad_input(tunnel_anchor_tolerance "Tunnel/anchor tolerance: must be positi
   --set "Tunnel/anchor tolerance=0")
 cairn_bad_input(tunnel_stage_steps "Tunnel/maximum stage steps: must not be below" ${_tunnel_prm}
   --set "Tunnel/maximum stage steps=10")
+cairn_bad_input(tunnel_release "Tunnel/release: must be \"staged\" or \"at once\"" ${_tunnel_prm}
+  --set "Tunnel/release=all")
 cairn_bad_input(tunnel_negative_margin "Tunnel/margin: must not be negative" ${_tunnel_prm}
   --set "Tunnel/margin=-2")
 cairn_bad_input(tunnel_initiation_fraction "Tunnel/initiation fraction: must be in (0, 1]" ${_tunnel_prm}

@@ -41,3 +41,31 @@ cairn_case(coupling_kirsch verification/coupling_kirsch.prm
         "abs(sigma_theta_sidewall_MPa / kirsch_sigma_theta_sidewall_MPa - 1) < 0.10"
         "abs(sigma_theta_crown_MPa / kirsch_sigma_theta_crown_MPa - 1) < 0.10"
         "cracks_tension + cracks_shear == 0")
+# The same elastic tunnel excavated all at once (Tunnel/release = at once: the supports dropped
+# with no predictor, 2000 dynamic steps, then the relaxation with a coarse correction at every
+# exchange; the stage limit raised to 60 000 steps, it settles in about 31 500). A linear
+# elastic network without breakage or slip (unbreakable bonds, friction 100) has one
+# equilibrium whatever the path: the at-once run must end where the staged run coupling_kirsch
+# ends. Tolerance 1 % of the staged side-wall convergence on both the side wall and the crown
+# (whose convergence is a tenth of the side wall's): the size of the staged run's own distance
+# from the elastic solution of the same box (elastic_box_convergence_*: 0.6 % at the side wall,
+# 0.8 % of the side-wall value at the crown), which is what the relaxation tolerances (ratio
+# 1e-4, anchors 1e-6 R) leave; measured 0.2 % and 0.4 %. Against the elastic solution of the
+# same box directly: within 2 % of its side-wall convergence at both (the coupling's bound of
+# coupling_patch; measured 0.5 % and 1.3 %). The Kirsch checks of coupling_kirsch hold as well. Cost: 125 s on 1 rank at load 7 on 2 cores, about 40 s of CPU.
+cairn_case(coupling_kirsch_at_once verification/coupling_kirsch.prm
+  SET "Tunnel/release=at once" "Tunnel/maximum stage steps=60000"
+  CHECK "release == 'at once'" "excavation_converged == True"
+        "abs(wall_convergence_sidewall_m / elastic_box_convergence_sidewall_m - 1) < 0.02"
+        "abs(wall_convergence_crown_m - elastic_box_convergence_crown_m) < 0.02 * elastic_box_convergence_sidewall_m"
+        "abs(wall_convergence_sidewall_m / kirsch_convergence_sidewall_m - 1) < 0.05"
+        "abs(wall_convergence_crown_m - kirsch_convergence_crown_m) < 0.05 * kirsch_convergence_sidewall_m"
+        "abs(sigma_theta_sidewall_MPa / kirsch_sigma_theta_sidewall_MPa - 1) < 0.10"
+        "abs(sigma_theta_crown_MPa / kirsch_sigma_theta_crown_MPa - 1) < 0.10"
+        "cracks_tension + cracks_shear == 0")
+add_test(NAME coupling.kirsch_at_once_as_staged
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/same_equilibrium.py
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/coupling_kirsch/summary.json
+          ${CMAKE_CURRENT_BINARY_DIR}/runs/coupling_kirsch_at_once/summary.json 0.01)
+set_tests_properties(coupling.kirsch_at_once_as_staged PROPERTIES
+  FIXTURES_REQUIRED "coupling_kirsch;coupling_kirsch_at_once" PASS_REGULAR_EXPRESSION "all checks passed")

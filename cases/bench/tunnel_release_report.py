@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""tunnel_release_report.py OUT: the table of cases/bench/tunnel_release.sh's runs (OUT/<model>_
+<release>[_damping<alpha>]_D<d>_s<seed>/summary.json): per model, release and local damping the
+mean over the packings of r_f/a and of the excavation's cracks with the Student-t 95 % half-width
+(tunnel_sweep_report.ensemble; one packing: its value), the wall convergence at crown and side
+wall, the stages that ended at their step limit, the at-once release's state at the end of its
+dynamic phase (cracks, r_f/a, largest kinetic energy), the energy dissipated over the excavation
+by local damping, by the contact dashpots and by Coulomb slip, and the wall time. Printed and
+written to OUT/release.md and OUT/release.json."""
+import glob
+import json
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from tunnel_sweep_report import ensemble  # noqa: E402
+
+NAME = re.compile(r"(?P<model>linear|seed_kelvin|fair_kelvin)_(?P<release>staged|at_once)"
+                  r"(?:_damping(?P<damping>[0-9.]+))?_D(?P<d>[0-9.]+)_s(?P<seed>\d+)$")
+
+
+def stat(v, digits):
+    if not v:
+        return ""
+    if len(v) == 1:
+        return f"{v[0]:.{digits}f}"
+    mean, _, hw = ensemble(v)
+    return f"{mean:.{digits}f} +- {hw:.{digits}f}"
+
+
+def main():
+    out = sys.argv[1]
+    groups = {}
+    for f in sorted(glob.glob(os.path.join(out, "*", "summary.json"))):
+        m = NAME.match(os.path.basename(os.path.dirname(f)))
+        if not m:
+            continue
+        s = json.load(open(f))
+        if "depth_of_failure_ratio" not in s:
+            continue
+        key = (m["model"], m["release"], m["damping"] or "0.7", m["d"])
+        groups.setdefault(key, []).append((int(m["seed"]), s))
+    order = {"linear": 0, "seed_kelvin": 1, "fair_kelvin": 2}
+    rows, table = [], []
+    head = ("| contacts | release | local damping | sigma_max/sigma_c | n | r_f/a | cracks | "
+            "u crown mm | u wall mm | unsettled stages | at end of dynamic phase: cracks, r_f/a "
+            "| peak KE kJ | damping work kJ | dashpot work kJ | slip work kJ | wall s |")
+    table += [head, "|" + "---|" * (head.count("|") - 1)]
+    for key in sorted(groups, key=lambda k: (k[3], order[k[0]], k[2] != "0.7", k[1])):
+        runs = sorted(groups[key], key=lambda r: r[0])
+        S = [s for _, s in runs]
+        g = lambda k: [float(s[k]) for s in S if k in s]  # noqa: E731
+        rf, cr = g("depth_of_failure_ratio"), g("excavation_cracks")
+        dyn = ""
+        if key[1] == "at_once":
+            dyn = f"{stat(g('release_dynamic_cracks'), 0)}, {stat(g('release_dynamic_rf_over_a'), 3)}"
+        kj = lambda k: [x / 1e3 for x in g(k)]  # noqa: E731
+        row = {"contacts": key[0], "release": key[1].replace("_", " "), "local_damping": key[2],
+               "D": key[3], "seeds": [r[0] for r in runs], "rf_over_a": rf, "cracks": cr,
+               "convergence_crown_mm": [x * 1e3 for x in g("wall_convergence_crown_m")],
+               "convergence_wall_mm": [x * 1e3 for x in g("wall_convergence_sidewall_m")],
+               "stages_not_converged": g("stages_not_converged"),
+               "dynamic_cracks": g("release_dynamic_cracks"),
+               "dynamic_rf_over_a": g("release_dynamic_rf_over_a"),
+               "peak_kinetic_energy_J": g("release_peak_kinetic_energy_J"),
+               "damping_work_J": g("excavation_damping_work_J"),
+               "viscous_work_J": g("excavation_viscous_work_J"),
+               "slip_work_J": g("excavation_slip_work_J"), "wall_s": g("wall_s")}
+        rows.append(row)
+        table.append(
+            f"| {key[0].replace('_', ' ')} | {row['release']} | {key[2]} | {key[3]} | {len(S)} | "
+            f"{stat(rf, 3)} | {stat(cr, 0)} | {stat(row['convergence_crown_mm'], 1)} | "
+            f"{stat(row['convergence_wall_mm'], 1)} | {int(sum(row['stages_not_converged']))} | "
+            f"{dyn} | {stat(kj('release_peak_kinetic_energy_J'), 1) if key[1] == 'at_once' else ''} | "
+            f"{stat(kj('excavation_damping_work_J'), 1)} | {stat(kj('excavation_viscous_work_J'), 1)} | "
+            f"{stat(kj('excavation_slip_work_J'), 1)} | {stat(row['wall_s'], 0)} |")
+    text = "\n".join(table) + "\n"
+    print(text, end="")
+    open(os.path.join(out, "release.md"), "w").write(text)
+    json.dump(rows, open(os.path.join(out, "release.json"), "w"), indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
