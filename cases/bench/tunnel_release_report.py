@@ -4,8 +4,9 @@
 mean over the packings of r_f/a and of the excavation's cracks with the Student-t 95 % half-width
 (tunnel_sweep_report.ensemble; one packing: its value), the wall convergence at crown and side
 wall, the stages that ended at their step limit, the at-once release's state at the end of its
-dynamic phase (cracks, r_f/a, largest kinetic energy), the energy dissipated over the excavation
-by local damping, by the contact dashpots and by Coulomb slip, and the wall time. Printed and
+dynamic phase (cracks, r_f/a, largest kinetic energy at its exchanges), the energy dissipated
+over the excavation by local damping and by Coulomb slip (the DEM's accounts do not hold the
+Kelvin units' dashpots), and the wall time. Printed and
 written to OUT/release.md and OUT/release.json."""
 import glob
 import json
@@ -45,7 +46,7 @@ def main():
     rows, table = [], []
     head = ("| contacts | release | local damping | sigma_max/sigma_c | n | r_f/a | cracks | "
             "u crown mm | u wall mm | unsettled stages | at end of dynamic phase: cracks, r_f/a "
-            "| peak KE kJ | damping work kJ | dashpot work kJ | slip work kJ | wall s |")
+            "| peak KE kJ | damping work kJ | slip work kJ | wall s |")
     table += [head, "|" + "---|" * (head.count("|") - 1)]
     for key in sorted(groups, key=lambda k: (k[3], order[k[0]], k[2] != "0.7", k[1])):
         runs = sorted(groups[key], key=lambda r: r[0])
@@ -65,7 +66,6 @@ def main():
                "dynamic_rf_over_a": g("release_dynamic_rf_over_a"),
                "peak_kinetic_energy_J": g("release_peak_kinetic_energy_J"),
                "damping_work_J": g("excavation_damping_work_J"),
-               "viscous_work_J": g("excavation_viscous_work_J"),
                "slip_work_J": g("excavation_slip_work_J"), "wall_s": g("wall_s")}
         rows.append(row)
         table.append(
@@ -73,7 +73,7 @@ def main():
             f"{stat(rf, 3)} | {stat(cr, 0)} | {stat(row['convergence_crown_mm'], 1)} | "
             f"{stat(row['convergence_wall_mm'], 1)} | {int(sum(row['stages_not_converged']))} | "
             f"{dyn} | {stat(kj('release_peak_kinetic_energy_J'), 1) if key[1] == 'at_once' else ''} | "
-            f"{stat(kj('excavation_damping_work_J'), 1)} | {stat(kj('excavation_viscous_work_J'), 1)} | "
+            f"{stat(kj('excavation_damping_work_J'), 1)} | "
             f"{stat(kj('excavation_slip_work_J'), 1)} | {stat(row['wall_s'], 0)} |")
     text = "\n".join(table) + "\n"
     print(text, end="")

@@ -235,7 +235,8 @@ namespace cairn::tunnel
                       dealii::Patterns::Integer(0),
                       "Tunnel/release = at once: explicit steps after the release before the "
                       "relaxation and its coarse corrections start (2000 steps of the seed "
-                      "material: 0.08 s, about 20 transits of a P wave across a 25 m zone).");
+                      "material: 0.036 s, in which a P wave of about 3.9 km/s crosses a 25 m "
+                      "zone's radius 5 times).");
     prm.declare_entry("release coarse interval",
                       "1",
                       dealii::Patterns::Integer(0),
@@ -247,9 +248,10 @@ namespace cairn::tunnel
     prm.declare_entry("track energy",
                       "false",
                       dealii::Patterns::Bool(),
-                      "The DEM's energy accounts (local damping, Coulomb slip, contact "
-                      "dashpots, bond break energy) over the excavation in summary.json "
-                      "(excavation_*_work_J); slower. Not on a resumed run.");
+                      "The DEM's energy accounts over the excavation in summary.json: local "
+                      "damping, Coulomb slip, the Damping/viscous dashpots (not the Kelvin "
+                      "units'), bond break energy (excavation_*_J); slower. Not on a resumed "
+                      "run.");
     prm.declare_entry("installation tolerance",
                       "0.005",
                       dealii::Patterns::Double(),

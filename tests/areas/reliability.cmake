@@ -70,6 +70,16 @@ set_tests_properties(checkpoint.tunnel_sigterm_1rank checkpoint.tunnel_sigterm_2
   ENVIRONMENT "${CAIRN_MPI_ENV}" TIMEOUT 900
   PASS_REGULAR_EXPRESSION "bitwise identical: True" FAIL_REGULAR_EXPRESSION "FAIL")
 set_tests_properties(checkpoint.tunnel_sigterm_2ranks PROPERTIES PROCESSORS 2)
+# The same with the release all at once (Tunnel/release = at once: one stage of 2000 dynamic
+# steps and the relaxation with coarse corrections, most of the run): the SIGTERM lands inside
+# the stage (the resumed run says "resuming stage 1"), and the resumed run knows from the
+# stage's step count whether it is still in the dynamic phase. 1 rank.
+add_test(NAME checkpoint.tunnel_at_once_sigterm_1rank
+  COMMAND ${_krt} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_at_once_sigterm_1rank
+          --seed 10 --signal TERM --set "Tunnel/release=at once")
+set_tests_properties(checkpoint.tunnel_at_once_sigterm_1rank PROPERTIES
+  ENVIRONMENT "${CAIRN_MPI_ENV}" TIMEOUT 900
+  PASS_REGULAR_EXPRESSION "bitwise identical: True" FAIL_REGULAR_EXPRESSION "FAIL")
 # The small failing tunnel of tests/areas/tunnel.cmake (tunnel_small_*: 18 m zone, ~150
 # cracks): 2 ranks twice, and 1 rank against 2 ranks, give summary.json files equal in every
 # number (the far field's elastic_box_convergence_* and in_situ_band_stress_* included) but
