@@ -72,8 +72,9 @@ set_tests_properties(checkpoint.tunnel_sigterm_1rank checkpoint.tunnel_sigterm_2
 set_tests_properties(checkpoint.tunnel_sigterm_2ranks PROPERTIES PROCESSORS 2)
 # The same with the release all at once (Tunnel/release = at once: one stage of 2000 dynamic
 # steps and the relaxation with coarse corrections, most of the run): the SIGTERM lands inside
-# the stage (the resumed run says "resuming stage 1"), and the resumed run knows from the
-# stage's step count whether it is still in the dynamic phase. 1 rank.
+# the stage (measured: at step 21 775, 18 475 steps into the stage's 40 380, in its
+# relaxation; the stage's step count tells a resumed run whether it is still in the dynamic
+# phase, a kill inside the first 2000 steps is not what this seed draws). 1 rank, 198 s.
 add_test(NAME checkpoint.tunnel_at_once_sigterm_1rank
   COMMAND ${_krt} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_at_once_sigterm_1rank
           --seed 10 --signal TERM --set "Tunnel/release=at once")
