@@ -75,6 +75,28 @@ def main():
             f"{dyn} | {stat(kj('release_peak_kinetic_energy_J'), 1) if key[1] == 'at_once' else ''} | "
             f"{stat(kj('excavation_damping_work_J'), 1)} | "
             f"{stat(kj('excavation_slip_work_J'), 1)} | {stat(row['wall_s'], 0)} |")
+    # Runs that stopped before their end: the end of the dynamic phase and the error, from the log.
+    dyn_line = re.compile(r"release all at once: (\d+) dynamic steps, cracks (\d+) tension \+ (\d+) "
+                          r"shear.*r_f/a ([0-9.]+),.*largest kinetic energy ([0-9.e+]+) J")
+    for f in sorted(glob.glob(os.path.join(out, "*.log"))):
+        name = os.path.basename(f)[:-4]
+        m = NAME.match(name)
+        done = os.path.join(out, name, "summary.json")
+        if not m or (os.path.exists(done) and "depth_of_failure_ratio" in json.load(open(done))):
+            continue
+        log = open(f, errors="replace").read()
+        err = re.search(r"cairn: error: step (\d+): (.*?)\(", log)
+        if not err:
+            continue  # still running
+        d = dyn_line.search(log)
+        dyn = f"{int(d[2]) + int(d[3])}, {float(d[4]):.3f}" if d else ""
+        ke = f"{float(d[5]) / 1e3:.1f}" if d else ""
+        rows.append({"contacts": m["model"], "release": m["release"].replace("_", " "),
+                     "local_damping": m["damping"] or "0.7", "D": m["d"], "seeds": [int(m["seed"])],
+                     "stopped_at_step": int(err[1]), "error": err[2].strip()})
+        table.append(f"| {m['model'].replace('_', ' ')} | {m['release'].replace('_', ' ')} | "
+                     f"{m['damping'] or '0.7'} | {m['d']} | 1 | stopped at step {err[1]}: "
+                     f"overlap guard | | | | | {dyn} | {ke} | | | |")
     text = "\n".join(table) + "\n"
     print(text, end="")
     open(os.path.join(out, "release.md"), "w").write(text)
