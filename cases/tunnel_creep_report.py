@@ -3,10 +3,12 @@
 cases/tunnel_creep.sh: a tunnel with Creep/hold = true).
 
 Prints per model the convergence at crown and side wall and r_f/a at the start of the hold and
-at 1 day, 30 days and the end (read from creep.csv, interpolated in log time), the cracks of the
-hold and its cost; writes DIR/creep_convergence.svg (side-wall and crown convergence against log
+at 1 day, 30 days and the end (read from creep.csv, interpolated in log time), the cracks at
+those times (the last row at or before each), the cracks of the hold and its cost; writes DIR/creep_convergence.svg (side-wall and crown convergence against log
 time, every model) and DIR/creep_crack_maps.svg (the crack maps at the map times, one row of
-panels per model, through cases/figures/compose_crack_maps.py).
+panels per model, through cases/figures/compose_crack_maps.py; the window of the panels is
+CRACK_MAP_WINDOW from the environment, compose_crack_maps.py's HALF_WIDTH_M[@X,Y], default 26:
+the whole zone).
 """
 import csv
 import glob
@@ -35,6 +37,15 @@ def at(rows, key, t):
             w = (math.log(t) - math.log(t0)) / (math.log(t1) - math.log(t0)) if t1 > t0 else 1
             return v0 + w * (v1 - v0)
     return pts[-1][1]
+
+
+def cracks_at(rows, t):
+    """Cracks (tension + shear) of the last row of creep.csv at or before time t (s)."""
+    n = rows[0]["cracks_tension"] + rows[0]["cracks_shear"]
+    for r in rows:
+        if r["time_s"] <= t * (1 + 1e-9):
+            n = r["cracks_tension"] + r["cracks_shear"]
+    return int(n)
 
 
 def plot(path, series):
@@ -78,10 +89,10 @@ def main():
         print(__doc__)
         return 2
     top, models = sys.argv[1], sys.argv[2:]
-    print(f"\n{'model':8} {'crown mm':>22} {'side wall mm':>28} {'r_f/a':>17} {'cracks':>6} "
-          f"{'creep st':>8} {'expl st':>8} {'hold s':>7}")
+    print(f"\n{'model':8} {'crown mm':>22} {'side wall mm':>28} {'r_f/a':>23} "
+          f"{'cracks':>23} {'in hold':>7} {'creep st':>8} {'expl st':>8} {'hold s':>7}")
     print(f"{'':8} {'start   1d    30d   end':>22} {'start    1d     30d    end':>28} "
-          f"{'start  30d  end':>17}")
+          f"{'start   1d   30d  end':>23} {'start   1d   30d   end':>23}")
     series, maps = [], []
     for k, m in enumerate(models):
         d = os.path.join(top, m)
@@ -92,11 +103,13 @@ def main():
         end = rows[-1]["time_s"]
         c = [1e3 * at(rows, "convergence_crown_m", t) for t in (0, 86400, 2592000, end)]
         w = [1e3 * at(rows, "convergence_sidewall_m", t) for t in (0, 86400, 2592000, end)]
-        rf = [at(rows, "rf_over_a", t) for t in (0, 2592000, end)]
+        rf = [at(rows, "rf_over_a", t) for t in (0, 86400, 2592000, end)]
+        n = [cracks_at(rows, t) for t in (0, 86400, 2592000, end)]
         c[0], w[0], rf[0] = 1e3 * rows[0]["convergence_crown_m"], 1e3 * rows[0]["convergence_sidewall_m"], rows[0]["rf_over_a"]
         print(f"{m:8} {c[0]:5.2f} {c[1]:5.2f} {c[2]:5.2f} {c[3]:5.2f}  {w[0]:6.2f} {w[1]:6.2f} "
-              f"{w[2]:6.2f} {w[3]:6.2f}  {rf[0]:5.2f} {rf[1]:5.2f} {rf[2]:5.2f} "
-              f"{s.get('creep_cracks', 0):6d} {s.get('creep_steps', 0):8d} "
+              f"{w[2]:6.2f} {w[3]:6.2f}  {rf[0]:5.2f} {rf[1]:5.2f} {rf[2]:5.2f} {rf[3]:5.2f} "
+              f"{n[0]:5d} {n[1]:5d} {n[2]:5d} {n[3]:5d} "
+              f"{s.get('creep_cracks', 0):7d} {s.get('creep_steps', 0):8d} "
               f"{s.get('creep_explicit_steps', 0):8d} {s.get('creep_wall_s', 0):7.0f}")
         pts = [(r["time_days"], r) for r in rows]
         col = COLOURS[k % len(COLOURS)]
@@ -118,7 +131,8 @@ def main():
         for p in files:
             t = re.search(r"creep_([0-9.e+-]+d)\.svg$", p)
             args.append(f"{m}, {t.group(1) if t else 'no creep'}={p}")
-    subprocess.run([sys.executable, compose, os.path.join(top, "creep_crack_maps.svg"), "26"]
+    window = os.environ.get("CRACK_MAP_WINDOW", "26")
+    subprocess.run([sys.executable, compose, os.path.join(top, "creep_crack_maps.svg"), window]
                    + args, check=True)
     print(f"pictures: {top}/creep_convergence.svg, {top}/creep_crack_maps.svg, "
           f"{top}/<model>/creep.svg, crack_map_creep_<days>d.svg")

@@ -1,0 +1,48 @@
+#!/bin/sh
+# The tunnel in time in the seed paper's parallel-bonded material (docs/creep.md, "The seed
+# material in time"): cases/tunnel_seed.prm on the seed's 25 m zone, excavated in its 5 stages
+# at sigma_max/sigma_c = D, then held for one year (Creep/hold) with the fair Kelvin contacts of
+# cases/lab/creep.prm (K_m = the linear contact's k_n = k_s = 2e10 N/m, K_k = K_m, C_k/K_k =
+# 1 day: the stages see the linear material, a relaxed contact is half as stiff), beside the
+# linear contacts (no viscosity: the hold is skipped, the excavation's maps are the reference).
+# Every bonded pair has a contact in parallel with its bond, so the creeping contacts shed load
+# onto the bonds. The in-situ state is not settled (Creep/settle in-situ = false: the whole zone
+# creeps from the start of the hold): settling puts each normal chain's Kelvin unit at f/K_k
+# while its end stays tied to the overlap, so the first explicit step after it takes K_m/K_k
+# of every contact's normal force off (all of it here) and the force comes back over the
+# retardation time (docs/creep.md). The creep steps: a force change tolerance of 5e-2 (steps
+# of 0.01-0.1 retardation time in the first day, where the splitting's error is below 1e-4,
+# docs/creep.md's table) and a smallest step of 10 s (a pair whose contact opens and closes in
+# the equilibrium counts its whole force as a change whatever the step, and the halving would
+# go on to 1e-18 s). Writes OUT/creep_convergence.svg and OUT/creep_crack_maps.svg (linear; Kelvin
+# at 1 day, 30 days, one year; a window on the crown, CRACK_MAP_WINDOW=26 for the whole zone)
+# through cases/tunnel_creep.sh. SEEDS="2 3 4 5" adds the Kelvin hold of those packings
+# (Specimen/seed = s, Bonds/seed = s + 10, as cases/bench/tunnel_sweep.sh; the case file's are
+# 1 and 11) in OUT/s<s>/kelvin and prints the ensemble over them and OUT/kelvin
+# (cases/tunnel_seed_creep_report.py).
+#   cases/tunnel_seed_creep.sh [BUILD_DIR [RANKS [OUTPUT_DIR]]] [--set "a/b=value"]...
+# Defaults: build, 2 ranks, tunnel-seed-creep; D=1.0 (environment), MODELS="linear kelvin".
+set -e
+here=$(cd "$(dirname "$0")" && pwd)
+build=${1:-build}; ranks=${2:-2}; out=${3:-tunnel-seed-creep}
+[ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift
+D=${D:-1.0}
+export CASE=tunnel_seed.prm CRACK_MAP_WINDOW="${CRACK_MAP_WINDOW:-6@0,16}"
+run() { # OUTPUT_DIR MODELS [--set ...]
+  dir=$1; MODELS=$2; export MODELS; shift 2
+  "$here/tunnel_creep.sh" "$build" "$ranks" "$dir" \
+    --set "Tunnel/zone radius=25" --set "Tunnel/sigma_max over sigma_c=$D" \
+    --set "Contact/Viscoelastic/Normal/K_m=2e10" --set "Contact/Viscoelastic/Normal/K_k=2e10" \
+    --set "Contact/Viscoelastic/Normal/C_k=1.728e15" \
+    --set "Contact/Viscoelastic/Shear/K_m=2e10" --set "Contact/Viscoelastic/Shear/K_k=2e10" \
+    --set "Contact/Viscoelastic/Shear/C_k=1.728e15" --set "Creep/settle in-situ=false" \
+    --set "Creep/force change tolerance=5e-2" --set "Creep/minimum step=10" "$@"
+}
+run "$out" "${MODELS:-linear kelvin}" "$@"
+[ -n "$SEEDS" ] || exit 0
+runs="$out/kelvin"
+for s in $SEEDS; do
+  run "$out/s$s" kelvin --set "Specimen/seed=$s" --set "Bonds/seed=$((s + 10))" "$@"
+  runs="$runs $out/s$s/kelvin"
+done
+python3 "$here/tunnel_seed_creep_report.py" $runs
