@@ -11,7 +11,8 @@
 #   cases/tunnel_creep.sh [BUILD_DIR [RANKS [OUTPUT_DIR]]] [--set "a/b=value"]...
 # Defaults: build, 2 ranks, tunnel-creep. MODELS="linear kelvin burgers" by default;
 # CASE=tunnel_seed.prm holds the seed material's tunnel instead (give it the contacts of
-# cases/lab/creep.prm with --set: docs/creep.md).
+# cases/lab/creep.prm with --set: cases/tunnel_seed_creep.sh does, docs/creep.md). The crack
+# maps' window is CRACK_MAP_WINDOW (tunnel_creep_report.py).
 set -e
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}; ranks=${2:-2}; out=${3:-tunnel-creep}
