@@ -15,7 +15,8 @@
 # docs/creep.md's table) and a smallest step of 10 s (a pair whose contact opens and closes in
 # the equilibrium counts its whole force as a change whatever the step, and the halving would
 # go on to 1e-18 s). Writes OUT/creep_convergence.svg and OUT/creep_crack_maps.svg (linear; Kelvin
-# at 1 day, 30 days, one year; a window on the crown, CRACK_MAP_WINDOW=26 for the whole zone)
+# at 1 day, 30 days, one year, within 16 m of the axis: CRACK_MAP_WINDOW, e.g. 3@0,-14 for
+# the invert)
 # through cases/tunnel_creep.sh. SEEDS="2 3 4 5" adds the Kelvin hold of those packings
 # (Specimen/seed = s, Bonds/seed = s + 10, as cases/bench/tunnel_sweep.sh; the case file's are
 # 1 and 11) in OUT/s<s>/kelvin and prints the ensemble over them and OUT/kelvin
@@ -27,7 +28,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}; ranks=${2:-2}; out=${3:-tunnel-seed-creep}
 [ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift; [ $# -gt 0 ] && shift
 D=${D:-1.0}
-export CASE=tunnel_seed.prm CRACK_MAP_WINDOW="${CRACK_MAP_WINDOW:-6@0,16}"
+export CASE=tunnel_seed.prm CRACK_MAP_WINDOW="${CRACK_MAP_WINDOW:-16}"
 run() { # OUTPUT_DIR MODELS [--set ...]
   dir=$1; MODELS=$2; export MODELS; shift 2
   "$here/tunnel_creep.sh" "$build" "$ranks" "$dir" \
