@@ -11,13 +11,12 @@
 # while its end stays tied to the overlap, so the first explicit step after it takes K_m/K_k
 # of every contact's normal force off (all of it here) and the force comes back over the
 # retardation time (docs/creep.md). The creep steps: a force change tolerance of 5e-2 (steps
-# of 0.01-0.1 retardation time in the first day, where the splitting's error is below 1e-4,
-# docs/creep.md's table) and a smallest step of 10 s (a pair whose contact opens and closes in
+# of 0.01-0.25 retardation time in the first two days, where the splitting's error is below
+# 1e-4, docs/creep.md's table) and a smallest step of 10 s (a pair whose contact opens and closes in
 # the equilibrium counts its whole force as a change whatever the step, and the halving would
-# go on to 1e-18 s). Writes OUT/creep_convergence.svg and OUT/creep_crack_maps.svg (linear; Kelvin
-# at 1 day, 30 days, one year, within 16 m of the axis: CRACK_MAP_WINDOW, e.g. 3@0,-14 for
-# the invert)
-# through cases/tunnel_creep.sh. SEEDS="2 3 4 5" adds the Kelvin hold of those packings
+# go on to 1e-18 s). Writes OUT/creep_convergence.svg and OUT/creep_crack_maps.svg (linear;
+# Kelvin at 1 day, 30 days, one year, within 16 m of the axis: CRACK_MAP_WINDOW, e.g. 3@0,-14
+# for the invert) through cases/tunnel_creep.sh. SEEDS="2 3 4 5" adds the Kelvin hold of those packings
 # (Specimen/seed = s, Bonds/seed = s + 10, as cases/bench/tunnel_sweep.sh; the case file's are
 # 1 and 11) in OUT/s<s>/kelvin and prints the ensemble over them and OUT/kelvin
 # (cases/tunnel_seed_creep_report.py).
