@@ -55,6 +55,22 @@ namespace cairn::dem
         },
         stores);
     }
+
+    /// Calls f(law, bonds) with the installed bonds when their model creeps and its
+    /// viscosity is on (FlatJointLaw with viscous elements); nothing otherwise.
+    template <typename Stores, typename F>
+    void
+    with_viscous_bonds(Stores &stores, F &&f)
+    {
+      std::visit(
+        [&](auto &bs) {
+          using Model = std::decay_t<decltype(bs.law)>;
+          if constexpr (can_creep<Model>)
+            if (bs.law.viscous())
+              f(bs.law, bs.bonds);
+        },
+        stores);
+    }
   } // namespace
 
   Simulation::Simulation(MPI_Comm                    comm,
@@ -1676,12 +1692,27 @@ namespace cairn::dem
           creep_contact(wall, p.s);
       },
       stores_);
-    // Stress corrosion of the bonds at their present forces (every rank that holds a bond
-    // advances it alike: the same state and step).
-    with_corroding_bonds(bond_stores_, [&](const auto &law, auto &bonds) {
-      for (auto &b : bonds)
-        law.corrode(balls_.radius[b.i], balls_.radius[b.j], dt, b.sec, b.s);
-    });
+    // Stress corrosion of the bonds at their present forces, and the creep of viscous bonds
+    // at the forces of the start of the step (every rank that holds a bond advances it
+    // alike: the same state and step).
+    bool viscous = false;
+    with_viscous_bonds(bond_stores_, [&](const auto &, const auto &) { viscous = true; });
+    if (!viscous)
+      with_corroding_bonds(bond_stores_, [&](const auto &law, auto &bonds) {
+        for (auto &b : bonds)
+          law.corrode(balls_.radius[b.i], balls_.radius[b.j], dt, b.sec, b.s);
+      });
+    else
+      with_viscous_bonds(bond_stores_, [&](const auto &law, auto &bonds) {
+        const auto c = law.creep_step(dt);
+        for (auto &b : bonds)
+          {
+            const auto start = b.s;
+            if (law.corrodes())
+              law.corrode(balls_.radius[b.i], balls_.radius[b.j], dt, b.sec, b.s);
+            law.creep(c, b.sec, b.s, start);
+          }
+      });
     time_ += dt;
   }
 
@@ -1713,6 +1744,14 @@ namespace cairn::dem
   }
 
   bool
+  Simulation::bonds_creep() const
+  {
+    bool on = false;
+    with_viscous_bonds(bond_stores_, [&](const auto &, const auto &) { on = true; });
+    return on;
+  }
+
+  bool
   Simulation::bonds_corrode() const
   {
     bool on = false;
@@ -1735,6 +1774,10 @@ namespace cairn::dem
           settle_contact(wall, p.s);
       },
       stores_);
+    with_viscous_bonds(bond_stores_, [&](const auto &law, auto &bonds) {
+      for (auto &b : bonds)
+        law.settle(b.sec, b.s);
+    });
   }
 
   double
@@ -1753,6 +1796,11 @@ namespace cairn::dem
           local = std::max(local, contact_creep_drop(wall, p.s, losses_only));
       },
       stores_);
+    with_viscous_bonds(bond_stores_, [&](const auto &law, const auto &bonds) {
+      const auto c = law.creep_step(dt);
+      for (const auto &b : bonds)
+        local = std::max(local, law.creep_drop(c, b.sec, b.s, losses_only));
+    });
     double global = local;
     MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, comm_);
     return global;

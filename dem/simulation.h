@@ -524,7 +524,8 @@ namespace cairn::dem
      * Bonds that corrode (ParallelBondLaw::corrode, FlatJointLaw::corrode) shrink over `dt`
      * at their present stress; one that then holds more than its strength (a flat-joint
      * element: at the next equilibrium, or left with no bonded part) breaks in an explicit
-     * step.
+     * step. Viscous flat joints (FlatJointLaw::Viscosity) creep their elements' chains over
+     * `dt` at the forces of the start of the step (FlatJointLaw::creep).
      */
     void
     advance_creep(double dt);
@@ -532,13 +533,15 @@ namespace cairn::dem
      * Every loaded viscoelastic chain of the ball and wall contacts at rest at the force it
      * carries (settle_contact in dem/creep.h: u_k = f/K_k, forces and positions unchanged):
      * an assembly in equilibrium stays in equilibrium and its Kelvin units stop creeping, the
-     * state of a rock that has carried its load for ever. Nothing for a linear law.
+     * state of a rock that has carried its load for ever. Nothing for a linear law. The
+     * elements of viscous flat joints likewise (FlatJointLaw::settle).
      */
     void
     settle_viscous_units();
-    /// The largest relative drop of a contact's force (dem/creep.h, contact_drop) that
-    /// advance_creep(dt) would cause (all ranks), without changing anything; `losses_only`:
-    /// decreases of the force only.
+    /// The largest relative drop of a contact's force (dem/creep.h, contact_drop) or of a
+    /// viscous flat-joint element's (FlatJointLaw::creep_drop) that advance_creep(dt) would
+    /// cause (all ranks), without changing anything; `losses_only`: decreases of the force
+    /// only.
     double
     max_creep_drop(double dt, bool losses_only = false) const;
     /// The longest creep step in which no bond loses more than `fraction` of its radius to
@@ -554,6 +557,10 @@ namespace cairn::dem
     /// Whether the installed bonds corrode in the creep steps (same on every rank).
     bool
     bonds_corrode() const;
+    /// Whether the installed bonds creep in the creep steps (viscous flat joints; same on
+    /// every rank).
+    bool
+    bonds_creep() const;
     /// Forces of all touching contacts (ball-ball once, ball-wall) and intact bonds, on rank 0,
     /// sorted by (key, bond); empty elsewhere. Collective.
     std::vector<KeyedForce>

@@ -477,6 +477,18 @@ namespace cairn
                   "element bonded, open by the initial gap g_0 (Bonds/gap ratio); it carries "
                   "compression and friction once its faces have approached by g_0, never "
                   "tension, and leaves no crack.");
+            b.add("viscous",
+                  s.joint.viscosity.on,
+                  "false",
+                  Bool(),
+                  "Flat joint: viscous elements (docs/creep.md, viscous flat joints). Each "
+                  "element's normal spring k_n l and shear spring k_s l becomes the series "
+                  "spring K_m of a chain of the contact law's shape (Contact/model kelvin or "
+                  "burgers, required): K_k = K_m x K_k/K_m, C_k = K_k x C_k/K_k and, Burgers, "
+                  "C_m = K_m x C_m/K_m, the ratios of Contact/Viscoelastic/Normal and Shear; its "
+                  "creep displacement is uniform over the element and advances in the creep "
+                  "steps only. Bonded elements creep in tension and compression, unbonded ones "
+                  "under compression. false: elastic elements.");
             b.add("gap ratio",
                   s.joint.gap_ratio,
                   "0",
@@ -501,6 +513,40 @@ namespace cairn
       s.joint.corrosion         = s.law.corrosion;
     });
     return b;
+  }
+
+  void
+  check_bond_settings(BondSettings &s, const dem::ContactModel &contact)
+  {
+    // Viscous flat joints: the chains' shape from the contact law's (the same shape for every
+    // chain of the assembly).
+    if (s.joint.viscosity.on)
+      {
+        if (s.type != BondType::flat_joint)
+          throw InputError("Bonds/viscous: viscous bonds are implemented for flat joints only "
+                           "(Bonds/type = flat joint)");
+        std::visit(
+          [&](const auto &law) {
+            using Law = std::decay_t<decltype(law)>;
+            if constexpr (std::is_same_v<Law, dem::LinearLaw>)
+              throw InputError("Bonds/viscous: needs a viscoelastic contact law for the chains' "
+                               "shape (Contact/model = kelvin or burgers), got linear");
+            else
+              {
+                auto shape = [](const dem::ViscoelasticUnit &u) {
+                  dem::FlatJointLaw::ChainShape c;
+                  c.kk_over_km  = u.kk / u.km;
+                  c.retardation = u.ck / u.kk;
+                  c.inv_maxwell = u.inv_cm * u.km; // K_m/C_m
+                  return c;
+                };
+                s.joint.viscosity.normal = shape(law.normal);
+                s.joint.viscosity.shear  = shape(law.shear);
+              }
+          },
+          contact);
+      }
+    check_bond_settings(static_cast<const BondSettings &>(s));
   }
 
   void

@@ -188,6 +188,10 @@ namespace cairn
   /// (dem::check_bond_settings of its law, and the flat joints' cohesion).
   void
   check_bond_settings(const BondSettings &s);
+  /// The same, and the viscous flat joints' chains (Bonds/viscous) of the contact law's
+  /// shape (InputError if it has none: a linear law, or bonds that are not flat joints).
+  void
+  check_bond_settings(BondSettings &s, const dem::ContactModel &contact);
 
   /// Installs the bonds of `s.type` (strengths and gap as given, for scenes that override
   /// them) between the balls closer than R_a + R_b + gap; returns their number (all ranks).

@@ -178,7 +178,7 @@ namespace cairn
         bond_block(bonds_).parse(prm);
         test_block().parse(prm);
         creep_block(creep_, creep_defaults()).parse(prm);
-        check_bond_settings(bonds_);
+        check_bond_settings(bonds_, dem_.ball_law);
         require_positive("Test/platen speed", speed_);
         require_non_negative("Test/confinement", confine_);
         require_positive("Test/maximum strain", max_strain_);

@@ -386,8 +386,9 @@ namespace cairn::tunnel
         {
           // In equilibrium at the in-situ stress: the contacts at rest at their forces.
           sim_.settle_viscous_units();
-          ctx_.pcout << "tunnel: the viscoelastic contacts at rest at the in-situ stress "
-                        "(Creep/settle in-situ)"
+          ctx_.pcout << "tunnel: the viscoelastic contacts"
+                     << (sim_.bonds_creep() ? " and flat-joint elements" : "")
+                     << " at rest at the in-situ stress (Creep/settle in-situ)"
                      << std::endl;
         }
     }
@@ -502,11 +503,11 @@ namespace cairn::tunnel
       const CreepSettings &c   = prm_.creep;
       const double         a   = prm_.radius;
       const Report         rep = report();
-      // Something changes in time: viscous contacts, or bonds that corrode (stress
-      // corrosion, Bonds/corrosion beta1 > 0).
+      // Something changes in time: viscous contacts, viscous flat joints (Bonds/viscous) or
+      // bonds that corrode (stress corrosion, Bonds/corrosion beta1 > 0).
       const bool creeps =
         std::visit([](const auto &l) { return dem::creeps(l); }, prm_.dem.ball_law) ||
-        sim_.bonds_corrode();
+        sim_.bonds_creep() || sim_.bonds_corrode();
       const bool               resume_hold = resuming_ && state_.hold.running;
       std::optional<CsvWriter> csv;
       if (resume_hold)

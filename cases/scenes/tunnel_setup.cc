@@ -126,7 +126,8 @@ namespace cairn::tunnel
             "true",
             dealii::Patterns::Bool(),
             "With Creep/hold: once the zone carries the in-situ stress, every viscoelastic "
-            "contact is put at rest at its force (u_k = f/K_k; Simulation::"
+            "contact (and viscous flat-joint element, Bonds/viscous) is put at rest at its "
+            "force (u_k = f/K_k; Simulation::"
             "settle_viscous_units): the rock has carried the in-situ stress for ever, only what "
             "the excavation adds creeps in the hold. false: the in-situ forces creep in the "
             "hold as well (a zone loaded the moment before the excavation).");
@@ -290,7 +291,7 @@ namespace cairn::tunnel
     require_positive("Specimen/minimum radius", specimen.genesis.rmin);
     if (!(specimen.genesis.rmax >= specimen.genesis.rmin))
       throw InputError("Specimen/maximum radius: must not be below the minimum radius");
-    check_bond_settings(bonds);
+    check_bond_settings(bonds, dem.ball_law);
     // sigma_max = 3 sigma1 - sigma3 = (3 k0 - 1) sigma3.
     sigma3 = sigma_max_over_sigma_c * sigma_c / (3 * stress_ratio - 1);
     sigma1 = stress_ratio * sigma3;

@@ -85,6 +85,29 @@ namespace cairn::dem
    * length l that its bonded part may lose in one step (corrosion_step). beta_1 = 0 (the
    * default): no corrosion, and the kernel does exactly the arithmetic of an element
    * without it.
+   *
+   * Viscous elements (Viscosity::on; docs/creep.md, viscous flat joints). Each element's
+   * normal and shear spring is the series spring K_m of a generalized Kelvin or Burgers chain
+   * (REFERENCE.md 2) of a given shape: K_m = k_n l (normal), k_s l (shear; k_s l_b for a
+   * corroded bonded element), K_k = K_m (K_k/K_m), C_k = K_k (C_k/K_k), C_m = K_m (C_m/K_m),
+   * the ratios those of the contact law, so that every chain of an assembly has one shape.
+   * The chain's creep displacement is uniform over the element: its normal creep closing
+   * g_c (Element::gc) is subtracted from the closing, g(x) - g_c over the element (its force
+   * F_e = k_n int (g - g_c) dx, its moment and its tension check accordingly), and its shear
+   * creep is taken from its shear force (incremental, as a contact's). The chains advance only
+   * in the creep steps (creep(), called by dem::Simulation::advance_creep, the exact update of
+   * dem/creep.h at the element's force F_e, F_s,e):
+   *   du_k = (F/K_k - u_k)(1 - exp(-K_k Dt/C_k)),   du_c = F Dt/C_m (Burgers),
+   *   normal: g_c += du_k + du_c,   shear: F_s,e -= K_m (du_k + du_c).
+   * A bonded element creeps in tension and compression; an unbonded one carries only
+   * compression, so its normal chain creeps under its compression and recovers (F = 0) while
+   * open, and g_c larger than the closing leaves it open (the contact chain's clamp at 0).
+   * The explicit steps do not advance the chains (an error of the order of their physical
+   * time over the retardation time, see docs/creep.md). An element's bending within its
+   * length, k_n l^3/12 per element, stays elastic: 1/N^2 of the interface's rotational
+   * stiffness (1/4 at N = 2); the rest, the elements' forces about the interface's centre,
+   * creeps. Viscosity off (the default): g_c = 0, and the kernel does exactly the arithmetic
+   * of an element without it.
    */
   struct FlatJointLaw
   {
@@ -115,6 +138,28 @@ namespace cairn::dem
       return corrosion.beta_1 > 0;
     }
 
+    /// The shape of one direction's chains (see above): the ratios of the contact law's chain.
+    struct ChainShape
+    {
+      double kk_over_km  = 1.0; ///< K_k/K_m (-)
+      double retardation = 1.0; ///< C_k/K_k (s)
+      double inv_maxwell = 0.0; ///< K_m/C_m (1/s); 0: generalized Kelvin
+    };
+    /// Viscous elements (see above). on = false: elastic elements.
+    struct Viscosity
+    {
+      bool       on = false;
+      ChainShape normal, shear;
+    };
+    Viscosity viscosity;
+
+    /// Whether the elements creep.
+    bool
+    viscous() const
+    {
+      return viscosity.on;
+    }
+
     struct Element
     {
       double fs      = 0.0; ///< shear force on b along t (N)
@@ -125,6 +170,9 @@ namespace cairn::dem
       std::uint8_t bonded   = 0;
       /// The end the corrosion front started from: -1 at x_e - l/2, +1 at x_e + l/2, 0 none.
       std::int8_t tip = 0;
+      double      gc  = 0.0; ///< viscous: creep closing g_c, uniform over the element (m)
+      double      ukn = 0.0; ///< viscous: the normal chain's Kelvin unit u_k (m)
+      double      uks = 0.0; ///< viscous: the shear chain's Kelvin unit u_k (m)
     };
 
     struct State
@@ -313,9 +361,9 @@ namespace cairn::dem
             }
           if (el.bonded)
             {
-              const ElementLoad load = element_load(s, x0, st.delta, st.theta, true);
-              const double      g_min =
-                std::min(st.delta + st.theta * x0, st.delta + st.theta * (x0 + s.length));
+              const double      d    = st.delta - el.gc; // the element's closing at x = 0
+              const ElementLoad load = element_load(s, x0, d, st.theta, true);
+              const double g_min = std::min(d + st.theta * x0, d + st.theta * (x0 + s.length));
               BondFailure f = BondFailure::none;
               if (-s.kn * g_min >= el.sigma_b)
                 f = BondFailure::tension;
@@ -330,7 +378,7 @@ namespace cairn::dem
                   any_bonded = true;
                   continue;
                 }
-              const double before = element_energy(s, x0, st.delta, st.theta, true, trial);
+              const double before = element_energy(s, x0, d, st.theta, true, trial);
               el.bonded           = 0;
               const double after  = unbonded(s, x0, st, el, trial, fn, fs, m);
               report(BondBreak{f, x0 + 0.5 * s.length, s.length, before - after});
@@ -342,8 +390,16 @@ namespace cairn::dem
       st.fs              = fs;
       st.m               = m;
       const double limit = -2 * st.gap_0;
-      const bool   open =
+      bool         open =
         st.delta - st.theta * s.rbar <= limit && st.delta + st.theta * s.rbar <= limit;
+      // Viscous elements: also each element's own closing at both its ends (an element that
+      // crept open under tension still touches while g - g_c > limit).
+      if (open && viscous())
+        for (int e = 0; e < elements && open; ++e)
+          {
+            const double d = st.delta - st.element[e].gc, x0 = -s.rbar + e * s.length;
+            open = d + st.theta * x0 <= limit && d + st.theta * (x0 + s.length) <= limit;
+          }
       return !any_bonded && open;
     }
 
@@ -368,7 +424,10 @@ namespace cairn::dem
           if (el.bonded && el.corroded > 0)
             energy += corroded_energy(s, x0, st, el, el.fs);
           else
-            energy += element_energy(s, x0, st.delta, st.theta, el.bonded != 0, el.fs);
+            energy += element_energy(s, x0, st.delta - el.gc, st.theta, el.bonded != 0, el.fs);
+          if (viscous()) // the Kelvin springs, 1/2 K_k u_k^2
+            energy += 0.5 * viscosity.normal.kk_over_km * s.kn * s.length * el.ukn * el.ukn +
+                      0.5 * viscosity.shear.kk_over_km * shear_spring(s, el) * el.uks * el.uks;
         }
       return energy;
     }
@@ -441,6 +500,137 @@ namespace cairn::dem
       return most;
     }
 
+    /// Constants of a creep step Dt for the elements' chains (one exp per direction and
+    /// step: every element has the same shape).
+    struct CreepStep
+    {
+      double relax_n = 0.0, relax_s = 0.0; ///< 1 - exp(-K_k Dt/C_k)
+      double flow_n = 0.0, flow_s = 0.0;   ///< K_m Dt/C_m (0: generalized Kelvin)
+    };
+    CreepStep
+    creep_step(double dt) const
+    {
+      const ChainShape &n = viscosity.normal, &t = viscosity.shear;
+      return {-std::expm1(-dt / n.retardation),
+              -std::expm1(-dt / t.retardation),
+              dt * n.inv_maxwell,
+              dt * t.inv_maxwell};
+    }
+
+    /// The normal force F_e of element e in state st (N, compression positive).
+    double
+    element_force(const Section &s, const State &st, int e) const
+    {
+      const Element &el = st.element[e];
+      const double   x0 = -s.rbar + e * s.length, d = st.delta - el.gc;
+      if (el.bonded && el.corroded > 0)
+        {
+          const Part p = bonded_part(s, x0, st, el);
+          return (p.length > 0 ? element_load(s, p.x0, p.length, d, st.theta, true).fn : 0.0) +
+                 element_load(s, p.debonded_x0, p.debonded_length, d, st.theta, false).fn;
+        }
+      return element_load(s, x0, d, st.theta, el.bonded != 0).fn;
+    }
+
+    /// An element's shear spring, its shear chain's K_m: k_s l (k_s l_b while a corroded
+    /// element is bonded).
+    static double
+    shear_spring(const Section &s, const Element &el)
+    {
+      return s.ks * (el.bonded && el.corroded > 0 ? (1 - el.corroded) * s.length : s.length);
+    }
+
+    /// What an element's chains do in a creep step at constant force: the Kelvin units'
+    /// increments, the creep displacements du_k + du_c and the forces they take from the
+    /// series springs, K_m (du_k + du_c).
+    struct ElementCreep
+    {
+      double dukn = 0.0, duks = 0.0;
+      double dn = 0.0, ds = 0.0;
+      double loss_n = 0.0, loss_s = 0.0;
+    };
+    ElementCreep
+    element_creep(const CreepStep &c, const Section &s, const Element &el, double fn) const
+    {
+      ElementCreep r;
+      const double kmn = s.kn * s.length;
+      r.dukn           = (fn / (kmn * viscosity.normal.kk_over_km) - el.ukn) * c.relax_n;
+      r.dn             = r.dukn + fn / kmn * c.flow_n;
+      r.loss_n         = kmn * r.dn;
+      const double kms = shear_spring(s, el);
+      if (kms > 0)
+        {
+          r.duks   = (el.fs / (kms * viscosity.shear.kk_over_km) - el.uks) * c.relax_s;
+          r.ds     = r.duks + el.fs / kms * c.flow_s;
+          r.loss_s = kms * r.ds;
+        }
+      return r;
+    }
+
+    /**
+     * The creep of the elements over a creep step (steps 1 and 2 of dem/creep.h): each
+     * element's chains advance exactly at the forces of state `at` (the state at the start
+     * of the step: st itself, or st before corrode() changed it), g_c and u_k by their
+     * increments, the shear force by -K_m (du_k + du_c). The interface's sums fn, fs, m stay
+     * those of the last step until the next.
+     */
+    void
+    creep(const CreepStep &c, const Section &s, State &st, const State &at) const
+    {
+      for (int e = 0; e < elements; ++e)
+        {
+          const Element     &a  = at.element[e];
+          const ElementCreep r  = element_creep(c, s, a, element_force(s, at, e));
+          Element           &el = st.element[e];
+          el.ukn                = a.ukn + r.dukn;
+          el.gc                 = a.gc + r.dn;
+          el.uks                = a.uks + r.duks;
+          el.fs                 = a.fs - r.loss_s;
+        }
+    }
+
+    /// The largest relative drop of an element's force |(F_e, F_s,e)| that creep() would
+    /// cause (dem/creep.h, contact_drop; `losses_only`: its relative decrease, the normal
+    /// force of an unbonded element clamped at 0).
+    double
+    creep_drop(const CreepStep &c, const Section &s, const State &st, bool losses_only) const
+    {
+      double most = 0;
+      for (int e = 0; e < elements; ++e)
+        {
+          const Element &el = st.element[e];
+          const double   fn = element_force(s, st, e), f = std::hypot(fn, el.fs);
+          if (!(f > 0))
+            continue;
+          const ElementCreep r = element_creep(c, s, el, fn);
+          double             drop;
+          if (!losses_only)
+            drop = std::hypot(r.loss_n, r.loss_s) / f;
+          else
+            {
+              const double n1 = el.bonded ? fn - r.loss_n : std::max(0.0, fn - r.loss_n);
+              drop            = std::max(0.0, f - std::hypot(n1, el.fs - r.loss_s)) / f;
+            }
+          most = std::max(most, drop);
+        }
+      return most;
+    }
+
+    /// The elements at rest at the forces they carry: each chain's Kelvin unit at F/K_k,
+    /// g_c and the forces unchanged (dem/creep.h, settle_contact).
+    void
+    settle(const Section &s, State &st) const
+    {
+      for (int e = 0; e < elements; ++e)
+        {
+          Element     &el = st.element[e];
+          const double fn = element_force(s, st, e);
+          el.ukn          = fn / (s.kn * s.length * viscosity.normal.kk_over_km);
+          const double ks = shear_spring(s, el);
+          el.uks          = ks > 0 ? el.fs / (ks * viscosity.shear.kk_over_km) : 0.0;
+        }
+    }
+
   private:
     /// The bonded part [x0, x0 + length] of a corroded element (its debonded part is the
     /// rest of the element, at the tip's end) and its smallest closing.
@@ -457,7 +647,8 @@ namespace cairn::dem
       p.debonded_length = s.length - p.length;
       p.x0              = el.tip < 0 ? x0 + p.debonded_length : x0;
       p.debonded_x0     = el.tip < 0 ? x0 : x0 + p.length;
-      p.g_min = std::min(st.delta + st.theta * p.x0, st.delta + st.theta * (p.x0 + p.length));
+      const double d = st.delta - el.gc;
+      p.g_min        = std::min(d + st.theta * p.x0, d + st.theta * (p.x0 + p.length));
       return p;
     }
 
@@ -465,10 +656,10 @@ namespace cairn::dem
     static double
     corroded_energy(const Section &s, double x0, const State &st, const Element &el, double fs)
     {
-      const Part p = bonded_part(s, x0, st, el);
-      return (p.length > 0 ? element_energy(s, p.x0, p.length, st.delta, st.theta, true, fs) :
-                             0.0) +
-             element_energy(s, p.debonded_x0, p.debonded_length, st.delta, st.theta, false, 0.0);
+      const Part   p = bonded_part(s, x0, st, el);
+      const double d = st.delta - el.gc;
+      return (p.length > 0 ? element_energy(s, p.x0, p.length, d, st.theta, true, fs) : 0.0) +
+             element_energy(s, p.debonded_x0, p.debonded_length, d, st.theta, false, 0.0);
     }
 
     /// One step of a bonded element that has corroded (c > 0): adds its load to the sums;
@@ -487,12 +678,11 @@ namespace cairn::dem
                   Report          &&report) const
     {
       const Part        p     = bonded_part(s, x0, st, el);
+      const double      d     = st.delta - el.gc;
       const double      trial = el.fs - s.ks * p.length * mo.du_s;
-      const ElementLoad bond  = p.length > 0 ?
-                                  element_load(s, p.x0, p.length, st.delta, st.theta, true) :
-                                  ElementLoad{0.0, 0.0};
-      const ElementLoad rest =
-        element_load(s, p.debonded_x0, p.debonded_length, st.delta, st.theta, false);
+      const ElementLoad bond =
+        p.length > 0 ? element_load(s, p.x0, p.length, d, st.theta, true) : ElementLoad{0.0, 0.0};
+      const ElementLoad rest = element_load(s, p.debonded_x0, p.debonded_length, d, st.theta, false);
       BondFailure f = BondFailure::none;
       if (!(p.length > 0) || -s.kn * p.g_min >= el.sigma_b)
         f = BondFailure::tension;
@@ -526,13 +716,14 @@ namespace cairn::dem
              double        &fs,
              double        &m) const
     {
-      const ElementLoad load = element_load(s, x0, st.delta, st.theta, false);
+      const double      d    = st.delta - el.gc;
+      const ElementLoad load = element_load(s, x0, d, st.theta, false);
       const double      cap  = friction * load.fn;
       el.fs                  = std::abs(trial) > cap ? std::copysign(cap, trial) : trial;
       fn += load.fn;
       fs += el.fs;
       m += load.m;
-      return element_energy(s, x0, st.delta, st.theta, false, el.fs);
+      return element_energy(s, x0, d, st.theta, false, el.fs);
     }
   };
 } // namespace cairn::dem

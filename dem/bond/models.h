@@ -47,6 +47,11 @@ namespace cairn::dem
    *                                    stress corrosion in the creep steps (ParallelBondLaw,
    *                                    FlatJointLaw; Simulation::advance_creep,
    *                                    max_corrosion_step, corroding_bonds)
+   *   viscous(), creep_step(dt), creep(step, section, state, state at the start),
+   *   creep_drop(step, section, state, losses_only), settle(section, state)
+   *                                    viscous bonds in the creep steps (FlatJointLaw;
+   *                                    Simulation::advance_creep, max_creep_drop,
+   *                                    settle_viscous_units)
    */
   using BondModel = std::variant<ParallelBondLaw, ContactBondLaw, FlatJointLaw>;
 
@@ -113,6 +118,13 @@ namespace cairn::dem
     struct has_corrosion<Model, std::void_t<decltype(std::declval<const Model &>().corrodes())>>
       : std::true_type
     {};
+    template <typename Model, typename = void>
+    struct has_viscosity : std::false_type
+    {};
+    template <typename Model>
+    struct has_viscosity<Model, std::void_t<decltype(std::declval<const Model &>().viscous())>>
+      : std::true_type
+    {};
   } // namespace detail
 
   namespace detail
@@ -140,6 +152,10 @@ namespace cairn::dem
   /// Whether bonds of this model can corrode (stress corrosion in the creep steps).
   template <typename Model>
   inline constexpr bool can_corrode = detail::has_corrosion<Model>::value;
+
+  /// Whether bonds of this model can creep (viscous elements in the creep steps).
+  template <typename Model>
+  inline constexpr bool can_creep = detail::has_viscosity<Model>::value;
 
   /// The section of a bond in state st: its model's section(ra, rb, st) if it has one (a
   /// section that changes with the state, e.g. a corroded parallel bond), else section(ra, rb).

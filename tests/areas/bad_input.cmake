@@ -76,6 +76,17 @@ cairn_bad_input(lab_flat_joint_cohesion "Bonds/cohesion mean: must not be negati
 cairn_bad_input(lab_contact_bond_corrosion
   "Bonds/corrosion beta1: stress corrosion is implemented for parallel bonds and flat joints"
   ${_lab} --set "Bonds/type=contact" --set "Bonds/corrosion beta1=1e-21")
+# Viscous flat joints take their chains' shape from a viscoelastic contact law: refused with
+# linear contacts (the lab's and the main job's tunnel's default) and for other bond types.
+cairn_bad_input(lab_viscous_joints_linear_contacts
+  "Bonds/viscous: needs a viscoelastic contact law" ${_lab}
+  --set "Bonds/type=flat joint" --set "Bonds/viscous=true")
+cairn_bad_input(lab_viscous_parallel_bonds
+  "Bonds/viscous: viscous bonds are implemented for flat joints only" ${_lab}
+  --set "Bonds/type=parallel" --set "Contact/model=kelvin" --set "Bonds/viscous=true")
+cairn_bad_input(tunnel_viscous_joints_linear_contacts
+  "Bonds/viscous: needs a viscoelastic contact law" ${CMAKE_SOURCE_DIR}/cases/tunnel.prm
+  --set "Bonds/viscous=true")
 cairn_bad_input(lab_stress_tolerance "Specimen/stress tolerance: must be positive" ${_lab}
   --set "Specimen/stress tolerance=0")
 cairn_bad_input(lab_save_to_folder "Specimen/save to: cannot create the folder" ${_lab}
