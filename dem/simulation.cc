@@ -71,6 +71,50 @@ namespace cairn::dem
         },
         stores);
     }
+
+    /**
+     * The largest relative drop of a viscous flat-joint element's force |(F_e, F_s,e)| in a
+     * creep step (dem/creep.h, contact_drop; `losses_only`: its relative decrease, the normal
+     * force of an unbonded element clamped at 0), relative to the larger of that force and
+     * the force of its Kelvin units, |(K_k u_k)| of its two chains. An element whose force
+     * the excavation took away keeps the Kelvin units of its in-situ force: it recovers, its
+     * force moves back, and relative to its own small force that move is huge (a bonded
+     * element in slight tension that recovers towards compression loses |F_e| on the way)
+     * while its clamp is not at stake; relative to its units' force it is the creep of a
+     * loaded chain, (K_m/K_k)(1 - exp(-K_k Dt/C_k)). For an element creeping under its load
+     * (K_k u_k below its force) the measure is contact_drop's.
+     */
+    double
+    viscous_element_drop(const FlatJointLaw             &law,
+                         const FlatJointLaw::CreepStep &c,
+                         const FlatJointLaw::Section   &s,
+                         const FlatJointLaw::State     &st,
+                         bool                           losses_only)
+    {
+      double most = 0;
+      for (int e = 0; e < law.elements; ++e)
+        {
+          const FlatJointLaw::Element &el = st.element[e];
+          const double fn = law.element_force(s, st, e), f = std::hypot(fn, el.fs);
+          const double units =
+            std::hypot(law.viscosity.normal.kk_over_km * s.kn * s.length * el.ukn,
+                       law.viscosity.shear.kk_over_km * FlatJointLaw::shear_spring(s, el) * el.uks);
+          const double scale = std::max(f, units);
+          if (!(scale > 0))
+            continue;
+          const FlatJointLaw::ElementCreep r = law.element_creep(c, s, el, fn);
+          double                           drop;
+          if (!losses_only)
+            drop = std::hypot(r.loss_n, r.loss_s) / scale;
+          else
+            {
+              const double n1 = el.bonded ? fn - r.loss_n : std::max(0.0, fn - r.loss_n);
+              drop            = std::max(0.0, f - std::hypot(n1, el.fs - r.loss_s)) / scale;
+            }
+          most = std::max(most, drop);
+        }
+      return most;
+    }
   } // namespace
 
   Simulation::Simulation(MPI_Comm                    comm,
@@ -1799,7 +1843,7 @@ namespace cairn::dem
     with_viscous_bonds(bond_stores_, [&](const auto &law, const auto &bonds) {
       const auto c = law.creep_step(dt);
       for (const auto &b : bonds)
-        local = std::max(local, law.creep_drop(c, b.sec, b.s, losses_only));
+        local = std::max(local, viscous_element_drop(law, c, b.sec, b.s, losses_only));
     });
     double global = local;
     MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, comm_);
