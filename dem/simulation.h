@@ -539,9 +539,9 @@ namespace cairn::dem
     void
     settle_viscous_units();
     /// The largest relative drop of a contact's force (dem/creep.h, contact_drop) or of a
-    /// viscous flat-joint element's (FlatJointLaw::creep_drop) that advance_creep(dt) would
-    /// cause (all ranks), without changing anything; `losses_only`: decreases of the force
-    /// only.
+    /// viscous flat-joint element's (relative to the larger of its force and its Kelvin
+    /// units' force, simulation.cc) that advance_creep(dt) would cause (all ranks), without
+    /// changing anything; `losses_only`: decreases of the force only.
     double
     max_creep_drop(double dt, bool losses_only = false) const;
     /// The longest creep step in which no bond loses more than `fraction` of its radius to

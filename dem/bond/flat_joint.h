@@ -589,33 +589,6 @@ namespace cairn::dem
         }
     }
 
-    /// The largest relative drop of an element's force |(F_e, F_s,e)| that creep() would
-    /// cause (dem/creep.h, contact_drop; `losses_only`: its relative decrease, the normal
-    /// force of an unbonded element clamped at 0).
-    double
-    creep_drop(const CreepStep &c, const Section &s, const State &st, bool losses_only) const
-    {
-      double most = 0;
-      for (int e = 0; e < elements; ++e)
-        {
-          const Element &el = st.element[e];
-          const double   fn = element_force(s, st, e), f = std::hypot(fn, el.fs);
-          if (!(f > 0))
-            continue;
-          const ElementCreep r = element_creep(c, s, el, fn);
-          double             drop;
-          if (!losses_only)
-            drop = std::hypot(r.loss_n, r.loss_s) / f;
-          else
-            {
-              const double n1 = el.bonded ? fn - r.loss_n : std::max(0.0, fn - r.loss_n);
-              drop            = std::max(0.0, f - std::hypot(n1, el.fs - r.loss_s)) / f;
-            }
-          most = std::max(most, drop);
-        }
-      return most;
-    }
-
     /// The elements at rest at the forces they carry: each chain's Kelvin unit at F/K_k,
     /// g_c and the forces unchanged (dem/creep.h, settle_contact).
     void

@@ -48,10 +48,10 @@ namespace cairn::dem
    *                                    FlatJointLaw; Simulation::advance_creep,
    *                                    max_corrosion_step, corroding_bonds)
    *   viscous(), creep_step(dt), creep(step, section, state, state at the start),
-   *   creep_drop(step, section, state, losses_only), settle(section, state)
-   *                                    viscous bonds in the creep steps (FlatJointLaw;
-   *                                    Simulation::advance_creep, max_creep_drop,
-   *                                    settle_viscous_units)
+   *   settle(section, state)           viscous bonds in the creep steps (FlatJointLaw;
+   *                                    Simulation::advance_creep, settle_viscous_units;
+   *                                    max_creep_drop reads FlatJointLaw's element_force,
+   *                                    element_creep and shear_spring)
    */
   using BondModel = std::variant<ParallelBondLaw, ContactBondLaw, FlatJointLaw>;
 
