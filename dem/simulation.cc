@@ -55,6 +55,66 @@ namespace cairn::dem
         },
         stores);
     }
+
+    /// Calls f(law, bonds) with the installed bonds when their model creeps and its
+    /// viscosity is on (FlatJointLaw with viscous elements); nothing otherwise.
+    template <typename Stores, typename F>
+    void
+    with_viscous_bonds(Stores &stores, F &&f)
+    {
+      std::visit(
+        [&](auto &bs) {
+          using Model = std::decay_t<decltype(bs.law)>;
+          if constexpr (can_creep<Model>)
+            if (bs.law.viscous())
+              f(bs.law, bs.bonds);
+        },
+        stores);
+    }
+
+    /**
+     * The largest relative drop of a viscous flat-joint element's force |(F_e, F_s,e)| in a
+     * creep step (dem/creep.h, contact_drop; `losses_only`: its relative decrease, the normal
+     * force of an unbonded element clamped at 0), relative to the larger of that force and
+     * the force of its Kelvin units, |(K_k u_k)| of its two chains. An element whose force
+     * the excavation took away keeps the Kelvin units of its in-situ force: it recovers, its
+     * force moves back, and relative to its own small force that move is huge (a bonded
+     * element in slight tension that recovers towards compression loses |F_e| on the way)
+     * while its clamp is not at stake; relative to its units' force it is the creep of a
+     * loaded chain, (K_m/K_k)(1 - exp(-K_k Dt/C_k)). For an element creeping under its load
+     * (K_k u_k below its force) the measure is contact_drop's.
+     */
+    double
+    viscous_element_drop(const FlatJointLaw             &law,
+                         const FlatJointLaw::CreepStep &c,
+                         const FlatJointLaw::Section   &s,
+                         const FlatJointLaw::State     &st,
+                         bool                           losses_only)
+    {
+      double most = 0;
+      for (int e = 0; e < law.elements; ++e)
+        {
+          const FlatJointLaw::Element &el = st.element[e];
+          const double fn = law.element_force(s, st, e), f = std::hypot(fn, el.fs);
+          const double units =
+            std::hypot(law.viscosity.normal.kk_over_km * s.kn * s.length * el.ukn,
+                       law.viscosity.shear.kk_over_km * FlatJointLaw::shear_spring(s, el) * el.uks);
+          const double scale = std::max(f, units);
+          if (!(scale > 0))
+            continue;
+          const FlatJointLaw::ElementCreep r = law.element_creep(c, s, el, fn);
+          double                           drop;
+          if (!losses_only)
+            drop = std::hypot(r.loss_n, r.loss_s) / scale;
+          else
+            {
+              const double n1 = el.bonded ? fn - r.loss_n : std::max(0.0, fn - r.loss_n);
+              drop            = std::max(0.0, f - std::hypot(n1, el.fs - r.loss_s)) / scale;
+            }
+          most = std::max(most, drop);
+        }
+      return most;
+    }
   } // namespace
 
   Simulation::Simulation(MPI_Comm                    comm,
@@ -1676,12 +1736,27 @@ namespace cairn::dem
           creep_contact(wall, p.s);
       },
       stores_);
-    // Stress corrosion of the bonds at their present forces (every rank that holds a bond
-    // advances it alike: the same state and step).
-    with_corroding_bonds(bond_stores_, [&](const auto &law, auto &bonds) {
-      for (auto &b : bonds)
-        law.corrode(balls_.radius[b.i], balls_.radius[b.j], dt, b.sec, b.s);
-    });
+    // Stress corrosion of the bonds at their present forces, and the creep of viscous bonds
+    // at the forces of the start of the step (every rank that holds a bond advances it
+    // alike: the same state and step).
+    bool viscous = false;
+    with_viscous_bonds(bond_stores_, [&](const auto &, const auto &) { viscous = true; });
+    if (!viscous)
+      with_corroding_bonds(bond_stores_, [&](const auto &law, auto &bonds) {
+        for (auto &b : bonds)
+          law.corrode(balls_.radius[b.i], balls_.radius[b.j], dt, b.sec, b.s);
+      });
+    else
+      with_viscous_bonds(bond_stores_, [&](const auto &law, auto &bonds) {
+        const auto c = law.creep_step(dt);
+        for (auto &b : bonds)
+          {
+            const auto start = b.s;
+            if (law.corrodes())
+              law.corrode(balls_.radius[b.i], balls_.radius[b.j], dt, b.sec, b.s);
+            law.creep(c, b.sec, b.s, start);
+          }
+      });
     time_ += dt;
   }
 
@@ -1713,6 +1788,14 @@ namespace cairn::dem
   }
 
   bool
+  Simulation::bonds_creep() const
+  {
+    bool on = false;
+    with_viscous_bonds(bond_stores_, [&](const auto &, const auto &) { on = true; });
+    return on;
+  }
+
+  bool
   Simulation::bonds_corrode() const
   {
     bool on = false;
@@ -1735,6 +1818,10 @@ namespace cairn::dem
           settle_contact(wall, p.s);
       },
       stores_);
+    with_viscous_bonds(bond_stores_, [&](const auto &law, auto &bonds) {
+      for (auto &b : bonds)
+        law.settle(b.sec, b.s);
+    });
   }
 
   double
@@ -1753,6 +1840,11 @@ namespace cairn::dem
           local = std::max(local, contact_creep_drop(wall, p.s, losses_only));
       },
       stores_);
+    with_viscous_bonds(bond_stores_, [&](const auto &law, const auto &bonds) {
+      const auto c = law.creep_step(dt);
+      for (const auto &b : bonds)
+        local = std::max(local, viscous_element_drop(law, c, b.sec, b.s, losses_only));
+    });
     double global = local;
     MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, comm_);
     return global;
