@@ -21,11 +21,12 @@ namespace cairn::dem
   namespace
   {
     constexpr char magic[8] = {'C', 'A', 'I', 'R', 'N', 'D', 'E', 'M'};
-    // Layout 6: the bond model's index and law (a parallel bond's and a flat joint's with
+    // Layout 7: the bond model's index and law (a parallel bond's and a flat joint's with
     // their corrosion parameters; a flat joint's gapped fraction and gap ratio) and its bonds'
     // states (a parallel bond's corroded radius; a flat joint's initial gap g_0, its elements'
-    // corroded fractions and the ends their corrosion fronts started from)
-    constexpr std::uint32_t version = 6;
+    // corroded fractions and the ends their corrosion fronts started from); a generalized
+    // Kelvin contact's state with its normal chain's offset
+    constexpr std::uint32_t version = 7;
 
     struct Header
     {

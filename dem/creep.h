@@ -195,7 +195,12 @@ namespace cairn::dem
   /// A contact at rest at the force it carries: each chain's Kelvin unit at f/K_k, the
   /// force unchanged (`c` of any step: only 1/K_k is used). The state of a contact that has
   /// carried its force for ever: its Kelvin units no longer move; a Burgers dashpot keeps
-  /// flowing at f/C_m.
+  /// flowing at f/C_m. The normal chain's length is tied to the overlap, so the shift of its
+  /// Kelvin unit, f/K_k - u_k, goes into a length that no spring sees: a generalized Kelvin
+  /// contact's offset (KelvinContactState::offset, the chain's length = overlap + offset),
+  /// taken off a Burgers contact's dashpot displacement u_c (only u_k + u_c enters). The next
+  /// explicit step at the same geometry then keeps the force. The shear chain works on
+  /// increments and needs neither.
   inline void
   settle_contact(const ContactCreepStep &, LinearLaw::State &)
   {}
@@ -210,7 +215,12 @@ namespace cairn::dem
       loaded = s.loaded;
     if (!loaded)
       return;
-    s.normal.uk = s.normal.f * c.normal.inv_kk;
+    const double uk = s.normal.f * c.normal.inv_kk;
+    if constexpr (std::is_same_v<State, KelvinContactState>)
+      s.offset += uk - s.normal.uk;
+    else
+      s.normal.uc -= uk - s.normal.uk;
+    s.normal.uk = uk;
     s.shear.uk  = s.shear.f * c.shear.inv_kk;
   }
 

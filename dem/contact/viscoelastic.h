@@ -321,11 +321,16 @@ namespace cairn::dem
                 "contact history must be a plain value (copied, migrated between ranks)");
 
   /**
-   * @brief History of a generalized Kelvin contact: 4 doubles (32 bytes), no Burgers dashpot
+   * @brief History of a generalized Kelvin contact: 5 doubles (40 bytes), no Burgers dashpot
    * and no flag. Default-constructed = a fresh contact, marked by normal.f = -1: a loaded
    * contact never carries tension (f_n >= 0 after every compute()), so a negative normal
    * force cannot be a loaded state. The force loop copies and stores one of these per contact
    * and per step: it is kept small on purpose (the Burgers state is 56 bytes).
+   *
+   * The normal chain's length u_k + f/K_m is tied to the overlap plus `offset`: 0 for a contact
+   * as it forms; a contact put at rest at its force (settle_contact, dem/creep.h) moves its
+   * Kelvin unit to f/K_k and adds that shift to the offset, so its force and its geometry stay
+   * as they were.
    */
   struct KelvinContactState
   {
@@ -336,8 +341,9 @@ namespace cairn::dem
       double f  = 0.0; ///< N
       double uk = 0.0; ///< m
     };
-    Chain normal{-1.0, 0.0}; ///< chain on the overlap; f < 0 = fresh contact
-    Chain shear;             ///< chain on the accumulated shear displacement
+    Chain  normal{-1.0, 0.0}; ///< chain on the overlap; f < 0 = fresh contact
+    Chain  shear;             ///< chain on the accumulated shear displacement
+    double offset = 0.0;      ///< m: the normal chain's length minus the overlap
 
     bool
     loaded() const
@@ -348,7 +354,7 @@ namespace cairn::dem
 
   static_assert(std::is_trivially_copyable_v<KelvinContactState>,
                 "contact history must be a plain value (copied, migrated between ranks)");
-  static_assert(sizeof(KelvinContactState) == 4 * sizeof(double), "no padding, no flag");
+  static_assert(sizeof(KelvinContactState) == 5 * sizeof(double), "no padding, no flag");
 
   namespace viscoelastic_detail
   {
@@ -442,9 +448,9 @@ namespace cairn::dem
           return {st.normal.f, -st.shear.f};
         }
 
-      // normal: the chain end moves from u_k + f/K_m to the overlap; no tension
+      // normal: the chain end moves from u_k + f/K_m to the overlap + offset; no tension
       const double f0 = st.normal.f, v0 = st.normal.uk;
-      const double du = k.overlap - (v0 + f0 * cn.inv_km);
+      const double du = (k.overlap + st.offset) - (v0 + f0 * cn.inv_km);
       double       fn = cn.ff * f0 + cn.fu * v0 + cn.fd * du;
       double       uk = cn.uf * f0 + cn.uu * v0 + cn.ud * du;
       if (fn < 0.0)

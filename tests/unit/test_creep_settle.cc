@@ -1,11 +1,15 @@
 // Unit tests of the creep pieces the tunnel's hold uses (dem/creep.h): the drop that counts
-// losses only, and a contact put at rest at its force (settle_contact). Hand-worked values;
-// every tolerance is stated beside its check.
+// losses only, and a contact put at rest at its force (settle_contact): its force kept by the
+// explicit steps at the same geometry, and a later change of load creeping by the analytic
+// compliance (REFERENCE.md 2.2). Hand-worked values; every tolerance is stated beside its check.
 #include <gtest/gtest.h>
+#include <mpi.h>
 
 #include <cmath>
 
 #include "dem/creep.h"
+#include "dem/simulation.h"
+#include "fixtures.h"
 
 using namespace cairn::dem;
 
@@ -59,4 +63,130 @@ TEST(CreepSettle, ContactAtRestKeepsItsForceAndStopsCreeping)
   settle_contact(c, fresh);
   EXPECT_FALSE(fresh.loaded());
   EXPECT_EQ(fresh.normal.uk, 0.0);
+}
+
+namespace
+{
+  /// Explicit steps of a contact law at a fixed overlap and no shear increment.
+  template <typename Law>
+  void
+  hold(const Law &law, double overlap, double dt, int steps, typename Law::State &st)
+  {
+    for (int k = 0; k < steps; ++k)
+      law.compute({overlap, 0.0, 0.0, dt}, st);
+  }
+} // namespace
+
+TEST(CreepSettle, ExplicitStepsAtFixedGeometryKeepTheSettledForce)
+{
+  // A Kelvin pair at a fixed overlap of 1e-4 m: K_m = 3e7, K_k = 1e7 (t_r = 1 s), formed with
+  // f = K_m u = 3000 N and a shear force, then 20 explicit steps of 0.05 s (one t_r: the
+  // Kelvin unit half-way, the force relaxing towards K_m K_k/(K_m + K_k) u). Settled there, the
+  // chain is at rest at its force: at the same overlap the explicit steps must keep f and
+  // u_k = f/K_k for ever (here 2000 steps, 100 t_r). Both integrators; 1e-12 relative: the
+  // step's affine map applied to a fixed point, a few roundings per step that do not grow.
+  const KelvinParameters kn{3e7, 1e7, 1e7}, ks{1e7, 1e7, 1e7};
+  const double           u = 1e-4, dt = 0.05;
+  for (const auto integ :
+       {ViscoelasticIntegrator::exponential, ViscoelasticIntegrator::trapezoidal})
+    {
+      const KelvinLaw        law(kn, ks, 10.0, integ, dt);
+      const ContactCreepStep c = creep_step_of(law, 1.0);
+      KelvinContactState     st;
+      law.compute({u, 0.0, 2e-5, dt}, st); // fresh: f_n = 3000 N, f_s = 200 N
+      hold(law, u, dt, 20, st);
+      ASSERT_GT(st.normal.f, 0.0);
+      ASSERT_LT(st.normal.f, 0.9 * kn.km * u); // it has relaxed
+      settle_contact(c, st);
+      const double fn = st.normal.f, fs = st.shear.f;
+      hold(law, u, dt, 2000, st);
+      EXPECT_NEAR(st.normal.f, fn, 1e-12 * fn) << static_cast<int>(integ);
+      EXPECT_NEAR(st.normal.uk, fn / kn.kk, 1e-12 * fn / kn.kk) << static_cast<int>(integ);
+      EXPECT_NEAR(st.shear.f, fs, 1e-12 * std::abs(fs)) << static_cast<int>(integ);
+      EXPECT_NEAR(st.shear.uk, fs / ks.kk, 1e-12 * std::abs(fs) / ks.kk) << static_cast<int>(integ);
+    }
+  // The Kelvin unit of a Burgers pair likewise, C_m = 1e30 N s/m so that its dashpot's flow
+  // in the 100 s, f t K_m/C_m ~ 1e-14 N, is below round-off: the force stays to 1e-12.
+  const BurgersParameters  bn{3e7, 1e7, 1e7, 1e30}, bs{1e7, 1e7, 1e7, 1e30};
+  const BurgersLaw         law(bn, bs, 10.0, ViscoelasticIntegrator::exponential, dt);
+  ViscoelasticContactState st;
+  law.compute({u, 0.0, 2e-5, dt}, st);
+  hold(law, u, dt, 20, st);
+  settle_contact(creep_step_of(law, 1.0), st);
+  const double fn = st.normal.f;
+  hold(law, u, dt, 2000, st);
+  EXPECT_NEAR(st.normal.f, fn, 1e-12 * fn);
+  EXPECT_NEAR(st.normal.uk, fn / bn.kk, 1e-12 * fn / bn.kk);
+}
+
+TEST(CreepSettle, BallOnAWallSettledKeepsItsPlaceAndCreepsByTheAddedLoad)
+{
+  // One ball on a fixed floor, rotation fixed, pushed by (F_x, -F_0): its one ball-wall Kelvin
+  // contact carries F_0 in the normal and F_x in the shear chain. In equilibrium and settled,
+  // (a) explicit steps leave the ball where it is and the floor's force at F_0; (b) the push
+  // raised to F_1 then creeps the ball down by (F_1 - F_0) j_n(t) (REFERENCE.md 2.2, t from
+  // the change; j(t) = 1/K_m + (1/K_k)(1 - exp(-K_k t/C_k)): the settled unit carries F_0 at
+  // rest, so only the added load creeps, the chain being linear) while x, under the unchanged
+  // F_x, stays. Tolerances: each equilibrium stops at an unbalanced ratio below 1e-9, so the
+  // ball is off its equilibrium by about 1e-9 of F/K_m; the explicit steps' own time (~2e-4 s
+  // each against t_r = 1e8 s) adds below 1e-7 of the creep: 1e-6 of the elastic displacement
+  // (a) and of the creep (b). Settled without the offset, the normal force would drop to
+  // F_0 (1 - K_m/K_k) < 0 in the first step and the ball would sink by ~F_0/K_k = 2e-4 m.
+  SimulationParameters p;
+  p.local_damping = 0.7;
+  const KelvinParameters n{1e7, 5e6, 5e14}, s{5e6, 1e7, 2e14}; // t_r 1e8 s, 2e7 s
+  const KelvinLaw        law(n, s, 10.0, ViscoelasticIntegrator::exponential);
+  Simulation             sim(MPI_COMM_WORLD, test::box(1), p, law, law);
+  Wall                   floor;
+  floor.p0 = Vec2(-1, 0);
+  floor.p1 = Vec2(1, 0);
+  sim.add_wall(floor);
+  const double R = 0.05, Fx = 300, F0 = 1000, F1 = 1500;
+  auto         b = Simulation::make_ball(0, Vec2(0, R), R, 2650);
+  b.fixity       = dof_rotation;
+  b.f_ext        = Vec2(Fx, -F0);
+  sim.add_ball(b);
+  sim.setup();
+
+  CreepParameters cp;
+  cp.equilibrium_ratio = 1e-9;
+  cp.initial_step      = 2e6;
+  cp.maximum_step      = 1e9;
+  CreepStepper stepper(cp);
+  bool         converged = false;
+  stepper.equilibrate(sim, converged);
+  ASSERT_TRUE(converged);
+  stepper.step(sim); // a creep step: the Kelvin units part-way, settled from there
+  int rank;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  sim.settle_viscous_units();
+  const auto start = sim.gather_balls();
+  sim.cycle(5000);
+  const auto   held = sim.gather_balls();
+  const double fy   = sim.contact_force(0).y();
+  if (rank == 0)
+    {
+      const double dn = F0 / n.km, ds = Fx / s.km;
+      EXPECT_NEAR(held[0].x.y(), start[0].x.y(), 1e-6 * dn);
+      EXPECT_NEAR(held[0].x.x(), start[0].x.x(), 1e-6 * ds);
+      EXPECT_NEAR(fy, F0, 1e-6 * F0);
+    }
+
+  const double t1 = sim.time(); // the load changes here
+  sim.set_external_force(0, Vec2(Fx, -F1));
+  stepper.equilibrate(sim, converged);
+  ASSERT_TRUE(converged);
+  const ViscoelasticUnit un = law.normal;
+  for (int k = 0; k < 6; ++k)
+    {
+      const CreepStepReport r = stepper.step(sim);
+      ASSERT_TRUE(r.converged);
+      const auto all = sim.gather_balls();
+      if (rank != 0)
+        continue;
+      const double t   = sim.time() - t1;
+      const double ref = (F1 - F0) * (1.0 / un.km + (1.0 - std::exp(-un.kk * t / un.ck)) / un.kk);
+      EXPECT_NEAR(start[0].x.y() - all[0].x.y(), ref, 1e-6 * ref) << "t " << t;
+      EXPECT_NEAR(all[0].x.x(), start[0].x.x(), 1e-6 * Fx / s.km) << "t " << t;
+    }
 }
