@@ -7,10 +7,9 @@
 # linear contacts (no viscosity: the hold is skipped, the excavation's maps are the reference).
 # Every bonded pair has a contact in parallel with its bond, so the creeping contacts shed load
 # onto the bonds. The in-situ state is not settled (Creep/settle in-situ = false: the whole zone
-# creeps from the start of the hold): settling puts each normal chain's Kelvin unit at f/K_k
-# while its end stays tied to the overlap, so the first explicit step after it takes K_m/K_k
-# of every contact's normal force off (all of it here) and the force comes back over the
-# retardation time (docs/creep.md). The creep steps: a force change tolerance of 5e-2 (steps
+# creeps from the start of the hold, under the in-situ stress as well as the excavation's
+# change; the measured table of docs/creep.md is of this setting). The creep steps: a force
+# change tolerance of 5e-2 (steps
 # of 0.01-0.25 retardation time in the first two days, where the splitting's error is below
 # 1e-4, docs/creep.md's table) and a smallest step of 10 s (a pair whose contact opens and closes in
 # the equilibrium counts its whole force as a change whatever the step, and the halving would
