@@ -388,8 +388,7 @@ namespace cairn::tunnel
           sim_.settle_viscous_units();
           ctx_.pcout << "tunnel: the viscoelastic contacts"
                      << (sim_.bonds_creep() ? " and flat-joint elements" : "")
-                     << " at rest at the in-situ stress (Creep/settle in-situ)"
-                     << std::endl;
+                     << " at rest at the in-situ stress (Creep/settle in-situ)" << std::endl;
         }
     }
 
@@ -486,12 +485,11 @@ namespace cairn::tunnel
               state_.energy0[3] = d.bond_break_energy;
             }
           hooks.in_dynamic_phase = [&](const coupling::RelaxState &s) {
-            const auto &d = sim_.diagnostics();
-            state_.dynamic_peak_kinetic =
-              std::max(state_.dynamic_peak_kinetic, d.kinetic_energy);
+            const auto &d               = sim_.diagnostics();
+            state_.dynamic_peak_kinetic = std::max(state_.dynamic_peak_kinetic, d.kinetic_energy);
             if (s.result.steps < prm_.dynamic_steps)
               return;
-            Results    z;
+            Results z;
             const auto [uc, us]       = report().convergence(z);
             state_.dynamic_end_rf     = z.rf / prm_.radius;
             state_.dynamic_end_steps  = s.result.steps;
@@ -500,15 +498,17 @@ namespace cairn::tunnel
             state_.dynamic_end_us     = us;
             ctx_.pcout << "tunnel: the release all at once: " << s.result.steps
                        << " dynamic steps, cracks " << d.cracks_tension << " tension + "
-                       << d.cracks_shear << " shear, u_r crown " << uc * 1e3 << " mm, side wall "
-                       << us * 1e3 << " mm, r_f/a " << state_.dynamic_end_rf << ", ratio "
-                       << s.result.ratio
-                       << ", largest kinetic energy " << state_.dynamic_peak_kinetic
+                       << d.cracks_shear << " shear, convergence crown " << uc * 1e3
+                       << " mm, side wall " << us * 1e3 << " mm, r_f/a " << state_.dynamic_end_rf
+                       << ", ratio " << s.result.ratio << ", largest kinetic energy "
+                       << state_.dynamic_peak_kinetic
                        << " J; relaxation with coarse corrections from here" << std::endl;
           };
         }
-      coupling::StageControl control{
-        prm_.stages, prm_.min_stage_steps, prm_.quiet_steps, prm_.coarse_every > 0};
+      coupling::StageControl control{prm_.stages,
+                                     prm_.min_stage_steps,
+                                     prm_.quiet_steps,
+                                     prm_.coarse_every > 0};
       control.at_once              = prm_.release_at_once;
       control.dynamic_steps        = prm_.dynamic_steps;
       control.at_once_coarse_every = prm_.release_coarse_every;
