@@ -18,7 +18,8 @@
 # for the invert) through cases/tunnel_creep.sh. SEEDS="2 3 4 5" adds the Kelvin hold of those packings
 # (Specimen/seed = s, Bonds/seed = s + 10, as cases/bench/tunnel_sweep.sh; the case file's are
 # 1 and 11) in OUT/s<s>/kelvin and prints the ensemble over them and OUT/kelvin
-# (cases/tunnel_seed_creep_report.py).
+# (cases/tunnel_seed_creep_report.py). Holds finished before under OUT (summary.json with the
+# hold's keys) are kept, so SEEDS="2 3 4 5" MODELS=kelvin on the same OUT adds packings.
 #   cases/tunnel_seed_creep.sh [BUILD_DIR [RANKS [OUTPUT_DIR]]] [--set "a/b=value"]...
 # Defaults: build, 2 ranks, tunnel-seed-creep; D=1.0 (environment), MODELS="linear kelvin".
 set -e
@@ -28,7 +29,16 @@ build=${1:-build}; ranks=${2:-2}; out=${3:-tunnel-seed-creep}
 D=${D:-1.0}
 export CASE=tunnel_seed.prm CRACK_MAP_WINDOW="${CRACK_MAP_WINDOW:-16}"
 run() { # OUTPUT_DIR MODELS [--set ...]
-  dir=$1; MODELS=$2; export MODELS; shift 2
+  dir=$1; MODELS=""; shift
+  for m in $1; do # a hold finished before (its summary has the hold's keys) is kept
+    if [ -f "$dir/$m/summary.json" ] && grep -q '"creep_wall_s"' "$dir/$m/summary.json"; then
+      echo "== $dir/$m: done before, kept"
+    else
+      MODELS="$MODELS $m"
+    fi
+  done
+  shift; [ -n "$MODELS" ] || return 0
+  export MODELS
   "$here/tunnel_creep.sh" "$build" "$ranks" "$dir" \
     --set "Tunnel/zone radius=25" --set "Tunnel/sigma_max over sigma_c=$D" \
     --set "Contact/Viscoelastic/Normal/K_m=2e10" --set "Contact/Viscoelastic/Normal/K_k=2e10" \
