@@ -6,7 +6,8 @@ mean over the packings of r_f/a and of the excavation's cracks with the Student-
 wall, the stages that ended at their step limit, the at-once release's state at the end of its
 dynamic phase (cracks, r_f/a, largest kinetic energy at its exchanges), the energy dissipated
 over the excavation by local damping and by Coulomb slip (the DEM's accounts do not hold the
-Kelvin units' dashpots), and the wall time. Printed and
+Kelvin units' dashpots), and the wall time; then the differences paired by packing (fair Kelvin
+minus linear per release, staged minus at once per model, local damping 0.7). Printed and
 written to OUT/release.md and OUT/release.json."""
 import glob
 import json
@@ -97,6 +98,30 @@ def main():
         table.append(f"| {m['model'].replace('_', ' ')} | {m['release'].replace('_', ' ')} | "
                      f"{m['damping'] or '0.7'} | {m['d']} | 1 | stopped at step {err[1]}: "
                      f"overlap guard | | | | | {dyn} | {ke} | | | |")
+    # Paired by packing (the same packing and bonds): fair Kelvin minus linear per release, staged
+    # minus at once per model, at local damping 0.7, over the seeds both runs finished.
+    done = {(r["contacts"], r["release"], r["local_damping"], r["D"]): r for r in rows
+            if "rf_over_a" in r}
+    pairs = [(("fair_kelvin", rel), ("linear", rel)) for rel in ("staged", "at once")]
+    pairs += [((mod, "staged"), (mod, "at once")) for mod in ("linear", "fair_kelvin")]
+    lines = []
+    for d in sorted({k[3] for k in done}):
+        for (a, b) in pairs:
+            ra, rb = done.get((a[0], a[1], "0.7", d)), done.get((b[0], b[1], "0.7", d))
+            if not ra or not rb:
+                continue
+            common = sorted(set(ra["seeds"]) & set(rb["seeds"]))
+            if len(common) < 2:
+                continue
+            diff = lambda k: [ra[k][ra["seeds"].index(s)] - rb[k][rb["seeds"].index(s)]  # noqa: E731
+                              for s in common]
+            lines.append(f"{a[0].replace('_', ' ')} {a[1]} - {b[0].replace('_', ' ')} {b[1]}, "
+                         f"D {d}, n = {len(common)} (seeds {' '.join(map(str, common))}): "
+                         f"r_f/a {stat(diff('rf_over_a'), 3)}, cracks {stat(diff('cracks'), 0)}, "
+                         f"u wall mm {stat(diff('convergence_wall_mm'), 2)}, "
+                         f"u crown mm {stat(diff('convergence_crown_mm'), 2)}")
+    if lines:
+        table += ["", "Paired by packing (mean +- Student-t 95 % half-width):"] + lines
     text = "\n".join(table) + "\n"
     print(text, end="")
     open(os.path.join(out, "release.md"), "w").write(text)
