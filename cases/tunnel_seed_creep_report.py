@@ -5,7 +5,7 @@ run with Creep/hold = true, e.g. the Kelvin runs of cases/tunnel_seed_creep.sh w
 Prints per run and, over the runs (n >= 2), the mean with its Student-t 95 % half-width
 (cases/bench/tunnel_sweep_report.py's ensemble): the cracks and r_f/a at the start of the hold
 (the end of the excavation), at 1 day, 30 days and the end of the hold, the crown's and side
-wall's convergence at the start and the end, and the hold's cost (creep steps, explicit steps,
+wall's convergence at the same times, and the hold's cost (creep steps, explicit steps,
 wall seconds of the hold and of the run).
 """
 import json
@@ -20,8 +20,9 @@ from tunnel_creep_report import at, cracks_at, rows_of  # noqa: E402
 
 TIMES = (0, 86400, 2592000)
 KEYS = ["cracks 0", "cracks 1d", "cracks 30d", "cracks end", "rf/a 0", "rf/a 1d", "rf/a 30d",
-        "rf/a end", "crown mm 0", "crown mm end", "side mm 0", "side mm end", "creep steps",
-        "explicit steps", "hold s", "run s"]
+        "rf/a end", "crown mm 0", "crown mm 1d", "crown mm 30d", "crown mm end", "side mm 0",
+        "side mm 1d", "side mm 30d", "side mm end", "creep steps", "explicit steps", "hold s",
+        "run s"]
 
 
 def measures(d):
@@ -32,9 +33,10 @@ def measures(d):
     end = rows[-1]["time_s"]
     ts = TIMES + (end,)
     rf = [rows[0]["rf_over_a"]] + [at(rows, "rf_over_a", t) for t in ts[1:]]
-    return dict(zip(KEYS, [cracks_at(rows, t) for t in ts] + rf + [
-        1e3 * rows[0]["convergence_crown_m"], 1e3 * rows[-1]["convergence_crown_m"],
-        1e3 * rows[0]["convergence_sidewall_m"], 1e3 * rows[-1]["convergence_sidewall_m"],
+    u = [1e3 * rows[0][k] for k in ("convergence_crown_m", "convergence_sidewall_m")]
+    u = [[u[i]] + [1e3 * at(rows, k, t) for t in TIMES[1:]] + [1e3 * rows[-1][k]]
+         for i, k in enumerate(("convergence_crown_m", "convergence_sidewall_m"))]
+    return dict(zip(KEYS, [cracks_at(rows, t) for t in ts] + rf + u[0] + u[1] + [
         s.get("creep_steps", 0), s.get("creep_explicit_steps", 0), s.get("creep_wall_s", 0),
         s.get("wall_s", 0)]))
 
