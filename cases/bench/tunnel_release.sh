@@ -5,42 +5,47 @@
 # material) and Kelvin contacts with the linear contacts' instantaneous stiffness
 # (K_m = K_k = 2e10 N/m, C_k = 2e8 N s/m: tau = 0.01 s, so that the dashpots act during the
 # dynamic release), each with Tunnel/release = staged and = at once; then the at-once pair
-# linear / fair Kelvin again at local damping LOW (default 0.1). The energy accounts are on
+# linear / fair Kelvin again at local damping LOW (default 0.1) for every seed, with a coarse
+# correction every LOW_COARSE (default 5) exchanges after the dynamic phase: at that damping one
+# at every exchange (the default) over-corrects and the relaxation diverges to the overlap guard
+# (Tunnel/release coarse interval). The energy accounts are on
 # (Tunnel/track energy). One table (tunnel_release_report.py) printed and written to
 # OUT/release.md and OUT/release.json.
 #   cases/bench/tunnel_release.sh [BUILD [RANKS [OUT]]]
 # Environment: SEEDS="1" (packings: Specimen/seed = s, Bonds/seed = s + 10), D=1.5,
 # MODELS="linear seed_kelvin fair_kelvin", RELEASES="staged at_once", LOW=0.1 (LOW= skips the
-# low-damping pair). Runs already finished under OUT are kept.
+# low-damping pair), LOW_COARSE=5. Runs already finished under OUT are kept.
 set -e
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}; ranks=${2:-1}; out=${3:-tunnel-release}
 SEEDS=${SEEDS:-1}; D=${D:-1.5}; MODELS=${MODELS:-"linear seed_kelvin fair_kelvin"}
-RELEASES=${RELEASES:-"staged at_once"}; LOW=${LOW-0.1}
+RELEASES=${RELEASES:-"staged at_once"}; LOW=${LOW-0.1}; LOW_COARSE=${LOW_COARSE:-5}
 mkdir -p "$out"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_hwloc_base_binding_policy=${OMPI_MCA_hwloc_base_binding_policy:-none}
 fair="--set Contact/Viscoelastic/Normal/K_m=2e10 --set Contact/Viscoelastic/Normal/K_k=2e10
   --set Contact/Viscoelastic/Normal/C_k=2e8 --set Contact/Viscoelastic/Shear/K_m=2e10
   --set Contact/Viscoelastic/Shear/K_k=2e10 --set Contact/Viscoelastic/Shear/C_k=2e8"
-run() { # run NAME MODEL RELEASE DAMPING SEED
-  dir="$out/$1"
+run() { # run NAME MODEL RELEASE DAMPING SEED [COARSE: Tunnel/release coarse interval]
+  dir="$out/$1"; model=$2; release=$3; damping=$4; seed=$5; coarse=${6-}
   if [ -f "$dir/summary.json" ] && grep -q '"depth_of_failure_ratio"' "$dir/summary.json"; then
     echo "== $dir: done before, kept"; return
   fi
-  case $2 in
-    linear) set -- "$@" linear "" ;;
-    seed_kelvin) set -- "$@" kelvin "" ;;
-    fair_kelvin) set -- "$@" kelvin "$fair" ;;
+  case $model in
+    linear) law=linear; opts="" ;;
+    seed_kelvin) law=kelvin; opts="" ;;
+    fair_kelvin) law=kelvin; opts=$fair ;;
   esac
-  release=$3; [ "$release" = at_once ] && release="at once"
-  echo "== $2 contacts, release $release, local damping $4, seed $5 -> $dir"
-  # shellcheck disable=SC2086 # $7: the fair Kelvin's --set options, split on purpose
+  set --
+  [ -n "$coarse" ] && set -- --set "Tunnel/release coarse interval=$coarse"
+  [ "$release" = at_once ] && release="at once"
+  echo "== $model contacts, release $release, local damping $damping, seed $seed -> $dir"
+  # shellcheck disable=SC2086 # $opts: the fair Kelvin's --set options, split on purpose
   nice -n 19 mpirun --oversubscribe -np "$ranks" "$build/cairn" "$here/../tunnel_seed.prm" \
-    --set "Contact/model=$6" $7 --set "Tunnel/release=$release" \
-    --set "Damping/local damping=$4" --set "Tunnel/sigma_max over sigma_c=$D" \
+    --set "Contact/model=$law" $opts --set "Tunnel/release=$release" "$@" \
+    --set "Damping/local damping=$damping" --set "Tunnel/sigma_max over sigma_c=$D" \
     --set "Tunnel/zone radius=25" --set "Tunnel/track energy=true" \
-    --set "Specimen/seed=$5" --set "Bonds/seed=$(($5 + 10))" \
+    --set "Specimen/seed=$seed" --set "Bonds/seed=$((seed + 10))" \
     --output "$dir" > "$dir.log" 2>&1 || echo "   failed: see $dir.log"
   grep "depth of failure" "$dir.log" || true
 }
@@ -52,8 +57,10 @@ for seed in $SEEDS; do
   done
 done
 if [ -n "$LOW" ]; then
-  for model in linear fair_kelvin; do
-    run "${model}_at_once_damping${LOW}_D${D}_s1" "$model" at_once "$LOW" 1
+  for seed in $SEEDS; do
+    for model in linear fair_kelvin; do
+      run "${model}_at_once_damping${LOW}_D${D}_s${seed}" "$model" at_once "$LOW" "$seed" "$LOW_COARSE"
+    done
   done
 fi
 python3 "$here/tunnel_release_report.py" "$out"

@@ -98,16 +98,21 @@ def main():
         table.append(f"| {m['model'].replace('_', ' ')} | {m['release'].replace('_', ' ')} | "
                      f"{m['damping'] or '0.7'} | {m['d']} | 1 | stopped at step {err[1]}: "
                      f"overlap guard | | | | | {dyn} | {ke} | | | |")
-    # Paired by packing (the same packing and bonds): fair Kelvin minus linear per release, staged
-    # minus at once per model, at local damping 0.7, over the seeds both runs finished.
+    # Paired by packing (the same packing and bonds): fair Kelvin minus linear per release and
+    # local damping, staged minus at once per model (local damping 0.7), at once at the low
+    # damping minus at 0.7 per model, over the seeds both runs finished.
     done = {(r["contacts"], r["release"], r["local_damping"], r["D"]): r for r in rows
             if "rf_over_a" in r}
-    pairs = [(("fair_kelvin", rel), ("linear", rel)) for rel in ("staged", "at once")]
-    pairs += [((mod, "staged"), (mod, "at once")) for mod in ("linear", "fair_kelvin")]
+    low = sorted({k[2] for k in done if k[2] != "0.7"})
+    pairs = [(("fair_kelvin", rel, "0.7"), ("linear", rel, "0.7")) for rel in ("staged", "at once")]
+    pairs += [(("fair_kelvin", "at once", a), ("linear", "at once", a)) for a in low]
+    pairs += [((mod, "staged", "0.7"), (mod, "at once", "0.7")) for mod in ("linear", "fair_kelvin")]
+    pairs += [((mod, "at once", a), (mod, "at once", "0.7")) for a in low
+              for mod in ("linear", "fair_kelvin")]
     lines = []
     for d in sorted({k[3] for k in done}):
         for (a, b) in pairs:
-            ra, rb = done.get((a[0], a[1], "0.7", d)), done.get((b[0], b[1], "0.7", d))
+            ra, rb = done.get((a[0], a[1], a[2], d)), done.get((b[0], b[1], b[2], d))
             if not ra or not rb:
                 continue
             common = sorted(set(ra["seeds"]) & set(rb["seeds"]))
@@ -115,7 +120,8 @@ def main():
                 continue
             diff = lambda k: [ra[k][ra["seeds"].index(s)] - rb[k][rb["seeds"].index(s)]  # noqa: E731
                               for s in common]
-            lines.append(f"{a[0].replace('_', ' ')} {a[1]} - {b[0].replace('_', ' ')} {b[1]}, "
+            lines.append(f"{a[0].replace('_', ' ')} {a[1]} (damping {a[2]}) - "
+                         f"{b[0].replace('_', ' ')} {b[1]} (damping {b[2]}), "
                          f"D {d}, n = {len(common)} (seeds {' '.join(map(str, common))}): "
                          f"r_f/a {stat(diff('rf_over_a'), 3)}, cracks {stat(diff('cracks'), 0)}, "
                          f"u wall mm {stat(diff('convergence_wall_mm'), 2)}, "
