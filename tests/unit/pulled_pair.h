@@ -3,8 +3,13 @@
 // steps: the set-up of the stress-corrosion tests (test_stress_corrosion.cc for parallel
 // bonds, test_flat_joint_corrosion.cc for flat joints), and the quadrature of their references.
 #include <gtest/gtest.h>
+#include <mpi.h>
 
+#include <cstring>
 #include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
 #include <utility>
 
 #include "dem/creep.h"
@@ -34,6 +39,13 @@ namespace cairn::dem::test
     p.local_damping = 0.7;
     p.time_step     = 2e-5;
     return p;
+  }
+
+  /// The law of the balls' contact: 1e8 N/m, friction 0.5.
+  inline LinearLaw
+  pulled_pair_law()
+  {
+    return linear_law(1e8, 1e8, 0.5);
   }
 
   /// The wall's law: 1e10 N/m, critical step 4.6e-5 s.
@@ -73,7 +85,7 @@ namespace cairn::dem::test
               double         x_wall,
               double         fraction)
   {
-    const LinearLaw law = linear_law(1e8, 1e8, 0.5);
+    const LinearLaw law = pulled_pair_law();
     PulledPair      p;
     p.sim = std::make_unique<Simulation>(
       MPI_COMM_WORLD, box(1), pulled_pair_parameters(), law, stop_law());
@@ -101,6 +113,44 @@ namespace cairn::dem::test
     EXPECT_TRUE(converged);
     EXPECT_EQ(p.sim->diagnostics().bonds, 1);
     return p;
+  }
+
+  /// The pair resumed from a checkpoint of `p` written now: a new engine of the pair's
+  /// parameters and laws (with the stop wall at x_wall, if given, as the original has it)
+  /// reads it, and a new stepper of p's creep parameters starts from p's creep state. `p` is
+  /// left as it is; both step on alike.
+  inline PulledPair
+  resumed(const PulledPair &p, std::optional<double> x_wall = std::nullopt)
+  {
+    std::stringstream file;
+    p.sim->write_checkpoint(file);
+    int rank;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    const LinearLaw law = pulled_pair_law();
+    PulledPair      r;
+    r.sim = std::make_unique<Simulation>(
+      MPI_COMM_WORLD, box(1), pulled_pair_parameters(), law, stop_law());
+    if (x_wall)
+      r.sim->add_wall(stop_wall_at(*x_wall));
+    std::stringstream in(rank == 0 ? file.str() : std::string());
+    r.sim->read_checkpoint(in);
+    r.stepper = std::make_unique<CreepStepper>(p.stepper->parameters(), p.stepper->state());
+    return r;
+  }
+
+  /// Expects each engine to hold one bond, the same to the bit (checked on rank 0, which
+  /// gathers them).
+  inline void
+  expect_same_bond(const Simulation &a, const Simulation &b)
+  {
+    const auto ba = a.gather_bonds(), bb = b.gather_bonds();
+    int        rank;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    if (rank != 0)
+      return;
+    ASSERT_EQ(ba.size(), 1u);
+    ASSERT_EQ(bb.size(), 1u);
+    EXPECT_EQ(std::memcmp(&ba[0], &bb[0], sizeof(BondRecord)), 0);
   }
 
   inline long

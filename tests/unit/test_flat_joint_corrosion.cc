@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
-#include <sstream>
 #include <vector>
 
 #include "dem/bond/flat_joint.h"
@@ -289,27 +288,17 @@ TEST(FlatJointCorrosion, CorrodedStateResumesBitwise)
     a.stepper->step(*a.sim);
   ASSERT_EQ(cracks(*a.sim), 0);
   EXPECT_EQ(a.sim->corroding_bonds(), 2);
-  std::stringstream file;
-  a.sim->write_checkpoint(file);
-  const CreepState state = a.stepper->state();
-  int              rank;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  const LinearLaw law = linear_law(1e8, 1e8, 0.5);
-  Simulation      sim(MPI_COMM_WORLD, box(1), pulled_pair_parameters(), law, stop_law());
-  sim.add_wall(stop_wall_at(x_wall));
-  std::stringstream in(rank == 0 ? file.str() : std::string());
-  sim.read_checkpoint(in);
-  CreepStepper stepper(a.stepper->parameters(), state);
+  PulledPair b = resumed(a, x_wall);
   while (cracks(*a.sim) == 0 && a.stepper->state().creep_steps < 10000)
     a.stepper->step(*a.sim);
-  while (cracks(sim) == 0 && stepper.state().creep_steps < 10000)
-    stepper.step(sim);
+  while (cracks(*b.sim) == 0 && b.stepper->state().creep_steps < 10000)
+    b.stepper->step(*b.sim);
   EXPECT_EQ(cracks(*a.sim), 2);
   EXPECT_LE(a.stepper->state().creep_steps, 21u); // 0.2 of l at 0.01 per step
-  EXPECT_EQ(a.stepper->state().creep_steps, stepper.state().creep_steps);
-  EXPECT_EQ(a.stepper->state().creep_time, stepper.state().creep_time);
-  EXPECT_EQ(a.sim->time(), sim.time());
-  const auto xa = a.sim->gather_balls(), xb = sim.gather_balls();
+  EXPECT_EQ(a.stepper->state().creep_steps, b.stepper->state().creep_steps);
+  EXPECT_EQ(a.stepper->state().creep_time, b.stepper->state().creep_time);
+  EXPECT_EQ(a.sim->time(), b.sim->time());
+  const auto xa = a.sim->gather_balls(), xb = b.sim->gather_balls();
   ASSERT_EQ(xa.size(), xb.size());
   for (std::size_t k = 0; k < xa.size(); ++k)
     EXPECT_EQ(std::memcmp(xa[k].x.data(), xb[k].x.data(), 2 * sizeof(double)), 0);

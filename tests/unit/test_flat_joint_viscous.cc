@@ -21,7 +21,6 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
-#include <sstream>
 #include <vector>
 
 #include "dem/bond/flat_joint.h"
@@ -36,8 +35,8 @@ using namespace cairn::dem::test;
 namespace
 {
   constexpr double R = 0.05, E = 1e9, k_star = 2;
-  constexpr double ratio = 0.5;    ///< K_k/K_m: the creep ends at 1 + 1/ratio = 3 times
-  constexpr double tau   = 1000.0; ///< C_k/K_k (s)
+  constexpr double ratio = 0.5;      ///< K_k/K_m: the creep ends at 1 + 1/ratio = 3 times
+  constexpr double tau   = 1000.0;   ///< C_k/K_k (s)
   constexpr double tau_m = 50 * tau; ///< C_m/K_m (s), Burgers
 
   FlatJointLaw
@@ -65,19 +64,13 @@ namespace
     return 1 - std::expm1(-t / tau) / ratio + (burgers ? t / tau_m : 0.0);
   }
 
-  struct Held
-  {
-    std::unique_ptr<Simulation>   sim;
-    std::unique_ptr<CreepStepper> stepper;
-  };
-
   /// The balls 1e-6 m apart (the interface installed stress-free at that gap), ball 0 fixed,
   /// ball 1 free along `force` only, the force applied in 8 increments to equilibrium.
-  Held
+  PulledPair
   held(const FlatJointLaw &fj, const Vec2 &force)
   {
-    const LinearLaw law = linear_law(1e8, 1e8, 0.5);
-    Held            h;
+    const LinearLaw law = pulled_pair_law();
+    PulledPair      h;
     h.sim = std::make_unique<Simulation>(
       MPI_COMM_WORLD, box(1), pulled_pair_parameters(), law, stop_law());
     BallPair pair = ball_pair(R, 1e-6);
@@ -124,7 +117,7 @@ namespace
   void
   check_creep(const FlatJointLaw &fj, const Vec2 &force, double u0, bool burgers)
   {
-    Held         h   = held(fj, force);
+    PulledPair   h   = held(fj, force);
     const Vec2   dir = force / force.norm();
     const double e0  = displacement(*h.sim).dot(dir);
     EXPECT_NEAR(e0 / u0, 1.0, 1e-8) << "instantaneous";
@@ -179,8 +172,8 @@ TEST(ViscousFlatJoint, ElasticJointDoesNotCreep)
   // moves the ball (the check that the comparison can fail).
   for (const bool viscous : {false, true})
     {
-      Held a = held(joint(viscous, false), Vec2(1000, 0));
-      Held b = held(joint(viscous, false), Vec2(1000, 0));
+      PulledPair a = held(joint(viscous, false), Vec2(1000, 0));
+      PulledPair b = held(joint(viscous, false), Vec2(1000, 0));
       a.sim->advance_creep(100 * tau);
       a.sim->cycle(2000);
       b.sim->cycle(2000);
@@ -209,38 +202,23 @@ TEST(ViscousFlatJoint, MidHoldCheckpointResumesBitwise)
   // read into a new engine: both step on 8 creep steps to the same state (creep time, time,
   // ball position; tolerance 0: the elements' creep closings and Kelvin units are part of the
   // checkpoint, and a run that lost them would jump back to the instantaneous displacement).
-  Held a = held(joint(true, true), Vec2(1000, 0));
+  PulledPair a = held(joint(true, true), Vec2(1000, 0));
   for (int k = 0; k < 6; ++k)
     a.stepper->step(*a.sim);
-  std::stringstream file;
-  a.sim->write_checkpoint(file);
-  const CreepState state = a.stepper->state();
-  int              rank;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  const LinearLaw law = linear_law(1e8, 1e8, 0.5);
-  Simulation      sim(MPI_COMM_WORLD, box(1), pulled_pair_parameters(), law, stop_law());
-  std::stringstream in(rank == 0 ? file.str() : std::string());
-  sim.read_checkpoint(in);
-  EXPECT_TRUE(sim.bonds_creep());
-  CreepStepper stepper(a.stepper->parameters(), state);
+  PulledPair b = resumed(a);
+  EXPECT_TRUE(b.sim->bonds_creep());
   for (int k = 0; k < 8; ++k)
     {
       a.stepper->step(*a.sim);
-      stepper.step(sim);
+      b.stepper->step(*b.sim);
     }
-  EXPECT_EQ(a.stepper->state().creep_time, stepper.state().creep_time);
-  EXPECT_EQ(a.stepper->state().explicit_steps, stepper.state().explicit_steps);
-  EXPECT_EQ(a.sim->time(), sim.time());
-  const Vec2 ua = displacement(*a.sim), ub = displacement(sim);
+  EXPECT_EQ(a.stepper->state().creep_time, b.stepper->state().creep_time);
+  EXPECT_EQ(a.stepper->state().explicit_steps, b.stepper->state().explicit_steps);
+  EXPECT_EQ(a.sim->time(), b.sim->time());
+  const Vec2 ua = displacement(*a.sim), ub = displacement(*b.sim);
   EXPECT_EQ(std::memcmp(ua.data(), ub.data(), 2 * sizeof(double)), 0);
   EXPECT_GT(ua.x(), 1.1e-6); // it crept (1e-6 m instantaneous)
-  const auto ba = a.sim->gather_bonds(), bb = sim.gather_bonds();
-  if (rank == 0)
-    {
-      ASSERT_EQ(ba.size(), 1u);
-      ASSERT_EQ(bb.size(), 1u);
-      EXPECT_EQ(std::memcmp(&ba[0], &bb[0], sizeof(BondRecord)), 0);
-    }
+  expect_same_bond(*a.sim, *b.sim);
 }
 
 namespace
@@ -252,8 +230,8 @@ namespace
   FlatJointLaw
   slit_law()
   {
-    FlatJointLaw fj = joint(true, false);
-    fj.modulus      = kn * 2 * Rk;
+    FlatJointLaw fj  = joint(true, false);
+    fj.modulus       = kn * 2 * Rk;
     fj.slit_fraction = 1;
     return fj;
   }
