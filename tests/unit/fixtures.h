@@ -1,7 +1,11 @@
 // The set-ups the engine's unit tests share: a square domain, a linear law, a walled square
-// box, and the pair of balls on the x axis that the tests of a single bond or contact load.
+// box, the pair of balls on the x axis that the tests of a single bond or contact load, and a
+// ball held on a floor by one creeping contact.
 #pragma once
 
+#include <mpi.h>
+
+#include "dem/creep.h"
 #include "dem/simulation.h"
 
 namespace cairn::dem::test
@@ -79,4 +83,56 @@ namespace cairn::dem::test
     sim.add_ball(pair.b);
     sim.setup();
   }
+
+  /// One ball (radius R = 0.05 m, 2650 kg/m^3) on a fixed floor (the wall y = 0, x from -1 to
+  /// 1 m), its rotation fixed, pushed by `push` (push.y() < 0: onto the floor): its one
+  /// ball-wall contact carries -push.y() in its normal and push.x() in its shear chain. Kelvin
+  /// contacts of two shapes, normal K_m = 1e7, K_k = 5e6 N/m, C_k = 5e14 N s/m (t_r = 1e8 s),
+  /// shear 5e6, 1e7, 2e14 (t_r = 2e7 s); local damping 0.7; creep steps from 2e6 s up to 1e9 s,
+  /// each equilibrium to an unbalanced ratio below 1e-9. Built in equilibrium under the push
+  /// (`converged`: whether the equilibrium got there).
+  struct BallOnAWall
+  {
+    static constexpr double R = 0.05;
+    const KelvinParameters  normal{1e7, 5e6, 5e14}, shear{5e6, 1e7, 2e14};
+    const KelvinLaw         law;
+    Simulation              sim;
+    CreepStepper            stepper;
+    bool                    converged = false;
+
+    explicit BallOnAWall(const Vec2 &push)
+      : law(normal, shear, 10.0, ViscoelasticIntegrator::exponential)
+      , sim(MPI_COMM_WORLD, box(1), damped(), law, law)
+      , stepper(creep_parameters())
+    {
+      Wall floor;
+      floor.p0 = Vec2(-1, 0);
+      floor.p1 = Vec2(1, 0);
+      sim.add_wall(floor);
+      auto b   = Simulation::make_ball(0, Vec2(0, R), R, 2650);
+      b.fixity = dof_rotation;
+      b.f_ext  = push;
+      sim.add_ball(b);
+      sim.setup();
+      stepper.equilibrate(sim, converged);
+    }
+
+  private:
+    static SimulationParameters
+    damped()
+    {
+      SimulationParameters p;
+      p.local_damping = 0.7;
+      return p;
+    }
+    static CreepParameters
+    creep_parameters()
+    {
+      CreepParameters cp;
+      cp.equilibrium_ratio = 1e-9;
+      cp.initial_step      = 2e6;
+      cp.maximum_step      = 1e9;
+      return cp;
+    }
+  };
 } // namespace cairn::dem::test

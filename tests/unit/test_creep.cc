@@ -130,31 +130,13 @@ TEST(Creep, BallOnAWallCreepsAsItsTwoChains)
   // ratio below 1e-9 (the displacement is off by that fraction of F/K_m), and the explicit
   // steps' own time (thousands of steps of ~2e-4 s against t_r >= 2e7 s) sees the force off F
   // only in the transient after each creep step: below 1e-7 of the creep.
-  SimulationParameters p;
-  p.local_damping = 0.7;
-  const KelvinParameters n{1e7, 5e6, 5e14}, s{5e6, 1e7, 2e14}; // t_r 1e8 s, 2e7 s
-  const KelvinLaw        law(n, s, 10.0, ViscoelasticIntegrator::exponential);
-  Simulation             sim(MPI_COMM_WORLD, test::box(1), p, law, law);
-  Wall                   floor;
-  floor.p0 = Vec2(-1, 0);
-  floor.p1 = Vec2(1, 0);
-  sim.add_wall(floor);
-  const double R = 0.05, Fx = 300, Fy = 1000;
-  auto         b = Simulation::make_ball(0, Vec2(0, R), R, 2650);
-  b.fixity       = dof_rotation;
-  b.f_ext        = Vec2(Fx, -Fy);
-  sim.add_ball(b);
-  sim.setup();
-
-  CreepParameters cp;
-  cp.equilibrium_ratio = 1e-9;
-  cp.initial_step      = 2e6;
-  cp.maximum_step      = 1e9;
-  CreepStepper stepper(cp);
-  bool         converged = false;
-  stepper.equilibrate(sim, converged);
-  ASSERT_TRUE(converged) << sim.diagnostics().unbalanced_ratio << " after " << sim.step();
-  const ViscoelasticUnit un = law.normal, us = law.shear;
+  const double      Fx = 300, Fy = 1000;
+  test::BallOnAWall w(Vec2(Fx, -Fy));
+  Simulation       &sim     = w.sim;
+  CreepStepper     &stepper = w.stepper;
+  const double      R       = w.R;
+  ASSERT_TRUE(w.converged) << sim.diagnostics().unbalanced_ratio << " after " << sim.step();
+  const ViscoelasticUnit un = w.law.normal, us = w.law.shear;
   int                    rank;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   for (int k = 0; k < 8; ++k)

@@ -132,29 +132,12 @@ TEST(CreepSettle, BallOnAWallSettledKeepsItsPlaceAndCreepsByTheAddedLoad)
   // each against t_r = 1e8 s) adds below 1e-7 of the creep: 1e-6 of the elastic displacement
   // (a) and of the creep (b). Settled without the offset, the normal force would drop to
   // F_0 (1 - K_m/K_k) < 0 in the first step and the ball would sink by ~F_0/K_k = 2e-4 m.
-  SimulationParameters p;
-  p.local_damping = 0.7;
-  const KelvinParameters n{1e7, 5e6, 5e14}, s{5e6, 1e7, 2e14}; // t_r 1e8 s, 2e7 s
-  const KelvinLaw        law(n, s, 10.0, ViscoelasticIntegrator::exponential);
-  Simulation             sim(MPI_COMM_WORLD, test::box(1), p, law, law);
-  Wall                   floor;
-  floor.p0 = Vec2(-1, 0);
-  floor.p1 = Vec2(1, 0);
-  sim.add_wall(floor);
-  const double R = 0.05, Fx = 300, F0 = 1000, F1 = 1500;
-  auto         b = Simulation::make_ball(0, Vec2(0, R), R, 2650);
-  b.fixity       = dof_rotation;
-  b.f_ext        = Vec2(Fx, -F0);
-  sim.add_ball(b);
-  sim.setup();
-
-  CreepParameters cp;
-  cp.equilibrium_ratio = 1e-9;
-  cp.initial_step      = 2e6;
-  cp.maximum_step      = 1e9;
-  CreepStepper stepper(cp);
-  bool         converged = false;
-  stepper.equilibrate(sim, converged);
+  const double      Fx = 300, F0 = 1000, F1 = 1500;
+  test::BallOnAWall w(Vec2(Fx, -F0));
+  Simulation       &sim     = w.sim;
+  CreepStepper     &stepper = w.stepper;
+  const auto       &n = w.normal, &s = w.shear;
+  bool              converged = w.converged;
   ASSERT_TRUE(converged);
   stepper.step(sim); // a creep step: the Kelvin units part-way, settled from there
   int rank;
@@ -176,7 +159,7 @@ TEST(CreepSettle, BallOnAWallSettledKeepsItsPlaceAndCreepsByTheAddedLoad)
   sim.set_external_force(0, Vec2(Fx, -F1));
   stepper.equilibrate(sim, converged);
   ASSERT_TRUE(converged);
-  const ViscoelasticUnit un = law.normal;
+  const ViscoelasticUnit un = w.law.normal;
   for (int k = 0; k < 6; ++k)
     {
       const CreepStepReport r = stepper.step(sim);
