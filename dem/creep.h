@@ -42,6 +42,7 @@
  * crack like any other), and the load it carried redistributes there.
  */
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -127,6 +128,26 @@ namespace cairn::dem
     return c.km * du;
   }
 
+  /// A force (f_n, f_s) and what the creep step takes from it, K_m du_c of its normal and its
+  /// shear chain; `clamped`: f_n cannot go below 0 (a contact, an unbonded flat-joint element).
+  struct ForceLoss
+  {
+    double fn, fs, loss_n, loss_s;
+    bool   clamped;
+  };
+
+  /// The drop of Creep/drop measure, relative to `scale` (> 0), for contacts and viscous
+  /// flat-joint elements alike: |(loss_n, loss_s)|, or with `losses_only` the decrease of
+  /// |(f_n, f_s)| (f_n clamped at 0 when `clamped`), 0 when it grows.
+  inline double
+  force_drop(const ForceLoss &l, double scale, bool losses_only)
+  {
+    if (!losses_only)
+      return std::hypot(l.loss_n, l.loss_s) / scale;
+    const double n1 = l.clamped ? std::max(0.0, l.fn - l.loss_n) : l.fn - l.loss_n;
+    return std::max(0.0, std::hypot(l.fn, l.fs) - std::hypot(n1, l.fs - l.loss_s)) / scale;
+  }
+
   /// The relative drop of a contact's force in the creep step: |(K_m du_c) of the normal and
   /// the shear chain| over |(f_n, f_s)| (a chain's own force can be near 0, the shear chain of a
   /// contact along a principal direction: its own ratio would say nothing about the contact).
@@ -143,9 +164,7 @@ namespace cairn::dem
     if (!(f > 0))
       return 0.0;
     const double ln = creep_force_loss(c.normal, n), ls = creep_force_loss(c.shear, t);
-    if (!losses_only)
-      return std::hypot(ln, ls) / f;
-    return std::max(0.0, f - std::hypot(std::max(0.0, n.f - ln), t.f - ls)) / f;
+    return force_drop({n.f, t.f, ln, ls, true}, f, losses_only);
   }
 
   /// Creep steps of the laws: the linear law does not creep.

@@ -74,15 +74,18 @@ namespace cairn::dem
 
     /**
      * The largest relative drop of a viscous flat-joint element's force |(F_e, F_s,e)| in a
-     * creep step (dem/creep.h, contact_drop; `losses_only`: its relative decrease, the normal
-     * force of an unbonded element clamped at 0), relative to the larger of that force and
-     * the force of its Kelvin units, |(K_k u_k)| of its two chains. An element whose force
-     * the excavation took away keeps the Kelvin units of its in-situ force: it recovers, its
-     * force moves back, and relative to its own small force that move is huge (a bonded
-     * element in slight tension that recovers towards compression loses |F_e| on the way)
-     * while its clamp is not at stake; relative to its units' force it is the creep of a
-     * loaded chain, (K_m/K_k)(1 - exp(-K_k Dt/C_k)). For an element creeping under its load
-     * (K_k u_k below its force) the measure is contact_drop's.
+     * creep step: the contacts' measure (dem/creep.h, force_drop, the same Creep/drop
+     * measure; the normal force of an unbonded element clamped at 0, a bonded one's not),
+     * relative to the larger of that force and the force of its Kelvin units, |(K_k u_k)| of
+     * its two chains. An element whose force the excavation took away keeps the Kelvin
+     * units of its in-situ force: it recovers, its force moves back, and relative to its own
+     * small force that move is huge (a bonded element in slight tension that recovers
+     * towards compression loses |F_e| on the way) while its clamp is not at stake; relative
+     * to its units' force it is the creep of a loaded chain, (K_m/K_k)(1 - exp(-K_k Dt/C_k)).
+     * For an element creeping under its load (K_k u_k below its force) the measure is
+     * contact_drop's. A contact needs no such scale: its normal force is clamped at 0, so its
+     * recovery is a gain, which the `loss` measure does not count, while a bonded element's
+     * normal force passes through 0 in tension and compression alike.
      */
     double
     viscous_element_drop(const FlatJointLaw             &law,
@@ -103,15 +106,8 @@ namespace cairn::dem
           if (!(scale > 0))
             continue;
           const FlatJointLaw::ElementCreep r = law.element_creep(c, s, el, fn);
-          double                           drop;
-          if (!losses_only)
-            drop = std::hypot(r.loss_n, r.loss_s) / scale;
-          else
-            {
-              const double n1 = el.bonded ? fn - r.loss_n : std::max(0.0, fn - r.loss_n);
-              drop            = std::max(0.0, f - std::hypot(n1, el.fs - r.loss_s)) / scale;
-            }
-          most = std::max(most, drop);
+          const ForceLoss                  l{fn, el.fs, r.loss_n, r.loss_s, !el.bonded};
+          most = std::max(most, force_drop(l, scale, losses_only));
         }
       return most;
     }
