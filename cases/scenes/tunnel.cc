@@ -425,7 +425,12 @@ namespace cairn::tunnel
         for (std::size_t k = 0; k < state_.wall_ids.size(); ++k)
           state_.opening.wall[state_.wall_ids[k]] = state_.wall_x[k];
       ctx_.pcout << "tunnel: excavation: " << state_.opening.removed
-                 << " balls removed, supports on " << state_.opening.supports.ids.size() << " balls"
+                 << " balls removed, supports on " << state_.opening.supports.ids.size()
+                 << " balls; "
+                 << (prm_.release_at_once ?
+                       std::string("released all at once: one step, no predictor "
+                                   "(Tunnel/release = at once)") :
+                       "released in " + std::to_string(prm_.stages) + " equal stages")
                  << std::endl;
       far_->build_predictor();
     }

@@ -42,7 +42,7 @@ namespace cairn::tunnel
            sigma1_angle = 0;             ///< a (m), UCS (Pa), sigma1/sigma3, degrees
     double       sigma1 = 0, sigma3 = 0; ///< the in-situ stress, compression positive (Pa)
     bool         excavate    = true;
-    unsigned int stages      = 5;
+    unsigned int stages      = default_stages;
     double       zone_radius = 0, initiation_fraction = 0, margin = 0, band_width = 0;
     coupling::FarFieldOptions far_field;
     unsigned int              exchange_interval = 100, coarse_every = 0;
@@ -69,6 +69,9 @@ namespace cairn::tunnel
     /// where the floaters were) 33.1 +- 2.2 MPa.
     static constexpr double default_sigma_c       = 40.8e6;
     static constexpr double default_sigma_c_holes = 33.1e6;
+    /// Tunnel/stages unless set: the only value Tunnel/release = at once accepts (it releases
+    /// the supports in one step).
+    static constexpr unsigned int default_stages = 5;
 
     bool
     full_particle_model() const

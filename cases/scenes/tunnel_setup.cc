@@ -179,9 +179,11 @@ namespace cairn::tunnel
                       dealii::Patterns::Bool(),
                       "false: stop after the in-situ state (the patch test).");
     prm.declare_entry("stages",
-                      "5",
+                      std::to_string(Parameters::default_stages),
                       dealii::Patterns::Integer(1),
-                      "support released in equal steps");
+                      "Tunnel/release = staged: the supports released in this many equal "
+                      "steps. Tunnel/release = at once releases them in one step and does "
+                      "not use it: another value than the default with at once is an error.");
     prm.declare_entry("zone radius",
                       "0",
                       dealii::Patterns::Double(),
@@ -223,8 +225,9 @@ namespace cairn::tunnel
       "staged",
       dealii::Patterns::Anything(),
       "staged: the supports released in Tunnel/stages equal steps, each started by the elastic "
-      "predictor and relaxed to equilibrium. at once: the seed's procedure (PFC's): one stage "
-      "(Tunnel/stages is not read), the supports dropped to zero at once with no predictor, "
+      "predictor and relaxed to equilibrium. at once: the seed's procedure (PFC's): one stage, "
+      "the supports dropped to zero in one step with no predictor (Tunnel/stages is not used "
+      "and must stay at its default), "
       "the zone cycled dynamically for Tunnel/dynamic steps explicit steps with the far-field "
       "exchanges (the far field stays quasi-static), then relaxed like a stage (minimum, "
       "quiet and maximum stage steps counted after the dynamic phase) with a coarse correction "
@@ -304,6 +307,11 @@ namespace cairn::tunnel
     dynamic_steps        = prm.get_integer("dynamic steps");
     release_coarse_every = prm.get_integer("release coarse interval");
     track_energy         = prm.get_bool("track energy");
+    if (release_at_once && stages != Parameters::default_stages)
+      throw InputError("Tunnel/stages: " + std::to_string(stages) +
+                       " stages with Tunnel/release = at once, which releases the supports "
+                       "in one step; use Tunnel/release = staged or leave Tunnel/stages at " +
+                       std::to_string(Parameters::default_stages));
     if (release_at_once)
       stages = 1;
     dem.sim.track_energy = dem.sim.track_energy || track_energy;

@@ -44,6 +44,8 @@ cairn_bad_input(tunnel_stage_steps "Tunnel/maximum stage steps: must not be belo
   --set "Tunnel/maximum stage steps=10")
 cairn_bad_input(tunnel_release "Tunnel/release: must be \"staged\" or \"at once\"" ${_tunnel_prm}
   --set "Tunnel/release=all")
+cairn_bad_input(tunnel_stages_at_once "Tunnel/stages: 3 stages with Tunnel/release = at once" ${_tunnel_prm}
+  --set "Tunnel/release=at once" --set "Tunnel/stages=3")
 cairn_bad_input(tunnel_negative_margin "Tunnel/margin: must not be negative" ${_tunnel_prm}
   --set "Tunnel/margin=-2")
 cairn_bad_input(tunnel_initiation_fraction "Tunnel/initiation fraction: must be in (0, 1]" ${_tunnel_prm}

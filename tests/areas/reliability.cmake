@@ -43,7 +43,8 @@ add_test(NAME fuzz.prm_bounded
           --cairn $<TARGET_FILE:cairn> --count 60 --seed 1 --jobs 2 --timeout 60)
 set_tests_properties(fuzz.prm_bounded PROPERTIES PROCESSORS 2 TIMEOUT 600
   ENVIRONMENT "${CAIRN_MPI_ENV}")
-# SIGTERM to the coupled tunnel, on the failing 18 m zone (cracks in every stage): the run stops
+# SIGTERM to the coupled tunnel, on the failing 18 m zone (three stages, the at-once run below
+# one: Tunnel/stages is set for the staged runs only; cracks in every stage): the run stops
 # at the next exchange with one line naming the last checkpoint (the end of the previous
 # stage), exit 3; resumed: cracks.csv and stages.csv byte-identical, summary.json equal except
 # wall time, checkpoint counts and peak memory (a resumed run skips the set-up). SIGKILLs at
@@ -57,15 +58,15 @@ set(_krt ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/kill_and_r
          --cairn $<TARGET_FILE:cairn> --mpiexec ${MPIEXEC_EXECUTABLE}
          --case ${CMAKE_SOURCE_DIR}/cases/tunnel_seed.prm --files cracks.csv,stages.csv
          --ignore peak_memory_bytes --ignore bytes_per_ball
-         --set "Tunnel/zone radius=18" --set "Tunnel/stages=3" --set "Tunnel/sigma_c=26.6e6"
+         --set "Tunnel/zone radius=18" --set "Tunnel/sigma_c=26.6e6"
          --set "Bonds/tensile strength mean=12e6" --set "Bonds/shear strength mean=12e6"
          --set "Specimen/floaters=remove")
 add_test(NAME checkpoint.tunnel_sigterm_1rank
   COMMAND ${_krt} --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_sigterm_1rank --seed 10
-          --signal TERM)
+          --signal TERM --set "Tunnel/stages=3")
 add_test(NAME checkpoint.tunnel_sigterm_2ranks
   COMMAND ${_krt} --np 2 --workdir ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_sigterm_2ranks
-          --seed 10 --signal TERM)
+          --seed 10 --signal TERM --set "Tunnel/stages=3")
 set_tests_properties(checkpoint.tunnel_sigterm_1rank checkpoint.tunnel_sigterm_2ranks PROPERTIES
   ENVIRONMENT "${CAIRN_MPI_ENV}" TIMEOUT 900
   PASS_REGULAR_EXPRESSION "bitwise identical: True" FAIL_REGULAR_EXPRESSION "FAIL")
