@@ -153,6 +153,16 @@ namespace cairn::dem::test
     EXPECT_EQ(std::memcmp(&ba[0], &bb[0], sizeof(BondRecord)), 0);
   }
 
+  /// Expects the two engines' balls at the same positions, to the bit (rank 0 gathers them).
+  inline void
+  expect_same_positions(const Simulation &a, const Simulation &b)
+  {
+    const auto xa = a.gather_balls(), xb = b.gather_balls();
+    ASSERT_EQ(xa.size(), xb.size());
+    for (std::size_t k = 0; k < xa.size(); ++k)
+      EXPECT_EQ(std::memcmp(xa[k].x.data(), xb[k].x.data(), 2 * sizeof(double)), 0);
+  }
+
   inline long
   cracks(const Simulation &sim)
   {

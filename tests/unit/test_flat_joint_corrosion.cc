@@ -263,18 +263,8 @@ TEST(FlatJointCorrosion, NothingChangesBelowTheActivationStress)
   EXPECT_GT(b.stepper->state().creep_time, 1e6 * reference());
   EXPECT_EQ(b.stepper->state().creep_time, off.stepper->state().creep_time);
   EXPECT_EQ(cracks(*b.sim), 0);
-  const auto bonds = b.sim->gather_bonds(), bonds_off = off.sim->gather_bonds();
-  const auto balls = b.sim->gather_balls(), balls_off = off.sim->gather_balls();
-  int        rank;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank != 0)
-    return;
-  ASSERT_EQ(bonds.size(), 1u);
-  ASSERT_EQ(bonds_off.size(), 1u);
-  EXPECT_EQ(std::memcmp(&bonds[0], &bonds_off[0], sizeof(BondRecord)), 0);
-  ASSERT_EQ(balls.size(), balls_off.size());
-  for (std::size_t k = 0; k < balls.size(); ++k)
-    EXPECT_EQ(std::memcmp(balls[k].x.data(), balls_off[k].x.data(), 2 * sizeof(double)), 0);
+  expect_same_bond(*b.sim, *off.sim);
+  expect_same_positions(*b.sim, *off.sim);
 }
 
 TEST(FlatJointCorrosion, CorrodedStateResumesBitwise)
@@ -298,8 +288,5 @@ TEST(FlatJointCorrosion, CorrodedStateResumesBitwise)
   EXPECT_EQ(a.stepper->state().creep_steps, b.stepper->state().creep_steps);
   EXPECT_EQ(a.stepper->state().creep_time, b.stepper->state().creep_time);
   EXPECT_EQ(a.sim->time(), b.sim->time());
-  const auto xa = a.sim->gather_balls(), xb = b.sim->gather_balls();
-  ASSERT_EQ(xa.size(), xb.size());
-  for (std::size_t k = 0; k < xa.size(); ++k)
-    EXPECT_EQ(std::memcmp(xa[k].x.data(), xb[k].x.data(), 2 * sizeof(double)), 0);
+  expect_same_positions(*a.sim, *b.sim);
 }
