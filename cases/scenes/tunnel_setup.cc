@@ -248,7 +248,10 @@ namespace cairn::tunnel
                       "the dynamic phase (1: at every exchange; measured on the elastic lattice "
                       "of cases/verification/coupling_kirsch.prm: every 5th leaves the side "
                       "wall 18 % short of equilibrium after 20 000 steps, every one 5 %, and "
-                      "settles in 31 500); 0 = none.");
+                      "settles in 31 500); 0 = none. At low local damping a correction at "
+                      "every exchange diverges (the seed material at 1.5 with damping 0.1 "
+                      "stops at the overlap guard; every 5th converges there, docs/tunnel.md); "
+                      "0 is stable at any damping but slow.");
     prm.declare_entry("track energy",
                       "false",
                       dealii::Patterns::Bool(),
@@ -291,14 +294,14 @@ namespace cairn::tunnel
     margin                 = prm.get_double("margin");
     band_width             = prm.get_double("band width");
     far_field.parse(prm, "Tunnel");
-    exchange_interval      = prm.get_integer("exchange interval");
-    coarse_every           = prm.get_integer("coarse correction interval");
-    ratio_tolerance        = prm.get_double("ratio tolerance");
-    anchor_tolerance       = prm.get_double("anchor tolerance");
-    max_stage_steps        = prm.get_integer("maximum stage steps");
-    min_stage_steps        = prm.get_integer("minimum stage steps");
-    quiet_steps            = prm.get_integer("quiet steps");
-    installation_tolerance = prm.get_double("installation tolerance");
+    exchange_interval         = prm.get_integer("exchange interval");
+    coarse_every              = prm.get_integer("coarse correction interval");
+    ratio_tolerance           = prm.get_double("ratio tolerance");
+    anchor_tolerance          = prm.get_double("anchor tolerance");
+    max_stage_steps           = prm.get_integer("maximum stage steps");
+    min_stage_steps           = prm.get_integer("minimum stage steps");
+    quiet_steps               = prm.get_integer("quiet steps");
+    installation_tolerance    = prm.get_double("installation tolerance");
     const std::string release = prm.get("release");
     if (release != "staged" && release != "at once")
       throw InputError("Tunnel/release: must be \"staged\" or \"at once\", got \"" + release +
@@ -315,7 +318,7 @@ namespace cairn::tunnel
     if (release_at_once)
       stages = 1;
     dem.sim.track_energy = dem.sim.track_energy || track_energy;
-    failure_density        = prm.get_double("failure density");
+    failure_density      = prm.get_double("failure density");
     prm.leave_subsection();
     if (sigma_c == 0)
       sigma_c = specimen.genesis.keep_floaters ? default_sigma_c : default_sigma_c_holes;
