@@ -8,9 +8,16 @@
 # of failure scatters between packings: the report gives each load's mean over the seeds with
 # its 95 % confidence interval). Extra --set options go to every run (e.g. --set
 # "Bonds/install at=in-situ").
-# BALL_SCALE=s (default 1): ball radii s x [0.16, 0.24] m and the bonding gap s x 1e-4 m; the
-# time step scales with the radius, so the stage step counts (minimum, quiet, maximum) are
-# divided by s to keep the physical times of the case file (cases/tunnel_seed.prm's radii only).
+# BALL_SCALE=s (default 1): every length of the material times s, read from the case file (with
+# the --set options) through `cairn --print-parameters`: Specimen/minimum and maximum radius,
+# Bonds/gap (the bonding or flat-joint installation gap) and Contact detection/skin if set (0 is
+# 0.2 R_mean already). The time step scales with the radius, so the step counts that stand for a
+# physical time, Specimen/maximum steps (genesis), Tunnel/minimum stage steps, quiet steps,
+# maximum stage steps and dynamic steps, are divided by s (rounded). Not scaled: the tunnel and
+# zone (Tunnel/*, Specimen/cell size: the tiled cell holds 1/s^2 times the balls), the stresses
+# and the 2D stiffnesses (N/m per m, Pa: they do not depend on the grain size, so the lab's UCS,
+# E and nu stay), Tunnel/exchange interval (exchanges 1/s times as often in physical time).
+# BALL_SCALE=1 passes nothing more. The scaled options are printed and go after the --set ones.
 set -e
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}; ranks=${2:-2}; out=${3:-tunnel-sweep}
@@ -18,15 +25,42 @@ build=${1:-build}; ranks=${2:-2}; out=${3:-tunnel-sweep}
 mkdir -p "$out"
 D=${D:-"0.5 0.75 1 1.25 1.5 2"}; MODELS=${MODELS:-"linear kelvin"}; SEEDS=${SEEDS:-"1 2 3 4 5"}
 BALL_SCALE=${BALL_SCALE:-1}; CASE=${CASE:-tunnel_seed.prm}
-if [ "$BALL_SCALE" != 1 ] && [ "$CASE" != tunnel_seed.prm ]; then
-  echo "BALL_SCALE: scales cases/tunnel_seed.prm's radii and gap only, not those of $CASE" >&2; exit 2
-fi
-scaled() { awk -v s="$BALL_SCALE" -v v="$1" -v p="$2" 'BEGIN { printf "%.6g", v * s ^ p }'; }
 if [ "$BALL_SCALE" != 1 ]; then
-  set -- --set "Specimen/minimum radius=$(scaled 0.16 1)" --set "Specimen/maximum radius=$(scaled 0.24 1)" \
-    --set "Bonds/gap=$(scaled 1e-4 1)" --set "Specimen/maximum steps=$(scaled 200000 -1)" \
-    --set "Tunnel/minimum stage steps=$(scaled 2000 -1)" --set "Tunnel/quiet steps=$(scaled 1000 -1)" \
-    --set "Tunnel/maximum stage steps=$(scaled 60000 -1)" "$@"
+  awk -v s="$BALL_SCALE" 'BEGIN { exit !(s + 0 > 0) }' || { echo "BALL_SCALE=$BALL_SCALE: must be a positive number" >&2; exit 2; }
+  # The case file's effective values ("Sub/section/name<TAB>value"), --set options applied.
+  values=$("$build/cairn" --print-parameters "$here/../$CASE" "$@" | awk '
+    { sub(/#.*/, ""); sub(/[ \t]+$/, "") }
+    $1 == "subsection" { sub(/^[ \t]*subsection[ \t]+/, ""); path[++n] = $0; next }
+    $1 == "end" { n--; next }
+    $1 == "set" { eq = index($0, "="); name = substr($0, 1, eq - 1); sub(/^[ \t]*set[ \t]+/, "", name)
+      sub(/[ \t]+$/, "", name); value = substr($0, eq + 1); gsub(/^[ \t]+/, "", value); key = ""
+      for (i = 1; i <= n; i++) key = key path[i] "/"; print key name "\t" value }')
+  value() { printf '%s\n' "$values" | awk -F '\t' -v k="$1" '$1 == k { print $2; found = 1 }
+    END { if (!found) { print "BALL_SCALE: no parameter " k " in the case file" > "/dev/stderr"; exit 1 } }'; }
+  length() { v=$(value "$1"); awk -v s="$BALL_SCALE" -v v="$v" 'BEGIN { printf "%.6g", v * s }'; }
+  steps() { v=$(value "$1"); awk -v s="$BALL_SCALE" -v v="$v" 'BEGIN { printf "%d", v / s + 0.5 }'; }
+  scaled_sets=""
+  for p in "Specimen/minimum radius" "Specimen/maximum radius" "Bonds/gap"; do
+    scaled_sets="$scaled_sets
+$p=$(length "$p")"
+  done
+  skin=$(value "Contact detection/skin")
+  if awk -v v="$skin" 'BEGIN { exit !(v + 0 != 0) }'; then
+    scaled_sets="$scaled_sets
+Contact detection/skin=$(length "Contact detection/skin")"
+  fi
+  for p in "Specimen/maximum steps" "Tunnel/minimum stage steps" "Tunnel/quiet steps" \
+    "Tunnel/maximum stage steps" "Tunnel/dynamic steps"; do
+    scaled_sets="$scaled_sets
+$p=$(steps "$p")"
+  done
+  echo "BALL_SCALE=$BALL_SCALE ($CASE):$(printf '%s\n' "$scaled_sets" | sed '/^$/d; s/^/ --set "/; s/$/"/' | tr -d '\n')"
+  # Append them to the positional parameters (after the user's --set options).
+  nl='
+'
+  old_ifs=$IFS; IFS=$nl
+  for a in $scaled_sets; do IFS=$old_ifs; set -- "$@" --set "$a"; done
+  IFS=$old_ifs
 fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 # Open MPI binds a 1- or 2-rank job to the first cores: several jobs at once would share them
