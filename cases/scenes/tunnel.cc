@@ -479,16 +479,16 @@ namespace cairn::tunnel
         report().stage(history, k, lambda, r, vtk_, bond_vtk_);
         stage_checkpoint(k);
       };
+      if (!resuming_) // the energy accounts at the excavation's start, for either release
+        {
+          const auto &d     = sim_.diagnostics();
+          state_.energy0[0] = d.damping_work;
+          state_.energy0[1] = d.slip_work;
+          state_.energy0[2] = d.viscous_work;
+          state_.energy0[3] = d.bond_break_energy;
+        }
       if (prm_.release_at_once)
         {
-          if (!resuming_)
-            {
-              const auto &d     = sim_.diagnostics();
-              state_.energy0[0] = d.damping_work;
-              state_.energy0[1] = d.slip_work;
-              state_.energy0[2] = d.viscous_work;
-              state_.energy0[3] = d.bond_break_energy;
-            }
           hooks.in_dynamic_phase = [&](const coupling::RelaxState &s) {
             const auto &d               = sim_.diagnostics();
             state_.dynamic_peak_kinetic = std::max(state_.dynamic_peak_kinetic, d.kinetic_energy);
