@@ -1076,6 +1076,8 @@ namespace cairn::dem
     require_non_negative("Bonds/shear strength mean", strengths.shear_mean);
     require_non_negative("Bonds/shear strength std", strengths.shear_std);
     require_non_negative("Bonds/gap", gap);
+    require_non_negative("Bonds/grain size", strengths.grains.size);
+    require_positive("Bonds/grain strength factor", strengths.grains.strength_factor);
   }
 
   void
@@ -1148,6 +1150,9 @@ namespace cairn::dem
   {
     if (gap > skin_)
       throw InputError("Bonds/gap: must not exceed the Verlet skin " + fmt(skin_) + " m");
+    const Grains       &grains = strengths.grains;
+    const BondStrengths inside = strengths.inside_grain();
+    long                n_inside = 0;
     std::visit(
       [&](const auto &store) {
         for (std::size_t k = 0; k < store.pairs.size(); ++k)
@@ -1175,10 +1180,15 @@ namespace cairn::dem
                 pair.fn = contact_normal_force(store.ball_law, p.s, pair.overlap);
                 pair.fs = contact_shear_force(store.ball_law, p.s);
               }
-            bs.pending.emplace_back(key, bs.law.install(rng, strengths, pair));
+            // The grain of each centre (b's unwrapped, so a periodic image counts as itself).
+            const bool same_grain =
+              grains.on() && grains.grain_of(balls_.x[p.i]) == grains.grain_of(balls_.x[p.i] + d);
+            n_inside += same_grain;
+            bs.pending.emplace_back(key, bs.law.install(rng, same_grain ? inside : strengths, pair));
           }
       },
       stores_);
+    MPI_Allreduce(&n_inside, &bonds_inside_grains_, 1, MPI_LONG, MPI_SUM, comm_);
     // Installed bonds are exchanged like the history of migrating balls: both ranks that
     // share a bond must hold it. Simplest: send every new bond to both neighbours.
     using KeyedBond = typename BondStore<Model>::Keyed;

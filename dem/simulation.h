@@ -283,6 +283,13 @@ namespace cairn::dem
       return contact ? install_contact_bonds(law.radius_multiplier, strengths, gap) :
                        install_bonds(law, strengths, gap);
     }
+    /// Of the bonds of the last installation, those inside one grain (BondStrengths::grains;
+    /// all ranks).
+    long
+    bonds_inside_grains() const
+    {
+      return bonds_inside_grains_;
+    }
     /// True once contact bonds (rather than parallel bonds) are installed.
     bool
     contact_bonds() const
@@ -495,6 +502,7 @@ namespace cairn::dem
     double            dt_ = 0, dt_crit_ = 0, time_ = 0;
     std::uint64_t     step_ = 0, rebuilds_ = 0;
     bool              need_rebuild_ = true, setup_done_ = false;
+    long              bonds_inside_grains_ = 0;
     Diagnostics       diag_;
     double            damping_work_ = 0;
     double    boundary_work_   = 0; ///< the same on every rank (from the fixed-point wall sums)

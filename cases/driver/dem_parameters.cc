@@ -422,6 +422,21 @@ namespace cairn
         b.add("shear strength std", s.strengths.shear_std, d.shear_strength_std, Double(), "Pa");
         b.add("gap", s.gap, d.gap, Double(), "Bonds join balls closer than R_a + R_b + gap (m).");
         b.add("seed", s.strengths.seed, d.seed, Integer(0), "");
+        b.add("grain size",
+              s.strengths.grains.size,
+              "0",
+              Double(),
+              "Grains of a grain-based material (dem/bond/grains.h): the Voronoi cells of a "
+              "jittered square grid of this side h (m), mean grain area h^2, drawn from "
+              "Bonds/seed; a bond whose two ball centres lie in one grain has its strengths "
+              "(means and std) times the grain strength factor. 0: no grains.");
+        b.add("grain strength factor",
+              s.strengths.grains.strength_factor,
+              "1",
+              Double(),
+              "The strength of the bonds inside a grain over those across grain boundaries "
+              "(> 0; 1e3 or more: grains that do not break).");
+        b.after_parse([&s] { s.strengths.grains.seed = s.strengths.seed; });
         b.add("corrosion beta1",
               s.law.corrosion.beta_1,
               "0",

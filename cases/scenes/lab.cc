@@ -871,6 +871,8 @@ namespace cairn
         summary.set("test", type_);
         summary.set("balls", sim.total_balls());
         summary.set("bonds_installed", state.n_bonds);
+        if (bonds_.strengths.grains.on())
+          summary.set("bonds_inside_grains", sim.bonds_inside_grains());
         summary.set("bond_type", bond_type_name(bonds_.type));
         summary.set("porosity", state.porosity);
         summary.set("specimen_porosity", state.specimen_porosity);

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "grains.h"
+
 #include <cstdint>
 
 namespace cairn::dem
@@ -37,12 +39,27 @@ namespace cairn::dem
   };
 
   /// Strengths of the bonds: normal distributions truncated at zero, drawn per bond from a
-  /// stream seeded by (seed, ids of the two balls), so every rank draws the same numbers.
+  /// stream seeded by (seed, ids of the two balls), so every rank draws the same numbers. With
+  /// grains, a bond whose two balls' centres lie in one grain draws from the distributions
+  /// times the grains' strength factor (the same stream).
   struct BondStrengths
   {
     double        tensile_mean = 0, tensile_std = 0; ///< Pa
     double        shear_mean = 0, shear_std = 0;     ///< Pa
     std::uint64_t seed = 1;
+    Grains        grains;
+
+    /// The strengths of a bond inside a grain.
+    BondStrengths
+    inside_grain() const
+    {
+      BondStrengths s = *this;
+      s.tensile_mean *= grains.strength_factor;
+      s.tensile_std *= grains.strength_factor;
+      s.shear_mean *= grains.strength_factor;
+      s.shear_std *= grains.strength_factor;
+      return s;
+    }
   };
 
   /// Stress corrosion's constants (Potyondy 2007, REFERENCE.md 7.3), the same for every model
