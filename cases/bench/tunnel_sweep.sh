@@ -10,8 +10,8 @@
 # "Bonds/install at=in-situ").
 # BALL_SCALE=s (default 1): every length of the material times s, read from the case file (with
 # the --set options) through `cairn --print-parameters`: Specimen/minimum and maximum radius,
-# Bonds/gap (the bonding or flat-joint installation gap) and Contact detection/skin if set (0 is
-# 0.2 R_mean already). The time step scales with the radius, so the step counts that stand for a
+# Bonds/gap (the bonding or flat-joint installation gap), and Contact detection/skin (0 is
+# 0.2 R_mean already) and Bonds/grain size if set. The time step scales with the radius, so the step counts that stand for a
 # physical time, Specimen/maximum steps (genesis), Tunnel/minimum stage steps, quiet steps,
 # maximum stage steps and dynamic steps, are divided by s (rounded). Not scaled: the tunnel and
 # zone (Tunnel/*, Specimen/cell size: the tiled cell holds 1/s^2 times the balls), the stresses
@@ -44,11 +44,13 @@ if [ "$BALL_SCALE" != 1 ]; then
     scaled_sets="$scaled_sets
 $p=$(length "$p")"
   done
-  skin=$(value "Contact detection/skin")
-  if awk -v v="$skin" 'BEGIN { exit !(v + 0 != 0) }'; then
-    scaled_sets="$scaled_sets
-Contact detection/skin=$(length "Contact detection/skin")"
-  fi
+  for p in "Contact detection/skin" "Bonds/grain size"; do
+    v=$(value "$p")
+    if awk -v v="$v" 'BEGIN { exit !(v + 0 != 0) }'; then
+      scaled_sets="$scaled_sets
+$p=$(length "$p")"
+    fi
+  done
   for p in "Specimen/maximum steps" "Tunnel/minimum stage steps" "Tunnel/quiet steps" \
     "Tunnel/maximum stage steps" "Tunnel/dynamic steps"; do
     scaled_sets="$scaled_sets

@@ -70,21 +70,22 @@ TEST(Grains, SeedsLieInTheirSquaresAndDependOnTheSeed)
 
 TEST(Grains, MeanGrainAreaIsTheSquareOfTheSize)
 {
-  // The cells of the 20 x 20 squares' seeds, sampled on a grid of spacing h/40 over the
+  // The cells of the 12 x 12 squares' seeds, sampled on a grid of spacing h/20 over the
   // squares and 2 h around them (a cell lies within sqrt(2) h of its seed's square, so every
-  // cell is sampled whole). Their total area over 400 cells is h^2; the sampling error of a
-  // cell is a fraction of its boundary's points, about (perimeter / spacing) (spacing^2 / 2)
-  // with random signs, so the mean's error is far below the 0.5 % allowed here.
-  const double h = 1.0, ds = h / 40;
+  // cell is sampled whole). Their mean area is h^2: the cells of all seeds tile the plane, one
+  // seed per square. The sampling error of the 144 cells' union is that of its outer boundary,
+  // about sqrt(48 h / spacing) points of spacing^2 with random signs, 1e-4 of its area; 0.5 %
+  // allows for it many times over.
+  const double h = 1.0, ds = h / 20;
   const Grains g = grains(h, 9);
   std::map<std::uint64_t, long> points;
-  for (double y = -2 * h + ds / 2; y < 22 * h; y += ds)
-    for (double x = -2 * h + ds / 2; x < 22 * h; x += ds)
+  for (double y = -2 * h + ds / 2; y < 14 * h; y += ds)
+    for (double x = -2 * h + ds / 2; x < 14 * h; x += ds)
       ++points[g.grain_of(Vec2(x, y))];
   long inside = 0;
   int  cells  = 0;
-  for (int j = 0; j < 20; ++j)
-    for (int i = 0; i < 20; ++i)
+  for (int j = 0; j < 12; ++j)
+    for (int i = 0; i < 12; ++i)
       {
         inside += points[Grains::key(i, j)];
         ++cells;
@@ -92,8 +93,8 @@ TEST(Grains, MeanGrainAreaIsTheSquareOfTheSize)
   const double mean_area = inside * ds * ds / cells;
   EXPECT_NEAR(mean_area, h * h, 0.005 * h * h);
   // Every cell is non-empty (a seed lies in its own cell).
-  for (int j = 0; j < 20; ++j)
-    for (int i = 0; i < 20; ++i)
+  for (int j = 0; j < 12; ++j)
+    for (int i = 0; i < 12; ++i)
       EXPECT_GT(points[Grains::key(i, j)], 0);
 }
 
