@@ -14,8 +14,8 @@ b; a flat joint's interface stays in the file after its elements break and carri
 Each ball's tensor is read in the polar frame at its centre, compression positive: sigma_r,
 sigma_theta. The ball-ball contacts without a bond are not in bonds_*.vtu; their normal force
 k_n overlap (linear contacts, the case's Contact/normal stiffness) is added from the balls'
-overlaps, their shear force is not known from the files (they are 0.04-0.06 % of the touching
-pairs in the granite). After stage k < n the supports carry 1 - k/n of the removed balls'
+overlaps, their shear force is not known from the files (they are 0.02-0.13 % of the touching
+pairs in the granite's runs). After stage k < n the supports carry 1 - k/n of the removed balls'
 forces (coupling/excavation.h, relaxation): they are counted as those contacts of the in-situ
 state (balls_00000 holds the removed balls) scaled by 1 - k/n.
 
@@ -27,8 +27,10 @@ REFERENCE.md 4.1), averaged over the same balls (weights R^2) in the same frames
 the first cracks (cracks.csv: the two balls of each of the first cracks, by step) are followed
 through the stages as one region each.
 
-Plot (sigma_3 = sigma_r, sigma_1 = sigma_theta over sigma_c): the rows' paths from in situ
-through the stages (mean over the runs of a load with the packings' 95 % interval, Student t,
+Prints per load the three rows' stresses at every stage against Kirsch's, the stages at which
+they reach each line below, the first cracks' balls and the rows' gains per stage. Plot (one
+panel per load; sigma_3 = sigma_r, sigma_1 = sigma_theta over sigma_c): rows 1 and 2's paths
+from in situ through the stages (mean over the runs of a load with the packings' 95 % interval, Student t,
 as error bars), Kirsch's paths at row 1 and row 2, the peak Hoek-Brown envelope of the granite
 (m_i = 25.2, s = 1, docs/lab_calibration.md), Martin's brittle line sigma_1 - sigma_3 =
 sqrt(0.11) sigma_c and the lab's crack initiation 0.44 sigma_c (sigma_1 - sigma_3 =

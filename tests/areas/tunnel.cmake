@@ -129,3 +129,11 @@ add_test(NAME tunnel_granite_small.cracks_where_kirsch
           ${CMAKE_CURRENT_BINARY_DIR}/runs/tunnel_granite_small --min-cracks 5 --min-fraction 0.5)
 set_tests_properties(tunnel_granite_small.cracks_where_kirsch PROPERTIES
   FIXTURES_REQUIRED tunnel_granite_small PASS_REGULAR_EXPRESSION "all checks passed")
+# cases/bench/tunnel_stress_path.py reads a known uniform stress from a synthetic staged run (a
+# triangular lattice of bonded balls whose bond forces are solved from the stress by the
+# lattice cell's Love-Weber form; tests/regression/tunnel_stress_path_lattice.py): the rows'
+# sigma_r, sigma_theta to 1e-9, the supports scaled by 1 - relaxation, the crack's stage.
+add_test(NAME tunnel_stress_path.uniform_lattice
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/tunnel_stress_path_lattice.py)
+set_tests_properties(tunnel_stress_path.uniform_lattice PROPERTIES
+  PASS_REGULAR_EXPRESSION "all checks passed")
