@@ -87,25 +87,26 @@ namespace cairn::dem
      * recovery is a gain, which the `loss` measure does not count, while a bonded element's
      * normal force passes through 0 in tension and compression alike.
      */
+    template <typename Law>
     double
-    viscous_element_drop(const FlatJointLaw             &law,
-                         const FlatJointLaw::CreepStep &c,
-                         const FlatJointLaw::Section   &s,
-                         const FlatJointLaw::State     &st,
+    viscous_element_drop(const Law                      &law,
+                         const typename Law::CreepStep &c,
+                         const typename Law::Section   &s,
+                         const typename Law::State     &st,
                          bool                           losses_only)
     {
       double most = 0;
       for (int e = 0; e < law.elements; ++e)
         {
-          const FlatJointLaw::Element &el = st.element[e];
+          const typename Law::Element &el = st.element[e];
           const double fn = law.element_force(s, st, e), f = std::hypot(fn, el.fs);
           const double units =
             std::hypot(law.viscosity.normal.kk_over_km * s.kn * s.length * el.ukn,
-                       law.viscosity.shear.kk_over_km * FlatJointLaw::shear_spring(s, el) * el.uks);
+                       law.viscosity.shear.kk_over_km * Law::shear_spring(s, el) * el.uks);
           const double scale = std::max(f, units);
           if (!(scale > 0))
             continue;
-          const FlatJointLaw::ElementCreep r = law.element_creep(c, s, el, fn);
+          const typename Law::ElementCreep r = law.element_creep(c, s, el, fn);
           const ForceLoss                  l{fn, el.fs, r.loss_n, r.loss_s, !el.bonded};
           most = std::max(most, force_drop(l, scale, losses_only));
         }

@@ -271,7 +271,7 @@ namespace cairn::dem
     install_bonds(const FlatJointLaw &law, const BondStrengths &strengths, double gap)
     {
       check_bond_settings(law, strengths, gap);
-      return install_bonds(BondModel(law), strengths, gap);
+      return install_bonds(flat_joint_model(law), strengths, gap);
     }
     /// One or the other: contact bonds take law.radius_multiplier only.
     long

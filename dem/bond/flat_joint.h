@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "../random.h"
 #include "bond.h"
@@ -109,12 +110,9 @@ namespace cairn::dem
    * creeps. Viscosity off (the default): g_c = 0, and the kernel does exactly the arithmetic
    * of an element without it.
    */
-  struct FlatJointLaw
+  struct FlatJointParameters
   {
-    static constexpr const char *name = "flat joint";
-    /// The interface replaces the contact: its pair is out of the contact lists.
-    static constexpr bool holds_pair = true;
-    /// Elements an interface can have (the state's fixed size: it is copied byte by byte).
+    /// Elements an interface can have (Bonds/elements: 1 to max_elements).
     static constexpr int max_elements = 8;
 
     double modulus           = 0.0; ///< E* (Pa): k_n = E* / (R_a + R_b)
@@ -131,13 +129,6 @@ namespace cairn::dem
     using Corrosion = BondCorrosion;
     Corrosion corrosion;
 
-    /// Whether the elements corrode.
-    bool
-    corrodes() const
-    {
-      return corrosion.beta_1 > 0;
-    }
-
     /// The shape of one direction's chains (see above): the ratios of the contact law's chain.
     struct ChainShape
     {
@@ -152,28 +143,79 @@ namespace cairn::dem
       ChainShape normal, shear;
     };
     Viscosity viscosity;
+  };
 
-    /// Whether the elements creep.
+  /// One element's state, for interfaces whose elements may corrode and creep (64 B).
+  struct FlatJointElement
+  {
+    static constexpr bool corrodes = true; ///< holds a corrosion front (corroded, tip)
+    static constexpr bool creeps   = true; ///< holds the viscous chains (gc, ukn, uks)
+
+    double fs      = 0.0; ///< shear force on b along t (N)
+    double sigma_b = 0.0; ///< tensile strength (Pa)
+    double c_b     = 0.0; ///< cohesion (Pa)
+    /// c: the fraction of the element's length debonded by stress corrosion (0 to 1)
+    double       corroded = 0.0;
+    std::uint8_t bonded   = 0;
+    /// The end the corrosion front started from: -1 at x_e - l/2, +1 at x_e + l/2, 0 none.
+    std::int8_t tip = 0;
+    double      gc  = 0.0; ///< viscous: creep closing g_c, uniform over the element (m)
+    double      ukn = 0.0; ///< viscous: the normal chain's Kelvin unit u_k (m)
+    double      uks = 0.0; ///< viscous: the shear chain's Kelvin unit u_k (m)
+  };
+
+  /// One element's state, for elastic interfaces that do not corrode (32 B): the corrosion
+  /// and creep fields are constants 0, so the kernel does FlatJointElement's arithmetic with
+  /// them at 0 (the same numbers, bit for bit).
+  struct ElasticFlatJointElement
+  {
+    static constexpr bool corrodes = false;
+    static constexpr bool creeps   = false;
+
+    double       fs      = 0.0; ///< shear force on b along t (N)
+    double       sigma_b = 0.0; ///< tensile strength (Pa)
+    double       c_b     = 0.0; ///< cohesion (Pa)
+    std::uint8_t bonded  = 0;
+    static constexpr double      corroded = 0.0, gc = 0.0, ukn = 0.0, uks = 0.0;
+    static constexpr std::int8_t tip      = 0;
+  };
+
+  /**
+   * @brief The flat-joint law (above) on a state of `Slots` elements of type ElementType.
+   *
+   * A bond's state is copied byte by byte (migration, relinking, checkpoints, installation),
+   * so its size is fixed by its type: FlatJointLaw holds any interface (8 elements that may
+   * corrode and creep, 568 B a state); the smaller layouts hold the interfaces that need less
+   * (flat_joint_model, dem/bond/models.h, picks the smallest that fits a law; 120 B a state
+   * for 2 elastic elements). The arithmetic is the same for every layout.
+   */
+  template <typename ElementType, int Slots>
+  struct BasicFlatJointLaw : FlatJointParameters
+  {
+    static constexpr const char *name = "flat joint";
+    /// The interface replaces the contact: its pair is out of the contact lists.
+    static constexpr bool holds_pair = true;
+    /// Element slots of a state: interfaces of at most `slots` elements.
+    static constexpr int slots = Slots;
+    static_assert(Slots >= 1 && Slots <= max_elements);
+
+    using Element = ElementType;
+
+    /// Whether the elements corrode (a layout with a corrosion front only).
+    template <typename E = Element, std::enable_if_t<E::corrodes, int> = 0>
+    bool
+    corrodes() const
+    {
+      return corrosion.beta_1 > 0;
+    }
+
+    /// Whether the elements creep (a layout with the viscous chains only).
+    template <typename E = Element, std::enable_if_t<E::creeps, int> = 0>
     bool
     viscous() const
     {
       return viscosity.on;
     }
-
-    struct Element
-    {
-      double fs      = 0.0; ///< shear force on b along t (N)
-      double sigma_b = 0.0; ///< tensile strength (Pa)
-      double c_b     = 0.0; ///< cohesion (Pa)
-      /// c: the fraction of the element's length debonded by stress corrosion (0 to 1)
-      double       corroded = 0.0;
-      std::uint8_t bonded   = 0;
-      /// The end the corrosion front started from: -1 at x_e - l/2, +1 at x_e + l/2, 0 none.
-      std::int8_t tip = 0;
-      double      gc  = 0.0; ///< viscous: creep closing g_c, uniform over the element (m)
-      double      ukn = 0.0; ///< viscous: the normal chain's Kelvin unit u_k (m)
-      double      uks = 0.0; ///< viscous: the shear chain's Kelvin unit u_k (m)
-    };
 
     struct State
     {
@@ -182,7 +224,7 @@ namespace cairn::dem
       double gap_0     = 0.0;             ///< g_0 (m): 0 unless the interface is gapped
       double delta     = 0.0;             ///< closing at the centre, delta - g_0, this step (m)
       double theta     = 0.0;             ///< relative rotation since installation (rad)
-      std::array<Element, max_elements> element{};
+      std::array<Element, Slots> element{};
 
       int
       bonded_elements(int n) const
@@ -394,7 +436,7 @@ namespace cairn::dem
         st.delta - st.theta * s.rbar <= limit && st.delta + st.theta * s.rbar <= limit;
       // Viscous elements: also each element's own closing at both its ends (an element that
       // crept open under tension still touches while g - g_c > limit).
-      if (open && viscous())
+      if (open && creeping())
         for (int e = 0; e < elements && open; ++e)
           {
             const double d = st.delta - st.element[e].gc, x0 = -s.rbar + e * s.length;
@@ -425,7 +467,7 @@ namespace cairn::dem
             energy += corroded_energy(s, x0, st, el, el.fs);
           else
             energy += element_energy(s, x0, st.delta - el.gc, st.theta, el.bonded != 0, el.fs);
-          if (viscous()) // the Kelvin springs, 1/2 K_k u_k^2
+          if (creeping()) // the Kelvin springs, 1/2 K_k u_k^2
             energy += 0.5 * viscosity.normal.kk_over_km * s.kn * s.length * el.ukn * el.ukn +
                       0.5 * viscosity.shear.kk_over_km * shear_spring(s, el) * el.uks * el.uks;
         }
@@ -605,6 +647,13 @@ namespace cairn::dem
     }
 
   private:
+    /// viscous() of any layout: false for a layout without the chains.
+    bool
+    creeping() const
+    {
+      return Element::creeps && viscosity.on;
+    }
+
     /// The bonded part [x0, x0 + length] of a corroded element (its debonded part is the
     /// rest of the element, at the tip's end) and its smallest closing.
     struct Part
@@ -699,4 +748,30 @@ namespace cairn::dem
       return element_energy(s, x0, d, st.theta, false, el.fs);
     }
   };
+
+  /// Interfaces of up to 8 elements that may corrode and creep: the layout of any flat joint.
+  using FlatJointLaw = BasicFlatJointLaw<FlatJointElement, FlatJointParameters::max_elements>;
+  /// Interfaces of up to 2 elements that may corrode and creep (184 B a state).
+  using FlatJointLaw2 = BasicFlatJointLaw<FlatJointElement, 2>;
+  /// Elastic interfaces that do not corrode, up to 8 elements (312 B a state).
+  using ElasticFlatJointLaw =
+    BasicFlatJointLaw<ElasticFlatJointElement, FlatJointParameters::max_elements>;
+  /// Elastic interfaces that do not corrode, up to 2 elements (120 B a state).
+  using ElasticFlatJointLaw2 = BasicFlatJointLaw<ElasticFlatJointElement, 2>;
+
+  static_assert(sizeof(FlatJointLaw::State) == 568 && sizeof(FlatJointLaw2::State) == 184 &&
+                  sizeof(ElasticFlatJointLaw::State) == 312 &&
+                  sizeof(ElasticFlatJointLaw2::State) == 120,
+                "the state sizes the comments and docs/benchmarks.md give");
+
+  /// Law `law` on the state layout of To (the parameters copied; To's slots must hold
+  /// law.elements, and To's element type its corrosion and viscosity).
+  template <typename To>
+  To
+  with_layout(const FlatJointParameters &law)
+  {
+    To to;
+    static_cast<FlatJointParameters &>(to) = law;
+    return to;
+  }
 } // namespace cairn::dem

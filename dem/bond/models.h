@@ -53,7 +53,30 @@ namespace cairn::dem
    *                                    max_creep_drop reads FlatJointLaw's element_force,
    *                                    element_creep and shear_spring)
    */
-  using BondModel = std::variant<ParallelBondLaw, ContactBondLaw, FlatJointLaw>;
+  using BondModel = std::variant<ParallelBondLaw,
+                                 ContactBondLaw,
+                                 FlatJointLaw,
+                                 ElasticFlatJointLaw2,
+                                 ElasticFlatJointLaw,
+                                 FlatJointLaw2>;
+
+  /**
+   * The model that stores the flat joints of law `law`: the smallest state layout that holds
+   * its interfaces (dem/bond/flat_joint.h, BasicFlatJointLaw): 2 element slots for N <= 2, 8
+   * otherwise; elastic elements (32 B) unless it corrodes or creeps (64 B). A state is copied
+   * byte by byte through migration, relinking, installation and checkpoints, so its size is
+   * the bonds' memory: 120 B a joint for 2 elastic elements, 568 B for FlatJointLaw's 8
+   * elements that may corrode and creep. Every layout does the same arithmetic.
+   */
+  inline BondModel
+  flat_joint_model(const FlatJointLaw &law)
+  {
+    const bool two = law.elements <= 2;
+    if (!law.corrodes() && !law.viscous())
+      return two ? BondModel(with_layout<ElasticFlatJointLaw2>(law)) :
+                   BondModel(with_layout<ElasticFlatJointLaw>(law));
+    return two ? BondModel(with_layout<FlatJointLaw2>(law)) : BondModel(law);
+  }
 
   /// The bonds of one model: the law, the bonds linked to their balls' slots, their keys.
   template <typename Model>
