@@ -89,7 +89,7 @@ namespace cairn::dem
      */
     template <typename Law>
     double
-    viscous_element_drop(const Law                      &law,
+    viscous_element_drop(const Law                     &law,
                          const typename Law::CreepStep &c,
                          const typename Law::Section   &s,
                          const typename Law::State     &st,
