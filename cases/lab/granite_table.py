@@ -46,11 +46,14 @@ def main():
     # Lac du Bonnet (REFERENCE.md 5; issue targets); moduli read as plane strain (REFERENCE.md 3.4).
     targets = {"E plane strain (GPa)": "69", "nu plane strain": "0.26", "UCS (MPa)": "200",
                "Brazilian (MPa)": "9", "UCS / Brazilian": ">= 15",
-               "crack initiation / UCS": "0.4-0.5", "Hoek-Brown m_i": "20-33",
+               "crack initiation / UCS": "0.4-0.5",
+               "crack initiation, volumetric / UCS": "0.4-0.5",
+               "crack damage / UCS": "0.7-0.8", "Hoek-Brown m_i": "20-33",
                "E 2D (GPa)": "74 (= 69 plane strain)", "nu 2D": "0.35 (= 0.26 plane strain)"}
     order = ["E 2D (GPa)", "nu 2D", "E plane strain (GPa)", "nu plane strain", "UCS (MPa)",
              "Brazilian (MPa)", "UCS / Brazilian", "crack initiation (MPa)",
-             "crack initiation / UCS"]
+             "crack initiation / UCS", "crack initiation, volumetric (MPa)",
+             "crack initiation, volumetric / UCS", "crack damage (MPa)", "crack damage / UCS"]
     order += [f"biaxial peak at {float(c) / 1e6:g} MPa (MPa)" for c in confinements]
     order += ["Hoek-Brown m_i", "balls", "bonds per ball"]
     table, micro = {}, {}
@@ -76,6 +79,13 @@ def main():
             vals["UCS (MPa)"].append(ucs)
             vals["crack initiation (MPa)"].append(u["crack_initiation_stress_MPa"])
             vals["crack initiation / UCS"].append(u["crack_initiation_stress_MPa"] / ucs)
+            # The volumetric-strain readings (absent from runs made before they existed; null
+            # where the crack volumetric strain never passes its threshold).
+            for key, name in (("crack_initiation_volumetric_MPa", "crack initiation, volumetric"),
+                              ("crack_damage_stress_MPa", "crack damage")):
+                if u.get(key) is not None:
+                    vals[f"{name} (MPa)"].append(u[key])
+                    vals[f"{name} / UCS"].append(u[key] / ucs)
             vals["balls"].append(u["balls"])
             vals["bonds per ball"].append(u["bonds_installed"] / u["balls"])
             if b is not None:
@@ -106,7 +116,9 @@ def main():
             csv.append(f"{m},{k},{mean:.6g},{std:.6g},{len(v)},{' '.join(f'{x:.6g}' for x in v)}")
         if any(c != " |" for c in cells):
             md.append(f"| {k} | {targets.get(k, '')} |" + "".join(cells))
-    md.append("\nmean +- sample standard deviation (seeds). Micro-parameters:\n")
+    md.append("\nmean +- sample standard deviation (seeds); crack initiation from the crack count (1 % of "
+              "the cracks at the peak) and from the crack volumetric strain, crack damage at the "
+              "volumetric strain's reversal (cases/scenes/lab_readings.h). Micro-parameters:\n")
     for m, p in micro.items():
         md.append(f"- {names.get(m, m)}: " + "; ".join(p))
     md.append(f"\nwall time {wall} s")

@@ -29,6 +29,7 @@
 #include "cases/driver/dem_parameters.h"
 #include "cases/driver/output.h"
 #include "cases/driver/scene.h"
+#include "cases/scenes/lab_readings.h"
 #include "dem/creep.h"
 #include "dem/error.h"
 #include "dem/lab/genesis.h"
@@ -866,6 +867,14 @@ namespace cairn
               sigma_ci = s_ax[k];
               break;
             }
+        // Crack damage and crack initiation from the volumetric (areal) strain, the standard
+        // readings of the compression tests (cases/scenes/lab_readings.h: eps_v,elastic =
+        // (1 - nu) sigma / E with the 2D moduli above; the biaxial test's constant confinement
+        // drops out with the reference level). Not for the Brazilian disc or the creep test.
+        const bool compression = type_ == "uniaxial" || type_ == "biaxial";
+        const VolumetricReadings vol =
+          compression ? volumetric_readings(s_ax, e_ax, e_lat, peak_index, E, nu) :
+                        VolumetricReadings();
         const auto  cracks = sim.gather_cracks();
         const auto &d      = sim.diagnostics();
         summary.set("test", type_);
@@ -896,6 +905,14 @@ namespace cairn
         if (biaxial)
           summary.set("poisson_ratio_walls", xs.size() >= 2 ? -slope(xs_pl, ls_w) : 0.0);
         summary.set("crack_initiation_stress_MPa", sigma_ci / 1e6);
+        if (compression)
+          {
+            summary.set("crack_initiation_volumetric_MPa", vol.crack_initiation_stress / 1e6);
+            summary.set("crack_damage_stress_MPa", vol.crack_damage_stress / 1e6);
+            summary.set("volumetric_reversal_before_peak", vol.reversed);
+            summary.set("crack_volumetric_threshold", vol.threshold);
+            summary.set("crack_volumetric_noise", vol.noise);
+          }
         summary.set("cracks_tension", d.cracks_tension);
         summary.set("cracks_shear", d.cracks_shear);
         summary.set("cracks_at_peak", cracks_n[peak_index]);
@@ -903,6 +920,12 @@ namespace cairn
         ctx.pcout << "lab: peak " << peak / 1e6 << " MPa, E " << E / 1e9 << " GPa, nu " << nu
                   << ", cracks " << d.cracks_tension << " tension + " << d.cracks_shear << " shear"
                   << std::endl;
+        if (compression)
+          ctx.pcout << "lab: crack initiation " << sigma_ci / 1e6 << " MPa (crack count), "
+                    << vol.crack_initiation_stress / 1e6
+                    << " MPa (volumetric strain), crack damage "
+                    << vol.crack_damage_stress / 1e6 << " MPa"
+                    << (vol.reversed ? "" : " (no reversal before the peak)") << std::endl;
         if (root)
           {
             write_cracks_csv(ctx.output_dir / "cracks.csv", cracks);
@@ -910,11 +933,29 @@ namespace cairn
             std::vector<double> s_mpa;
             for (const double s : s_ax)
               s_mpa.push_back(s / 1e6);
+            std::vector<PlotSeries> curves = {{"axial (balls)", e_ax, s_mpa},
+                                              {"axial (platens)", e_pl, s_mpa, false, true},
+                                              {"lateral (balls)", e_lat, s_mpa}};
+            if (compression && vol.volumetric.size() == s_ax.size())
+              {
+                curves.push_back({"volumetric (balls)", vol.volumetric, s_mpa});
+                if (!vol.crack_volumetric.empty())
+                  curves.push_back(
+                    {"crack volumetric", vol.crack_volumetric, s_mpa, false, true});
+                // volumetric.csv: the readings' curves per record.
+                std::ofstream f(ctx.output_dir / "volumetric.csv");
+                f << "axial_stress_MPa,axial_strain,lateral_strain,volumetric_strain,"
+                     "crack_volumetric_strain\n";
+                f.precision(10);
+                for (std::size_t k = 0; k < s_ax.size(); ++k)
+                  f << s_mpa[k] << ',' << e_ax[k] << ',' << e_lat[k] << ','
+                    << vol.volumetric[k] << ','
+                    << (vol.crack_volumetric.empty() ? NAN : vol.crack_volumetric[k]) << '\n';
+                check_written(f, ctx.output_dir / "volumetric.csv");
+              }
             write_svg_plot(ctx.output_dir / "stress_strain.svg",
                            {type_ + " test: stress against strain", "strain (-)", "stress (MPa)"},
-                           {{"axial (balls)", e_ax, s_mpa},
-                            {"axial (platens)", e_pl, s_mpa, false, true},
-                            {"lateral (balls)", e_lat, s_mpa}});
+                           curves);
             write_crack_map(ctx.output_dir / "crack_map.svg",
                             type_ + " test: cracks at the end (" + std::to_string(cracks.size()) +
                               ")",
