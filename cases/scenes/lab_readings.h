@@ -23,12 +23,14 @@
 //     maximum compaction (the maximum of eps_v up to the peak);
 //   - crack initiation sigma_ci: the stress at the first record from which up to the peak the
 //     crack volumetric strain stays below -threshold, threshold = max(noise_factor x its root
-//     mean square deviation on the reference window, peak_fraction x |eps_v,crack at the
-//     peak|, elastic_fraction x the elastic eps_v at the peak): above the scatter of the
-//     elastic stretch, above a set share of the dilation at the peak (the share's floor
-//     matters on a smooth curve: a crack strain growing as c (sigma - sigma_0)^2 is read at
-//     sigma_0 + sqrt(peak_fraction) (sigma_peak - sigma_0)), and above rounding on a purely
-//     elastic curve (no reading).
+//     mean square deviation on the reference window, elastic_fraction x the elastic eps_v at
+//     the peak): beyond the scatter of the elastic stretch (three deviations: a Gaussian
+//     scatter passes it once in 700 records, and a run of records to the peak is needed), and
+//     beyond rounding on a smooth or purely elastic curve (no reading there). On a smooth
+//     curve, a crack strain growing as c (sigma - sigma_0)^2 is read at sigma_0 +
+//     sqrt(threshold / c): the reading lags the onset by the stress the crack strain needs to
+//     reach the threshold. A threshold set as a share of the dilation at the peak instead
+//     would lag by sqrt(share) (sigma_peak - sigma_0) (a 2 % share: 0.14 of it).
 //   Both are record values (no interpolation): one record's stress step is their resolution.
 #pragma once
 
@@ -44,8 +46,7 @@ namespace cairn
     double reference_low  = 0.1;  ///< the reference window's stresses, fractions of the peak
     double reference_high = 0.3;  ///<
     double noise_factor   = 3;    ///< threshold: this many r.m.s. deviations on the window,
-    double peak_fraction  = 0.02; ///< at least this share of |eps_v,crack| at the peak,
-    double elastic_fraction = 1e-3; ///< and of the elastic eps_v at the peak (a resolution)
+    double elastic_fraction = 1e-3; ///< at least this share of the elastic eps_v at the peak
   };
 
   struct VolumetricReadings
@@ -114,9 +115,8 @@ namespace cairn
     r.noise = std::sqrt(var / r.reference_records);
     for (double &c : r.crack_volumetric)
       c -= r.reference;
-    r.threshold = std::max({o.noise_factor * r.noise,
-                            o.peak_fraction * std::abs(r.crack_volumetric[peak_index]),
-                            o.elastic_fraction * std::abs((1 - nu) * peak / E)});
+    r.threshold =
+      std::max(o.noise_factor * r.noise, o.elastic_fraction * std::abs((1 - nu) * peak / E));
     // The first record of the last run of records below -threshold that reaches the peak.
     if (!(r.crack_volumetric[peak_index] < -r.threshold))
       return r;

@@ -54,11 +54,11 @@ namespace
   }
 } // namespace
 
-// Smooth curve: the threshold is the peak fraction's floor, t = f c (sigma_peak - sigma_0)^2
-// (the reference window 20-60 MPa is elastic, its level the seating offset), crossed at
-// sigma* = sigma_0 + sqrt(t / c); the reading is the first record past it: in (sigma*,
-// sigma* + d_sigma]. The volumetric maximum of the sampled parabola is the record nearest
-// sigma_cd: within d_sigma / 2.
+// Smooth curve: the threshold is the elastic floor, t = f (1 - nu) sigma_peak / E (the
+// reference window 20-60 MPa is elastic, its level the seating offset), crossed at sigma* =
+// sigma_0 + sqrt(t / c) (5.3 MPa above sigma_0); the reading is the first record past it: in
+// (sigma*, sigma* + d_sigma]. The volumetric maximum of the sampled parabola is the record
+// nearest sigma_cd: within d_sigma / 2.
 TEST(LabReadings, SmoothCurveGivesTheAnalyticCrackDamageAndInitiation)
 {
   const Loading                  l = loading();
@@ -66,16 +66,12 @@ TEST(LabReadings, SmoothCurveGivesTheAnalyticCrackDamageAndInitiation)
   const auto r = volumetric_readings(l.s, l.e_ax, l.e_lat, l.peak_index, E, nu, o);
   EXPECT_TRUE(r.reversed);
   EXPECT_NEAR(r.crack_damage_stress, sigma_cd, 0.5 * d_sigma + 1.0);
-  const double t = o.peak_fraction * c * std::pow(peak - sigma_0, 2);
+  const double t = o.elastic_fraction * (1 - nu) * peak / E;
   EXPECT_NEAR(r.threshold, t, 1e-9 * t);
   EXPECT_LT(r.noise, 1e-12); // rounding of strains of order 1e-3
   const double sigma_star = sigma_0 + std::sqrt(t / c);
   EXPECT_GT(r.crack_initiation_stress, sigma_star);
   EXPECT_LE(r.crack_initiation_stress, sigma_star + d_sigma);
-  // The reading's bias above the true onset is sqrt(f) (sigma_peak - sigma_0).
-  EXPECT_NEAR(r.crack_initiation_stress,
-              sigma_0 + std::sqrt(o.peak_fraction) * (peak - sigma_0),
-              d_sigma);
   // The crack volumetric strain itself: zero to rounding up to sigma_0, then the parabola.
   for (std::size_t k = 0; k <= l.peak_index; ++k)
     {
@@ -102,7 +98,7 @@ TEST(LabReadings, ElasticLoadingHasNoCrackInitiation)
 }
 
 // Noise +-a per record: the r.m.s. on the window is a (to the window mean's a / N, N = 41
-// records), the threshold 3a (above the 2 % floor, 1.4e-5, for a = 1e-5). A record from which
+// records), the threshold 3a (above the elastic floor, 1.7e-6, for a = 1e-5). A record from which
 // on every record stays below -3a needs c (sigma - sigma_0)^2 > 2a (noise -a) and every later
 // record c (sigma - sigma_0)^2 > 4a (noise +a): the reading lies in [sigma_0 + sqrt(2a/c),
 // sigma_0 + sqrt(4a/c) + d_sigma], with 2 % slack on a for the window mean a/41. The volumetric
