@@ -47,13 +47,13 @@ def main():
     targets = {"E plane strain (GPa)": "69", "nu plane strain": "0.26", "UCS (MPa)": "200",
                "Brazilian (MPa)": "9", "UCS / Brazilian": ">= 15",
                "crack initiation / UCS": "0.4-0.5",
-               "crack initiation, volumetric / UCS": "0.4-0.5",
+               "crack initiation from volumetric strain / UCS": "0.4-0.5",
                "crack damage / UCS": "0.7-0.8", "Hoek-Brown m_i": "20-33",
                "E 2D (GPa)": "74 (= 69 plane strain)", "nu 2D": "0.35 (= 0.26 plane strain)"}
     order = ["E 2D (GPa)", "nu 2D", "E plane strain (GPa)", "nu plane strain", "UCS (MPa)",
              "Brazilian (MPa)", "UCS / Brazilian", "crack initiation (MPa)",
-             "crack initiation / UCS", "crack initiation, volumetric (MPa)",
-             "crack initiation, volumetric / UCS", "crack damage (MPa)", "crack damage / UCS"]
+             "crack initiation / UCS", "crack initiation from volumetric strain (MPa)",
+             "crack initiation from volumetric strain / UCS", "crack damage (MPa)", "crack damage / UCS"]
     order += [f"biaxial peak at {float(c) / 1e6:g} MPa (MPa)" for c in confinements]
     order += ["Hoek-Brown m_i", "balls", "bonds per ball"]
     table, micro = {}, {}
@@ -81,7 +81,7 @@ def main():
             vals["crack initiation / UCS"].append(u["crack_initiation_stress_MPa"] / ucs)
             # The volumetric-strain readings (absent from runs made before they existed; null
             # where the crack volumetric strain never passes its threshold).
-            for key, name in (("crack_initiation_volumetric_MPa", "crack initiation, volumetric"),
+            for key, name in (("crack_initiation_volumetric_MPa", "crack initiation from volumetric strain"),
                               ("crack_damage_stress_MPa", "crack damage")):
                 if u.get(key) is not None:
                     vals[f"{name} (MPa)"].append(u[key])

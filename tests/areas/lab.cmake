@@ -116,12 +116,19 @@ cairn_compare_runs(lab_uniaxial.loading_rate lab_uniaxial_1rank lab_uniaxial_hal
 # (1.7 std of one specimen's scatter around a mean 3 % above the target); E 69 GPa within
 # 10 % (3 std); nu 0.26 within 0.025 (the mean's measured offset 0.014 plus 3 std). Measured
 # on this seed: 206.1 MPa, 71.7 GPa, 0.278. The UCS/BTS target (>= 15) is not met (8.3), so
-# not checked.
+# not checked. Crack initiation from the crack volumetric strain (cases/scenes/lab_readings.h)
+# against the laboratory 0.4-0.5 UCS (Martin & Chandler 1994): over the 5 seeds 0.531 +- 0.049
+# UCS, so the band's centre 0.45 within 0.2 (its half-width 0.05 plus 3 std); the readings in
+# the laboratory's order: initiation, then the volumetric reversal, then the peak. Measured on
+# this seed: 0.495, crack damage 0.866 UCS.
 cairn_case(lab_granite_uniaxial lab/granite_uniaxial.prm
   SET "Specimen/width=0.0159" "Specimen/height=0.0317"
   CHECK "bond_type == 'flat joint'" "abs(ucs_MPa / 200 - 1) < 0.25"
         "abs(youngs_modulus_plane_strain_GPa / 69 - 1) < 0.10"
-        "abs(poisson_ratio_plane_strain - 0.26) < 0.025" "cracks_tension > 0")
+        "abs(poisson_ratio_plane_strain - 0.26) < 0.025" "cracks_tension > 0"
+        "abs(crack_initiation_volumetric_MPa / ucs_MPa - 0.45) < 0.2"
+        "crack_initiation_volumetric_MPa < crack_damage_stress_MPa < ucs_MPa"
+        "volumetric_reversal_before_peak == True")
 # Static fatigue by stress corrosion of the parallel bonds (cases/lab/static_fatigue.prm,
 # docs/creep.md "Static fatigue"), linear contacts, on the small specimen (UCS 201.3 MPa in
 # lab_uniaxial_1rank): held at 0.9 and 0.8 of the UCS (181.1 and 161.0 MPa) both rupture, the
