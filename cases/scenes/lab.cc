@@ -871,12 +871,12 @@ namespace cairn
         // readings of the compression tests (cases/scenes/lab_readings.h: eps_v,elastic =
         // (1 - nu) sigma / E with the 2D moduli above; the biaxial test's constant confinement
         // drops out with the reference level). Not for the Brazilian disc or the creep test.
-        const bool compression = type_ == "uniaxial" || type_ == "biaxial";
-        const VolumetricReadings vol =
-          compression ? volumetric_readings(s_ax, e_ax, e_lat, peak_index, E, nu) :
-                        VolumetricReadings();
-        const auto  cracks = sim.gather_cracks();
-        const auto &d      = sim.diagnostics();
+        const bool               compression = type_ == "uniaxial" || type_ == "biaxial";
+        const VolumetricReadings vol         = compression ?
+                                                 volumetric_readings(s_ax, e_ax, e_lat, peak_index, E, nu) :
+                                                 VolumetricReadings();
+        const auto               cracks      = sim.gather_cracks();
+        const auto              &d           = sim.diagnostics();
         summary.set("test", type_);
         summary.set("balls", sim.total_balls());
         summary.set("bonds_installed", state.n_bonds);
@@ -923,9 +923,9 @@ namespace cairn
         if (compression)
           ctx.pcout << "lab: crack initiation " << sigma_ci / 1e6 << " MPa (crack count), "
                     << vol.crack_initiation_stress / 1e6
-                    << " MPa (volumetric strain), crack damage "
-                    << vol.crack_damage_stress / 1e6 << " MPa"
-                    << (vol.reversed ? "" : " (no reversal before the peak)") << std::endl;
+                    << " MPa (volumetric strain), crack damage " << vol.crack_damage_stress / 1e6
+                    << " MPa" << (vol.reversed ? "" : " (no reversal before the peak)")
+                    << std::endl;
         if (root)
           {
             write_cracks_csv(ctx.output_dir / "cracks.csv", cracks);
@@ -940,17 +940,16 @@ namespace cairn
               {
                 curves.push_back({"volumetric (balls)", vol.volumetric, s_mpa});
                 if (!vol.crack_volumetric.empty())
-                  curves.push_back(
-                    {"crack volumetric", vol.crack_volumetric, s_mpa, false, true});
+                  curves.push_back({"crack volumetric", vol.crack_volumetric, s_mpa, false, true});
                 // volumetric.csv: the readings' curves per record.
                 std::ofstream f(ctx.output_dir / "volumetric.csv");
                 f << "axial_stress_MPa,axial_strain,lateral_strain,volumetric_strain,"
                      "crack_volumetric_strain\n";
                 f.precision(10);
                 for (std::size_t k = 0; k < s_ax.size(); ++k)
-                  f << s_mpa[k] << ',' << e_ax[k] << ',' << e_lat[k] << ','
-                    << vol.volumetric[k] << ','
-                    << (vol.crack_volumetric.empty() ? NAN : vol.crack_volumetric[k]) << '\n';
+                  f << s_mpa[k] << ',' << e_ax[k] << ',' << e_lat[k] << ',' << vol.volumetric[k]
+                    << ',' << (vol.crack_volumetric.empty() ? NAN : vol.crack_volumetric[k])
+                    << '\n';
                 check_written(f, ctx.output_dir / "volumetric.csv");
               }
             write_svg_plot(ctx.output_dir / "stress_strain.svg",

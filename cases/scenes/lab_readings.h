@@ -9,11 +9,11 @@
 // moduli E_2D, nu_2D of the assembly), so eps_ax = sigma / E, eps_lat = -nu sigma / E and
 //   eps_v,elastic = (1 - nu) sigma / E.
 // The 3D formula (1 - 2 nu) sigma / E counts two lateral strains and does not apply: there is
-// one lateral direction. (Read as a plane-strain continuum, E_2D = E/(1 - nu^2) and nu_2D =
-// nu/(1 - nu) give (1 - nu_2D)/E_2D = (1 - 2 nu)(1 + nu)/E, the plane-strain areal compliance
-// under an in-plane uniaxial stress: the same number.) Under a constant lateral stress (the
-// biaxial test) the increments obey the same law, d eps_v = (1 - nu) d sigma_ax / E, and the
-// confinement's share is a constant, removed with the reference level below.
+// one lateral direction. (Read as a plane-strain continuum of E_ps, nu_ps, E_2D = E_ps/(1 -
+// nu_ps^2) and nu_2D = nu_ps/(1 - nu_ps) give (1 - nu_2D)/E_2D = (1 - 2 nu_ps)(1 + nu_ps)/E_ps,
+// the plane-strain areal compliance under an in-plane uniaxial stress: the same number.) Under a
+// constant lateral stress (the biaxial test) the increments obey the same law, d eps_v = (1 - nu) d
+// sigma_ax / E, and the confinement's share is a constant, removed with the reference level below.
 //
 // Crack volumetric strain: eps_v,crack = eps_v - (1 - nu) sigma / E - its mean on the reference
 // window (stresses between reference_low and reference_high of the peak, before the peak: the
@@ -43,25 +43,25 @@ namespace cairn
 {
   struct VolumetricReadingOptions
   {
-    double reference_low  = 0.1;  ///< the reference window's stresses, fractions of the peak
-    double reference_high = 0.3;  ///<
-    double noise_factor   = 3;    ///< threshold: this many r.m.s. deviations on the window,
+    double reference_low    = 0.1;  ///< the reference window's stresses, fractions of the peak
+    double reference_high   = 0.3;  ///<
+    double noise_factor     = 3;    ///< threshold: this many r.m.s. deviations on the window,
     double elastic_fraction = 1e-3; ///< at least this share of the elastic eps_v at the peak
   };
 
   struct VolumetricReadings
   {
-    double      crack_damage_stress     = NAN; ///< stress at the maximum of eps_v
-    std::size_t crack_damage_index      = 0;
-    bool        reversed                = false; ///< the maximum is before the peak record
-    double      crack_initiation_stress = NAN;   ///< NaN: the threshold is never passed
-    std::size_t crack_initiation_index  = 0;
-    double      reference = NAN; ///< mean of eps_v - (1 - nu) sigma / E on the window
-    double      noise     = NAN; ///< its r.m.s. deviation there
-    double      threshold = NAN;
-    std::size_t reference_records = 0;
-    std::vector<double> volumetric;        ///< eps_v = eps_ax + eps_lat per record
-    std::vector<double> crack_volumetric;  ///< eps_v,crack per record (reference removed)
+    double              crack_damage_stress     = NAN; ///< stress at the maximum of eps_v
+    std::size_t         crack_damage_index      = 0;
+    bool                reversed                = false; ///< the maximum is before the peak record
+    double              crack_initiation_stress = NAN;   ///< NaN: the threshold is never passed
+    std::size_t         crack_initiation_index  = 0;
+    double              reference = NAN; ///< mean of eps_v - (1 - nu) sigma / E on the window
+    double              noise     = NAN; ///< its r.m.s. deviation there
+    double              threshold = NAN;
+    std::size_t         reference_records = 0;
+    std::vector<double> volumetric;       ///< eps_v = eps_ax + eps_lat per record
+    std::vector<double> crack_volumetric; ///< eps_v,crack per record (reference removed)
   };
 
   /// The readings of the records 0..peak_index of a loading (stress `s`, strains `e_ax`,

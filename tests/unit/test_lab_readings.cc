@@ -32,7 +32,7 @@ namespace
   Loading
   loading(const double a = 0, const bool cracks = true)
   {
-    Loading l;
+    Loading   l;
     const int n = static_cast<int>(std::lround(peak / d_sigma));
     for (int k = 0; k <= n; ++k)
       {
