@@ -21,11 +21,12 @@
 // parallel to the axial load dilate the specimen: eps_v,crack < 0 (compression positive).
 //   - crack damage sigma_cd: the stress at the reversal of the total volumetric strain, its
 //     maximum compaction (the maximum of eps_v up to the peak);
-//   - crack initiation sigma_ci: the stress at the first record from which up to the peak the
-//     crack volumetric strain stays below -threshold, threshold = max(noise_factor x its root
-//     mean square deviation on the reference window, elastic_fraction x the elastic eps_v at
-//     the peak): beyond the scatter of the elastic stretch (three deviations: a Gaussian
-//     scatter passes it once in 700 records, and a run of records to the peak is needed), and
+//   - crack initiation sigma_ci: the stress at the first record above the reference window
+//     that starts `persistence` (3) records in a row with the crack volumetric strain below
+//     -threshold, threshold = max(noise_factor x its root mean square deviation on the
+//     reference window, elastic_fraction x the elastic eps_v at the peak): beyond the scatter
+//     of the elastic stretch (three deviations: a Gaussian scatter passes it once in 700
+//     records, three records in a row once in 4e8; a single record's excursion is not read), and
 //     beyond rounding on a smooth or purely elastic curve (no reading there). On a smooth
 //     curve, a crack strain growing as c (sigma - sigma_0)^2 is read at sigma_0 +
 //     sqrt(threshold / c): the reading lags the onset by the stress the crack strain needs to
@@ -47,6 +48,7 @@ namespace cairn
     double reference_high   = 0.3;  ///<
     double noise_factor     = 3;    ///< threshold: this many r.m.s. deviations on the window,
     double elastic_fraction = 1e-3; ///< at least this share of the elastic eps_v at the peak
+    unsigned int persistence = 3; ///< records in a row below -threshold
   };
 
   struct VolumetricReadings
@@ -117,14 +119,24 @@ namespace cairn
       c -= r.reference;
     r.threshold =
       std::max(o.noise_factor * r.noise, o.elastic_fraction * std::abs((1 - nu) * peak / E));
-    // The first record of the last run of records below -threshold that reaches the peak.
-    if (!(r.crack_volumetric[peak_index] < -r.threshold))
-      return r;
-    std::size_t k = peak_index;
-    while (k > 0 && r.crack_volumetric[k - 1] < -r.threshold)
-      --k;
-    r.crack_initiation_index  = k;
-    r.crack_initiation_stress = s[k];
+    // The first record above the reference window that starts `persistence` records in a row
+    // below -threshold (before or at the peak).
+    std::size_t start = 0;
+    for (std::size_t k = 0; k <= peak_index; ++k)
+      if (s[k] <= o.reference_high * peak)
+        start = k + 1;
+    const std::size_t m = std::max<std::size_t>(1, o.persistence);
+    std::size_t       run = 0;
+    for (std::size_t k = start; k <= peak_index; ++k)
+      {
+        run = r.crack_volumetric[k] < -r.threshold ? run + 1 : 0;
+        if (run == m)
+          {
+            r.crack_initiation_index  = k + 1 - m;
+            r.crack_initiation_stress = s[k + 1 - m];
+            break;
+          }
+      }
     return r;
   }
 } // namespace cairn

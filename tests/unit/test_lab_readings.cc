@@ -98,12 +98,12 @@ TEST(LabReadings, ElasticLoadingHasNoCrackInitiation)
 }
 
 // Noise +-a per record: the r.m.s. on the window is a (to the window mean's a / N, N = 41
-// records), the threshold 3a (above the elastic floor, 1.7e-6, for a = 1e-5). A record from which
-// on every record stays below -3a needs c (sigma - sigma_0)^2 > 2a (noise -a) and every later
-// record c (sigma - sigma_0)^2 > 4a (noise +a): the reading lies in [sigma_0 + sqrt(2a/c),
-// sigma_0 + sqrt(4a/c) + d_sigma], with 2 % slack on a for the window mean a/41. The volumetric
-// maximum moves where the parabola is within 2a of its top: |sigma - sigma_cd| <= sqrt(2a/c)
-// + d_sigma.
+// records), the threshold 3a (above the elastic floor, 1.7e-6, for a = 1e-5). Three records
+// in a row below -3a: the first of them has c (sigma - sigma_0)^2 > 2a at least (noise -a),
+// and from c (sigma - sigma_0)^2 > 4a on every record is below: the reading lies in [sigma_0 +
+// sqrt(2a/c), sigma_0 + sqrt(4a/c) + d_sigma], with 2 % slack on a for the window mean a/41.
+// The volumetric maximum moves where the parabola is within 2a of its top: |sigma - sigma_cd|
+// <= sqrt(2a/c) + d_sigma.
 TEST(LabReadings, NoisyCurveReadsAboveThreeNoiseLevels)
 {
   const double                   a = 1e-5;
@@ -131,4 +131,24 @@ TEST(LabReadings, NoReferenceWindowGivesOnlyCrackDamage)
   r = volumetric_readings(l.s, l.e_ax, l.e_lat, l.peak_index, 0.0, nu);
   EXPECT_TRUE(std::isnan(r.crack_initiation_stress));
   EXPECT_TRUE(r.crack_volumetric.empty());
+}
+
+// A single record's excursion below the threshold (70 MPa, above the window) is not a crack
+// initiation, and a crack strain that departs and comes back above -threshold before the
+// peak (the axial strain running ahead on the last records) keeps its reading: both as the
+// smooth curve's, in (sigma*, sigma* + d_sigma].
+TEST(LabReadings, SingleExcursionIsSkippedAndAReturnBeforeThePeakKept)
+{
+  Loading                        l = loading();
+  const VolumetricReadingOptions o;
+  const double                   t = o.elastic_fraction * (1 - nu) * peak / E;
+  l.e_lat[70] -= 10 * t;
+  for (std::size_t k = l.peak_index - 2; k <= l.peak_index; ++k)
+    l.e_ax[k] += c * std::pow(l.s[k] - sigma_0, 2);
+  const auto r = volumetric_readings(l.s, l.e_ax, l.e_lat, l.peak_index, E, nu, o);
+  EXPECT_NEAR(r.threshold, t, 1e-9 * t);
+  EXPECT_GT(r.crack_volumetric[l.peak_index], -r.threshold);
+  const double sigma_star = sigma_0 + std::sqrt(t / c);
+  EXPECT_GT(r.crack_initiation_stress, sigma_star);
+  EXPECT_LE(r.crack_initiation_stress, sigma_star + d_sigma);
 }
