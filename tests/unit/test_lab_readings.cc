@@ -85,9 +85,9 @@ TEST(LabReadings, SmoothCurveGivesTheAnalyticCrackDamageAndInitiation)
 }
 
 // The 3D elastic volumetric strain (1 - 2 nu) sigma / E is not this 2D assembly's: with it the
-// "crack" strain would be a straight line nu sigma / E from the start, and the reading would
-// fall inside the reference window. With the 2D (1 - nu) sigma / E the elastic loading
-// without cracks has no crack initiation and no reversal before the peak.
+// "crack" strain would be a compaction nu sigma / E growing from the start. With the 2D
+// (1 - nu) sigma / E the elastic loading without cracks has no crack initiation and no
+// reversal before the peak.
 TEST(LabReadings, ElasticLoadingHasNoCrackInitiation)
 {
   const Loading l = loading(0, false);
