@@ -75,6 +75,11 @@ cairn_bad_input(lab_flat_joint_friction_angle "Bonds/friction angle: must be in 
   ${_lab} --set "Bonds/type=flat joint" --set "Bonds/friction angle=95")
 cairn_bad_input(lab_flat_joint_cohesion "Bonds/cohesion mean: must not be negative" ${_lab}
   --set "Bonds/type=flat joint" --set "Bonds/cohesion mean=-1")
+# Grains: a negative size, a strength factor that is not positive.
+cairn_bad_input(lab_grain_size "Bonds/grain size: must not be negative" ${_lab}
+  --set "Bonds/grain size=-1e-3")
+cairn_bad_input(lab_grain_strength_factor "Bonds/grain strength factor: must be positive" ${_lab}
+  --set "Bonds/type=flat joint" --set "Bonds/grain size=1e-3" --set "Bonds/grain strength factor=0")
 # Stress corrosion is a model of the parallel bond and of the flat joint's elements; a contact
 # bond has no section to corrode.
 cairn_bad_input(lab_contact_bond_corrosion

@@ -70,32 +70,33 @@ TEST(Grains, SeedsLieInTheirSquaresAndDependOnTheSeed)
 
 TEST(Grains, MeanGrainAreaIsTheSquareOfTheSize)
 {
-  // The cells of the 12 x 12 squares' seeds, sampled on a grid of spacing h/20 over the
+  // The cells of the 40 x 40 squares' seeds, sampled on a grid of spacing h/10 over the
   // squares and 2 h around them (a cell lies within sqrt(2) h of its seed's square, so every
-  // cell is sampled whole). Their mean area is h^2: the cells of all seeds tile the plane, one
-  // seed per square. The sampling error of the 144 cells' union is that of its outer boundary,
-  // about sqrt(48 h / spacing) points of spacing^2 with random signs, 1e-4 of its area; 0.5 %
-  // allows for it many times over.
-  const double h = 1.0, ds = h / 20;
+  // cell is sampled whole). The cells of all seeds tile the plane, one seed per square, so a
+  // cell's expected area is h^2; the 1600 cells' union differs from the 40 h square by its
+  // jagged boundary, a sum of about 160 boundary cells' independent excesses of order 0.3 h^2
+  // each: a standard deviation of about 4 h^2, 0.25 % of the mean (20 seeds of this set-up
+  // gave 0.15 % r.m.s.; on 144 cells the estimate is 1.4 %, too coarse a test). The sampling's
+  // error is a few points of (h/10)^2 per boundary cell, far below that. 1 % is four of the
+  // estimated deviations.
+  const double h = 1.0, ds = h / 10;
+  const int    n = 40;
   const Grains g = grains(h, 9);
   std::map<std::uint64_t, long> points;
-  for (double y = -2 * h + ds / 2; y < 14 * h; y += ds)
-    for (double x = -2 * h + ds / 2; x < 14 * h; x += ds)
-      ++points[g.grain_of(Vec2(x, y))];
+  const int                     m = (n + 4) * 10;
+  for (int iy = 0; iy < m; ++iy)
+    for (int ix = 0; ix < m; ++ix)
+      ++points[g.grain_of(Vec2(-2 * h + (ix + 0.5) * ds, -2 * h + (iy + 0.5) * ds))];
   long inside = 0;
-  int  cells  = 0;
-  for (int j = 0; j < 12; ++j)
-    for (int i = 0; i < 12; ++i)
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
       {
+        // Every cell is non-empty: a seed lies in its own cell.
+        EXPECT_GT(points[Grains::key(i, j)], 0);
         inside += points[Grains::key(i, j)];
-        ++cells;
       }
-  const double mean_area = inside * ds * ds / cells;
-  EXPECT_NEAR(mean_area, h * h, 0.005 * h * h);
-  // Every cell is non-empty (a seed lies in its own cell).
-  for (int j = 0; j < 12; ++j)
-    for (int i = 0; i < 12; ++i)
-      EXPECT_GT(points[Grains::key(i, j)], 0);
+  const double mean_area = inside * ds * ds / (n * n);
+  EXPECT_NEAR(mean_area, h * h, 0.01 * h * h);
 }
 
 namespace
