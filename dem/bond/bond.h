@@ -1,8 +1,8 @@
 #pragma once
 
-#include "grains.h"
-
 #include <cstdint>
+
+#include "grains.h"
 
 namespace cairn::dem
 {

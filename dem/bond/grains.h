@@ -1,10 +1,10 @@
 #pragma once
 
-#include "../random.h"
-#include "../vec.h"
-
 #include <cmath>
 #include <cstdint>
+
+#include "../random.h"
+#include "../vec.h"
 
 namespace cairn::dem
 {
@@ -37,7 +37,8 @@ namespace cairn::dem
     Vec2
     seed_point(std::int64_t i, std::int64_t j) const
     {
-      Random rng(seed * 0xd1b54a32d192ed03ULL ^ (static_cast<std::uint64_t>(i) * 0x9e3779b97f4a7c15ULL) ^
+      Random       rng(seed * 0xd1b54a32d192ed03ULL ^
+                 (static_cast<std::uint64_t>(i) * 0x9e3779b97f4a7c15ULL) ^
                  (static_cast<std::uint64_t>(j) * 0xbf58476d1ce4e5b9ULL));
       const double u = rng.uniform(), v = rng.uniform();
       return Vec2((static_cast<double>(i) + u) * size, (static_cast<double>(j) + v) * size);
@@ -48,8 +49,8 @@ namespace cairn::dem
     std::uint64_t
     grain_of(const Vec2 &x) const
     {
-      const auto   i0 = static_cast<std::int64_t>(std::floor(x.x() / size));
-      const auto   j0 = static_cast<std::int64_t>(std::floor(x.y() / size));
+      const auto   i0   = static_cast<std::int64_t>(std::floor(x.x() / size));
+      const auto   j0   = static_cast<std::int64_t>(std::floor(x.y() / size));
       double       best = INFINITY;
       std::int64_t bi = i0, bj = j0;
       for (std::int64_t j = j0 - 2; j <= j0 + 2; ++j)
@@ -66,7 +67,8 @@ namespace cairn::dem
     static std::uint64_t
     key(std::int64_t i, std::int64_t j)
     {
-      return (static_cast<std::uint64_t>(i) << 32) ^ (static_cast<std::uint64_t>(j) & 0xffffffffULL);
+      return (static_cast<std::uint64_t>(i) << 32) ^
+             (static_cast<std::uint64_t>(j) & 0xffffffffULL);
     }
   };
 } // namespace cairn::dem

@@ -79,9 +79,9 @@ TEST(Grains, MeanGrainAreaIsTheSquareOfTheSize)
   // gave 0.15 % r.m.s.; on 144 cells the estimate is 1.4 %, too coarse a test). The sampling's
   // error is a few points of (h/10)^2 per boundary cell, far below that. 1 % is four of the
   // estimated deviations.
-  const double h = 1.0, ds = h / 10;
-  const int    n = 40;
-  const Grains g = grains(h, 9);
+  const double                  h = 1.0, ds = h / 10;
+  const int                     n = 40;
+  const Grains                  g = grains(h, 9);
   std::map<std::uint64_t, long> points;
   const int                     m = (n + 4) * 10;
   for (int iy = 0; iy < m; ++iy)
@@ -142,7 +142,7 @@ TEST(Grains, BondInsideAGrainBreaksAtTheFactoredStrength)
   // One grain over both balls: grains of 100 m are far larger than the pair; the centres
   // (+-0.2 m) are in one cell unless a boundary passes between them, which the assertion
   // rules out for this seed.
-  Grains one = grains(100.0, 4);
+  Grains one          = grains(100.0, 4);
   one.strength_factor = factor;
   ASSERT_EQ(one.grain_of(Vec2(-R, 0)), one.grain_of(Vec2(R, 0)));
   const long n_in = static_cast<long>(std::ceil(factor * sigma_c * A / inc));
@@ -152,7 +152,7 @@ TEST(Grains, BondInsideAGrainBreaksAtTheFactoredStrength)
   // Grains of 0.1 m: the two centres, 0.4 m apart, are in different grains (a cell lies
   // within sqrt(2) 0.1 m of its seed, so no cell spans 0.4 m); the bond breaks at the drawn
   // strength.
-  Grains small = grains(0.1, 4);
+  Grains small          = grains(0.1, 4);
   small.strength_factor = factor;
   ASSERT_NE(small.grain_of(Vec2(-R - gap / 2, 0)), small.grain_of(Vec2(R + gap / 2, 0)));
   const long n_out = static_cast<long>(std::ceil(sigma_c * A / inc));
