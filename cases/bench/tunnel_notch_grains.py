@@ -18,6 +18,9 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from tunnel_sweep_report import kirsch  # noqa: E402
+
 
 def read_run(d):
     with open(os.path.join(d, "summary.json")) as f:
@@ -35,10 +38,8 @@ def read_run(d):
 
 def wall_hoop(theta, f, s1, s3):
     """Elastic wall hoop stress at angle theta from sigma1's direction after a share f of the
-    support is removed: in situ s1 sin^2 + s3 cos^2, Kirsch (s1 + s3) - 2 (s1 - s3) cos 2 theta."""
-    insitu = s1 * math.sin(theta) ** 2 + s3 * math.cos(theta) ** 2
-    kirsch = (s1 + s3) - 2 * (s1 - s3) * math.cos(2 * theta)
-    return insitu + f * (kirsch - insitu)
+    support is removed (Kirsch at r = a, tunnel_sweep_report.kirsch)."""
+    return kirsch(1.0, theta, f, 1.0, s1, s3)[1]
 
 
 def report(d, first=5):

@@ -48,7 +48,7 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from tunnel_sweep_report import ensemble  # noqa: E402
+from tunnel_sweep_report import ensemble, kirsch  # noqa: E402
 
 MI, S_HB = 25.2, 1.0  # the granite's peak Hoek-Brown envelope (docs/lab_calibration.md)
 S_MARTIN = 0.11  # Martin's brittle line: m = 0, s = 0.11
@@ -153,18 +153,6 @@ def polar(m, th):
     rr = c * c * m[0] + c * s * (m[1] + m[2]) + s * s * m[3]
     tt = s * s * m[0] - c * s * (m[1] + m[2]) + c * c * m[3]
     return rr, tt
-
-
-def kirsch(r, th, f, a, s1, s3):
-    """sigma_r, sigma_theta (compression positive) at r, th (from sigma_1's direction) after a
-    share f of the support is released: in situ + f (Kirsch - in situ)."""
-    P, Q = 0.5 * (s1 + s3), 0.5 * (s1 - s3)
-    c2 = math.cos(2 * th)
-    q = a * a / (r * r)
-    kr = P * (1 - q) + Q * (1 - 4 * q + 3 * q * q) * c2
-    kt = P * (1 + q) - Q * (1 + 3 * q * q) * c2
-    ir, it = P + Q * c2, P - Q * c2
-    return ir + f * (kr - ir), it + f * (kt - it)
 
 
 def analyse(run, half_angle, rows=3, n_first=4, check=False):

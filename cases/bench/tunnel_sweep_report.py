@@ -25,6 +25,18 @@ import statistics
 import sys
 
 
+def kirsch(r, th, f, a, s1, s3):
+    """sigma_r, sigma_theta (compression positive) at r, th (from sigma_1's direction) after a
+    share f of the support is released: in situ + f (Kirsch - in situ)."""
+    P, Q = 0.5 * (s1 + s3), 0.5 * (s1 - s3)
+    c2 = math.cos(2 * th)
+    q = a * a / (r * r)
+    kr = P * (1 - q) + Q * (1 - 4 * q + 3 * q * q) * c2
+    kt = P * (1 + q) - Q * (1 + 3 * q * q) * c2
+    ir, it = P + Q * c2, P - Q * c2
+    return ir + f * (kr - ir), it + f * (kt - it)
+
+
 def kirsch_hb_depth(D, k=2.0, s=0.11):
     """r_f/a along the sigma_max axis where the Kirsch sigma_theta - sigma_r >= sqrt(s) sigma_c.
 
@@ -35,11 +47,9 @@ def kirsch_hb_depth(D, k=2.0, s=0.11):
     """
     S3 = D / (3 * k - 1)
     S1 = k * S3
-    p, q = 0.5 * (S1 + S3), 0.5 * (S1 - S3)
 
-    def diff(r):  # r in units of a, theta = 90 deg: cos 2 theta = -1
-        sr = p * (1 - 1 / r**2) - q * (1 - 4 / r**2 + 3 / r**4)
-        st = p * (1 + 1 / r**2) + q * (1 + 3 / r**4)
+    def diff(r):  # r in units of a, theta = 90 deg from sigma1
+        sr, st = kirsch(r, 0.5 * math.pi, 1.0, 1.0, S1, S3)
         return st - sr
 
     lim = math.sqrt(s)

@@ -1,19 +1,15 @@
 // The grains of a grain-based material (dem/bond/grains.h): the grain of a point is the
 // nearest seed of the jittered grid, checked against a brute-force search over every seed of a
-// large window; the grains tile the plane with mean area h^2; and a bond whose balls lie in one
-// grain breaks at the factored strength, one across a boundary at the drawn one.
+// large window; the grains tile the plane with mean area h^2. (A bond inside a grain and one
+// across a boundary, pulled apart: test_parallel_bond.cc.)
 #include <gtest/gtest.h>
-#include <mpi.h>
 
 #include <cmath>
 #include <map>
 
 #include "dem/bond/grains.h"
-#include "dem/simulation.h"
-#include "fixtures.h"
 
 using namespace cairn::dem;
-using namespace cairn::dem::test;
 
 namespace
 {
@@ -97,66 +93,4 @@ TEST(Grains, MeanGrainAreaIsTheSquareOfTheSize)
       }
   const double mean_area = inside * ds * ds / (n * n);
   EXPECT_NEAR(mean_area, h * h, 0.01 * h * h);
-}
-
-namespace
-{
-  constexpr double R = 0.2, gap = 1e-6, E = 20e9, sigma_c = 30e6, dt = 1e-5;
-
-  /// Two parallel-bonded balls pulled apart at speed v (prescribed): the step at which the
-  /// bond breaks, with the grains g, and the bonds the installation counted inside grains.
-  std::pair<long, long>
-  break_step(const Grains &g, double v, long max_steps)
-  {
-    const LinearLaw law = linear_law(1e8, 1e8, 0.5);
-    Simulation      sim(MPI_COMM_WORLD, box(2), undamped(dt), law, law);
-    BallPair        pair = ball_pair(R, gap);
-    pair.a.fixity = pair.b.fixity = dof_all;
-    pair.b.v                      = Vec2(v, 0);
-    add_pair(sim, pair);
-    ParallelBondLaw bond;
-    bond.modulus           = E;
-    bond.stiffness_ratio   = 2.0;
-    bond.radius_multiplier = 1.0;
-    BondStrengths s;
-    s.tensile_mean = sigma_c;
-    s.shear_mean   = sigma_c;
-    s.grains       = g;
-    EXPECT_EQ(sim.install_bonds(bond, s, 2 * gap), 1);
-    for (long k = 0; k < max_steps; ++k)
-      {
-        sim.cycle(1);
-        if (sim.diagnostics().cracks_tension > 0)
-          return {k + 1, sim.bonds_inside_grains()};
-      }
-    return {-1, sim.bonds_inside_grains()};
-  }
-} // namespace
-
-TEST(Grains, BondInsideAGrainBreaksAtTheFactoredStrength)
-{
-  // Pure tension (as ParallelBond.PureTensionBreaksAtTheTensileStrength): dF_n = kn A v dt
-  // per step, failure when F_n / A reaches the bond's strength, n* = ceil(sigma A / inc).
-  const double A = 2 * R, kn = E / (2 * R), v = 6e-4, inc = kn * A * v * dt;
-  const double factor = 3.0;
-  // One grain over both balls: grains of 100 m are far larger than the pair; the centres
-  // (+-0.2 m) are in one cell unless a boundary passes between them, which the assertion
-  // rules out for this seed.
-  Grains one          = grains(100.0, 4);
-  one.strength_factor = factor;
-  ASSERT_EQ(one.grain_of(Vec2(-R, 0)), one.grain_of(Vec2(R, 0)));
-  const long n_in = static_cast<long>(std::ceil(factor * sigma_c * A / inc));
-  const auto in   = break_step(one, v, 2 * n_in);
-  EXPECT_EQ(in.second, 1);
-  EXPECT_LE(std::abs(in.first - n_in), 1);
-  // Grains of 0.1 m: the two centres, 0.4 m apart, are in different grains (a cell lies
-  // within sqrt(2) 0.1 m of its seed, so no cell spans 0.4 m); the bond breaks at the drawn
-  // strength.
-  Grains small          = grains(0.1, 4);
-  small.strength_factor = factor;
-  ASSERT_NE(small.grain_of(Vec2(-R - gap / 2, 0)), small.grain_of(Vec2(R + gap / 2, 0)));
-  const long n_out = static_cast<long>(std::ceil(sigma_c * A / inc));
-  const auto out   = break_step(small, v, 2 * n_in);
-  EXPECT_EQ(out.second, 0);
-  EXPECT_LE(std::abs(out.first - n_out), 1);
 }

@@ -21,13 +21,15 @@ namespace
 
   struct Result
   {
-    long        steps = -1;
-    BondFailure mode  = BondFailure::none;
+    long        steps         = -1;
+    BondFailure mode          = BondFailure::none;
+    long        inside_grains = 0; ///< the bonds the installation counted inside grains
   };
 
-  /// Two bonded balls; b gets velocity vb and spins omega_b, a spins omega_a.
+  /// Two bonded balls; b gets velocity vb and spins omega_b, a spins omega_a; the bond's
+  /// strengths with `grains`.
   Result
-  run(const Vec2 &vb, double omega_a, double omega_b, long max_steps)
+  run(const Vec2 &vb, double omega_a, double omega_b, long max_steps, const Grains &grains = {})
   {
     const LinearLaw law = linear_law(1e8, 1e8, 0.5);
     Simulation      sim(MPI_COMM_WORLD, box(2), undamped(dt), law, law);
@@ -44,6 +46,7 @@ namespace
     BondStrengths s;
     s.tensile_mean = sigma_c;
     s.shear_mean   = tau_c;
+    s.grains       = grains;
     EXPECT_EQ(sim.install_bonds(bond, s, 2 * gap), 1);
     Result r;
     for (long k = 0; k < max_steps; ++k)
@@ -62,7 +65,7 @@ namespace
       }
     long buf[2] = {r.steps, static_cast<long>(r.mode)};
     MPI_Bcast(buf, 2, MPI_LONG, 0, MPI_COMM_WORLD);
-    return {buf[0], static_cast<BondFailure>(buf[1])};
+    return {buf[0], static_cast<BondFailure>(buf[1]), sim.bonds_inside_grains()};
   }
 
   const double Rbar = R, A = 2 * Rbar, I = 2.0 / 3.0 * Rbar * Rbar * Rbar;
@@ -143,4 +146,34 @@ TEST(ParallelBond, MeanPairForceOfTheUnbalancedRatioCountsTheBond)
   EXPECT_EQ(dg.contacts, 0);
   EXPECT_NEAR(dg.mean_contact_force, F, 1e-6 * F);
   EXPECT_LT(dg.unbalanced_ratio, 1e-6);
+}
+
+TEST(Grains, BondInsideAGrainBreaksAtTheFactoredStrength)
+{
+  // Pure tension (as ParallelBond.PureTensionBreaksAtTheTensileStrength): dF_n = kn A v dt
+  // per step, failure when F_n / A reaches the bond's strength, n* = ceil(sigma A / inc).
+  const double v = 6e-4, inc = kn * A * v * dt;
+  const double factor = 3.0;
+  // One grain over both balls: grains of 100 m are far larger than the pair; the centres
+  // (+-0.2 m) are in one cell unless a boundary passes between them, which the assertion
+  // rules out for this seed.
+  Grains one;
+  one.size            = 100.0;
+  one.seed            = 4;
+  one.strength_factor = factor;
+  ASSERT_EQ(one.grain_of(Vec2(-R, 0)), one.grain_of(Vec2(R, 0)));
+  const long   n_in = static_cast<long>(std::ceil(factor * sigma_c * A / inc));
+  const Result in   = run(Vec2(v, 0), 0, 0, 2 * n_in, one);
+  EXPECT_EQ(in.inside_grains, 1);
+  EXPECT_LE(std::abs(in.steps - n_in), 1);
+  // Grains of 0.1 m: the two centres, 0.4 m apart, are in different grains (a cell lies
+  // within sqrt(2) 0.1 m of its seed, so no cell spans 0.4 m); the bond breaks at the drawn
+  // strength.
+  Grains small = one;
+  small.size   = 0.1;
+  ASSERT_NE(small.grain_of(Vec2(-R - gap / 2, 0)), small.grain_of(Vec2(R + gap / 2, 0)));
+  const long   n_out = static_cast<long>(std::ceil(sigma_c * A / inc));
+  const Result out   = run(Vec2(v, 0), 0, 0, 2 * n_in, small);
+  EXPECT_EQ(out.inside_grains, 0);
+  EXPECT_LE(std::abs(out.steps - n_out), 1);
 }
